@@ -1,0 +1,17 @@
+# The attrition study: `snakemake --cores 2` builds every result, figure and benchmark.
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/model.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        model_targets,
