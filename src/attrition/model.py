@@ -42,7 +42,8 @@ from typing import Final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import erfc, erfcx
+
+from attrition import model_kernels as kernels
 
 __all__ = [
     "PLATEAU",
@@ -61,14 +62,8 @@ __all__ = [
 PLATEAU: Final = 0.5
 """Limit of W' as D t -> infinity: the integral of the steady profile W = x (the paper says 1)."""
 
-TAU_SWITCH: Final = 0.1
-"""Dimensionless time D t below which the image form is used, above which the Fourier form.
-
-Near 0.1 both forms need only four terms to reach machine epsilon."""
-
-_EPS: Final = np.finfo(float).eps
-_SQRT_PI: Final = math.sqrt(math.pi)
-_MAX_TERMS: Final = 10_000  # a guard only: neither form needs more than ~10 terms
+TAU_SWITCH: Final = kernels.TAU_SWITCH
+"""Dimensionless time D t below which the image form is used, above which the Fourier form."""
 
 
 # --------------------------------------------------------------------------------------------
@@ -119,89 +114,7 @@ def _result(values: NDArray[np.float64], *inputs: ArrayLike) -> float | NDArray[
 
 
 # --------------------------------------------------------------------------------------------
-# exact W'(tau) and dW'/dtau
-
-
-def _ierfc(z: NDArray[np.float64]) -> NDArray[np.float64]:
-    """First repeated integral of erfc, int_z^inf erfc(u) du, free of overflow for large z."""
-    return np.exp(-z * z) * (1.0 / _SQRT_PI - z * erfcx(z))
-
-
-def _sum_until_negligible(term, scale: NDArray[np.float64], start: int, step: int):
-    """Sum term(k) for k = start, start+step, ... until every |term| < eps * |scale|."""
-    total = np.zeros_like(scale)
-    k = start
-    for _ in range(_MAX_TERMS):
-        contribution = term(k)
-        total += contribution
-        if not (np.abs(contribution) > _EPS * np.abs(scale)).any():
-            return total
-        k += step
-    raise RuntimeError("series did not converge; this is a bug in attrition.model")
-
-
-def _fourier_form(tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Eq. 3 rewritten as 1/2 - (4/pi^2) sum_{n odd} exp(-(n pi)^2 tau) / n^2; tau >= TAU_SWITCH."""
-    tail = _sum_until_negligible(
-        lambda n: np.exp(-((n * math.pi) ** 2) * tau) / n**2, np.full_like(tau, 1.0), 1, 2
-    )
-    return PLATEAU - 4.0 / math.pi**2 * tail
-
-
-def _image_form(tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Method-of-images form of Eq. 3 (integral of the erfc series of W); tau < TAU_SWITCH."""
-    inverse_s = 1.0 / (2.0 * np.sqrt(tau))
-    leading = np.full_like(tau, 1.0 / _SQRT_PI)
-    correction = _sum_until_negligible(
-        lambda j: (-1) ** j * 2.0 * _ierfc(j * inverse_s), leading, 1, 1
-    )
-    return 2.0 * np.sqrt(tau) * (leading + correction)
-
-
-def _rate_fourier(tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    """dW'/dtau = 4 sum_{n odd} exp(-(n pi)^2 tau), the Fourier form; tau >= TAU_SWITCH."""
-    first = np.exp(-(math.pi**2) * tau)
-    rest = _sum_until_negligible(lambda n: np.exp(-((n * math.pi) ** 2) * tau), first, 3, 2)
-    return 4.0 * (first + rest)
-
-
-def _rate_image_scaled(tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    """sqrt(tau) dW'/dtau = [1 + 2 sum_{j>=1} (-1)^j exp(-j^2 / (4 tau))] / sqrt(pi).
-
-    Finite as tau -> 0 (it tends to 1/sqrt(pi)); tau < TAU_SWITCH."""
-    inverse_4tau = 1.0 / (4.0 * tau)
-    ones = np.ones_like(tau)
-    correction = _sum_until_negligible(
-        lambda j: (-1) ** j * 2.0 * np.exp(-(j * j) * inverse_4tau), ones, 1, 1
-    )
-    return (ones + correction) / _SQRT_PI
-
-
-def _by_branch(tau: NDArray[np.float64], small, large, at_zero: float) -> NDArray[np.float64]:
-    """Evaluate ``small`` on 0 < tau < TAU_SWITCH, ``large`` on tau >= TAU_SWITCH."""
-    out = np.full_like(tau, at_zero)
-    is_small = (tau > 0) & (tau < TAU_SWITCH)
-    if is_small.any():
-        out[is_small] = small(tau[is_small])
-    is_large = tau >= TAU_SWITCH
-    if is_large.any():
-        out[is_large] = large(tau[is_large])
-    return out
-
-
-def _attrited_fraction_tau(tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    return _by_branch(tau, _image_form, _fourier_form, at_zero=0.0)
-
-
-def _scaled_rate_tau(tau: NDArray[np.float64]) -> NDArray[np.float64]:
-    """sqrt(tau) dW'/dtau on both branches: finite everywhere, 0 at tau = inf."""
-
-    def large(t: NDArray[np.float64]) -> NDArray[np.float64]:
-        rate = _rate_fourier(t)
-        with np.errstate(invalid="ignore"):
-            return np.where(rate == 0, 0.0, np.sqrt(t) * rate)
-
-    return _by_branch(tau, _rate_image_scaled, large, at_zero=1.0 / _SQRT_PI)
+# exact W'(tau) and dW'/dtau: the series are summed in attrition.model_kernels
 
 
 def attrited_fraction_of_tau(tau: ArrayLike) -> float | NDArray[np.float64]:
@@ -210,7 +123,7 @@ def attrited_fraction_of_tau(tau: ArrayLike) -> float | NDArray[np.float64]:
     Exact to a few ulp for every tau >= 0; W'(0) = 0 and W'(inf) = 1/2.
     """
     tau_array = _as_array(tau, "tau")
-    return _result(_attrited_fraction_tau(tau_array), tau)
+    return _result(kernels.attrited_fraction_tau(tau_array), tau)
 
 
 def attrited_fraction(t: ArrayLike, D: ArrayLike) -> float | NDArray[np.float64]:
@@ -225,14 +138,14 @@ def attrited_fraction(t: ArrayLike, D: ArrayLike) -> float | NDArray[np.float64]
     -------
     W' in [0, 1/2], dimensionless; 0 at t = 0 and 1/2 as t -> inf.
     """
-    return _result(_attrited_fraction_tau(_dimensionless_time(t, D)), t, D)
+    return _result(kernels.attrited_fraction_tau(_dimensionless_time(t, D)), t, D)
 
 
 def attrition_rate(t: ArrayLike, D: ArrayLike) -> float | NDArray[np.float64]:
-    """dW'/dt (1 / unit of t): the attrition rate. Infinite at t = 0 for D > 0 (as Gwyn's m = 1/2)."""
+    """dW'/dt (1 / unit of t), the attrition rate; infinite at t = 0 for D > 0 (Gwyn's m = 1/2)."""
     tau = _dimensionless_time(t, D)
     diffusivity = np.broadcast_to(_finite_diffusivity(D), tau.shape)
-    scaled = _scaled_rate_tau(tau)
+    scaled = kernels.scaled_rate_tau(tau)
     with np.errstate(divide="ignore", invalid="ignore"):
         rate = diffusivity * scaled / np.sqrt(tau)
     rate = np.where(tau == 0, np.where(diffusivity > 0, np.inf, 0.0), rate)
@@ -250,7 +163,7 @@ def d_attrited_fraction_d_D(t: ArrayLike, D: ArrayLike) -> float | NDArray[np.fl
     diffusivity = _finite_diffusivity(D)
     time, diffusivity = _broadcast(t=time, D=diffusivity)
     tau = _dimensionless_time(time, diffusivity)
-    scaled = _scaled_rate_tau(tau)
+    scaled = kernels.scaled_rate_tau(tau)
     with np.errstate(divide="ignore", invalid="ignore"):
         sensitivity = np.sqrt(time / diffusivity) * scaled
     sensitivity = np.where(time == 0, 0.0, sensitivity)
@@ -276,33 +189,7 @@ def weight_fraction(x: ArrayLike, t: ArrayLike, D: ArrayLike) -> float | NDArray
         raise ValueError(f"x must lie in [0, 1], got maximum {size.max()!r}")
     tau = _dimensionless_time(t, D)
     size, tau = _broadcast(x=size, tau=tau)
-    out = np.empty_like(tau)
-    small = tau < TAU_SWITCH
-
-    if small.any():
-        xs, ts = size[small], tau[small]
-        with np.errstate(divide="ignore"):
-            inverse_s = 1.0 / (2.0 * np.sqrt(ts))
-
-        def image(k: int) -> NDArray[np.float64]:
-            with np.errstate(invalid="ignore"):
-                terms = erfc((2 * k + 1 - xs) * inverse_s) - erfc((2 * k + 1 + xs) * inverse_s)
-            # tau = 0: the profile is 0 inside and 1 at the boundary x = 1 itself
-            at_zero = np.where((xs == 1) & (k == 0), 1.0, 0.0)
-            return np.where(ts == 0, at_zero, terms)
-
-        out[small] = _sum_until_negligible(image, np.ones_like(ts), 0, 1)
-
-    if (~small).any():
-        xl, tl = size[~small], tau[~small]
-        transient = _sum_until_negligible(
-            lambda n: (-1) ** n / n * np.exp(-((n * math.pi) ** 2) * tl) * np.sin(n * math.pi * xl),
-            np.ones_like(tl),
-            1,
-            1,
-        )
-        out[~small] = xl + 2.0 / math.pi * transient
-    return _result(out, x, t, D)
+    return _result(kernels.weight_fraction_tau(size, tau), x, t, D)
 
 
 # --------------------------------------------------------------------------------------------

@@ -153,7 +153,10 @@ def write_dataset(
     _check_variables_described(ds, target)
     target.parent.mkdir(parents=True, exist_ok=True)
     out = ds.copy()
-    out.attrs = {**ds.attrs, **provenance_attributes(title=title, config=config, equations=equations)}
+    out.attrs = {
+        **ds.attrs,
+        **provenance_attributes(title=title, config=config, equations=equations),
+    }
     handle, temporary = tempfile.mkstemp(
         prefix=f".{target.name}.", suffix=".tmp.nc", dir=target.parent
     )
