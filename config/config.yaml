@@ -12,8 +12,8 @@ model:
     max_timing_seconds: 5.0
   pde_verification:
     tau_end: 0.1
-    space_points: [21, 41, 81, 161, 321]
-    courant_cn: 1.0
+    space_points: [41, 81, 161, 321, 641]
+    courant_cn: 0.25
     lambda_ftcs: 0.4
     rannacher_steps: 4
   model_limits:

@@ -1,6 +1,5 @@
-# Shared by every rule file: config validation and the named input functions.
+# Shared by all stages: config validation and the named input functions.
 from snakemake.utils import validate
-
 
 validate(config, schema="../../config/schema.yaml")
 
@@ -14,3 +13,8 @@ def model_targets(wildcards):
         "results/figures/pde_verification.png",
         "results/figures/model_limits.png",
     ]
+
+
+def model_figure_name(wildcards):
+    """The `attrition plot-model` figure for a model study: series_benchmark -> series-benchmark."""
+    return wildcards.study.replace("_", "-")

@@ -1,0 +1,1 @@
+"""Figures: each a function of result Datasets that returns a matplotlib Figure (Agg backend)."""
