@@ -95,22 +95,22 @@ def series_benchmark(
     ds = xr.Dataset(
         {
             "relative_error": (
-                ("method", "tau"),
+                ("evaluator", "tau"),
                 relative_error,
                 {"units": "1", "long_name": "relative error of W' against the mpmath reference"},
             ),
             "max_relative_error": (
-                "method",
+                "evaluator",
                 relative_error.max(axis=1),
                 {"units": "1", "long_name": "maximum relative error over the D t range"},
             ),
             "seconds_per_element": (
-                "method",
+                "evaluator",
                 per_element,
                 {"units": "s", "long_name": "run time per evaluated element (best of repeats)"},
             ),
             "seconds_per_array": (
-                "method",
+                "evaluator",
                 per_element * timing_array_size,
                 {
                     "units": "s",
@@ -119,7 +119,7 @@ def series_benchmark(
                 },
             ),
             "timed_elements": (
-                "method",
+                "evaluator",
                 elements,
                 {"units": "1", "long_name": "elements in the timed array"},
             ),
@@ -130,9 +130,9 @@ def series_benchmark(
             ),
         },
         coords={
-            "method": ("method", methods, {"long_name": "evaluation of Eq. 3"}),
+            "evaluator": ("evaluator", methods, {"long_name": "evaluation of Eq. 3"}),
             "n_terms": (
-                "method",
+                "evaluator",
                 np.array(terms),
                 {"units": "1", "long_name": "terms n = 1..N of the truncated sum (0: exact)"},
             ),
@@ -180,15 +180,16 @@ def pde_verification(
     for i, (scheme, startup) in enumerate(schemes.values()):
         for j, n_points in enumerate(points):
             dt = courant_cn * dx[j] if scheme == "crank_nicolson" else lambda_ftcs * dx[j] ** 2
-            start = time.perf_counter()
-            solution = pde.solve(
+            run = partial(
+                pde.solve,
                 scheme=scheme,
                 n_points=int(n_points),
                 dt=dt,
                 t_end=tau_end,
                 rannacher_steps=startup,
             )
-            seconds[i, j] = time.perf_counter() - start
+            solution = run()
+            seconds[i, j] = _best_time(run, repeats=3)
             exact = model.weight_fraction(solution.x, tau_end, 1.0)
             max_error[i, j] = np.abs(solution.weight_fraction - exact).max()
             fraction_error[i, j] = abs(solution.attrited_fraction - exact_fraction)
@@ -216,7 +217,7 @@ def pde_verification(
             "run_time": (
                 ("scheme", "grid"),
                 seconds,
-                {"units": "s", "long_name": "wall-clock time of the solve"},
+                {"units": "s", "long_name": "wall-clock time of the solve (best of 3)"},
             ),
             "order_max_error": (
                 ("scheme", "refinement"),

@@ -25,8 +25,8 @@ def _series_benchmark(args: argparse.Namespace) -> int:
     }
     print(f"series benchmark: {settings}", file=sys.stderr)
     ds = studies.series_benchmark(**settings)
-    for method in ds.method.values:
-        row = ds.sel(method=method)
+    for method in ds.evaluator.values:
+        row = ds.sel(evaluator=method)
         print(
             f"{method:>14}: max relative error {float(row.max_relative_error):.3e}, "
             f"{float(row.seconds_per_array):.4g} s per {ds.attrs['timing_array_size']} values "

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 __all__ = ["model_limits_figure", "pde_verification_figure", "series_benchmark_figure"]
 
@@ -17,8 +18,8 @@ def series_benchmark_figure(ds: xr.Dataset) -> Figure:
     fig = Figure(figsize=(11, 4.5), layout="constrained")
     ax_error, ax_cost = fig.subplots(1, 2)
     floor = np.finfo(float).eps / 4  # exact zeros are drawn at the bottom of the axis
-    for method in ds.method.values:
-        error = ds.relative_error.sel(method=method)
+    for method in ds.evaluator.values:
+        error = ds.relative_error.sel(evaluator=method)
         style = {"lw": 2.2, "color": "k"} if method == "exact" else {"lw": 1.2}
         ax_error.loglog(ds.tau, np.maximum(error, floor), label=str(method), **style)
     ax_error.axhline(np.finfo(float).eps, color="grey", ls=":", lw=1)
@@ -30,8 +31,8 @@ def series_benchmark_figure(ds: xr.Dataset) -> Figure:
     )
     ax_error.legend(fontsize=8)
 
-    for method in ds.method.values:
-        row = ds.sel(method=method)
+    for method in ds.evaluator.values:
+        row = ds.sel(evaluator=method)
         scaled = int(row.timed_elements) < ds.attrs["timing_array_size"]
         ax_cost.loglog(
             float(row.seconds_per_array),
@@ -56,15 +57,15 @@ def series_benchmark_figure(ds: xr.Dataset) -> Figure:
 
 
 def pde_verification_figure(ds: xr.Dataset) -> Figure:
-    """Error of the Eq. 1 solver against Eqs. 2-3 as the grid and step shrink, with orders."""
-    fig = Figure(figsize=(11, 4.5), layout="constrained")
-    axes = fig.subplots(1, 2)
+    """Error of the Eq. 1 solver against Eqs. 2-3 as the grid and step shrink, and its cost."""
+    fig = Figure(figsize=(15, 4.5), layout="constrained")
+    axes = fig.subplots(1, 3)
     variables = (
         ("max_error", "order_max_error"),
         ("attrited_fraction_error", "order_attrited_fraction"),
     )
     titles = ("(a) max |W - Eq. 2| at t_end", "(b) |W' - Eq. 3| at t_end")
-    for ax, (variable, order), title in zip(axes, variables, titles, strict=True):
+    for ax, (variable, order), title in zip(axes, variables, titles, strict=False):
         for scheme in ds.scheme.values:
             finest = float(ds[order].sel(scheme=scheme)[-1])
             ax.loglog(
@@ -73,7 +74,13 @@ def pde_verification_figure(ds: xr.Dataset) -> Figure:
         reference = ds[variable].sel(scheme="crank_nicolson")
         ax.loglog(ds.dx, reference[0] * (ds.dx / ds.dx[0]) ** 2, "k:", label="slope 2")
         ax.set(xlabel="grid spacing dx", ylabel="error", title=title)
+        ax.xaxis.set_minor_formatter(NullFormatter())
         ax.legend(fontsize=8)
+    for scheme in ds.scheme.values:
+        row = ds.sel(scheme=scheme)
+        axes[2].loglog(row.run_time, row.max_error, "o-", label=str(scheme))
+    axes[2].set(xlabel="run time [s]", ylabel="max |W - Eq. 2|", title="(c) cost against error")
+    axes[2].legend(fontsize=8)
     fig.suptitle(
         f"Eq. 1 by finite differences against the exact Eqs. 2-3 at D t = {ds.attrs['tau_end']}: "
         f"CN with D dt = {ds.attrs['courant_cn']} dx, "

@@ -1,0 +1,71 @@
+"""Self-describing, atomically written netCDF results."""
+
+import json
+
+import numpy as np
+import pytest
+import xarray as xr
+
+from attrition import netcdf
+
+
+def described_dataset() -> xr.Dataset:
+    return xr.Dataset(
+        {"w": ("time", np.linspace(0, 0.4, 5), {"units": "1", "long_name": "attrited fraction"})},
+        coords={"time": ("time", np.arange(5.0), {"units": "s", "long_name": "time"})},
+    )
+
+
+def test_round_trip_carries_provenance(tmp_path):
+    path = netcdf.write_dataset(
+        described_dataset(),
+        tmp_path / "out.nc",
+        title="test",
+        config={"b": 2, "a": [1, 2]},
+        equations=["Eq. 3"],
+    )
+    back = netcdf.read_dataset(path)
+    np.testing.assert_array_equal(back.w.values, described_dataset().w.values)
+    assert back.w.attrs["units"] == "1"
+    for key in ("Conventions", "source", "git_commit", "config_sha256", "history", "equations"):
+        assert back.attrs[key], key
+    assert json.loads(back.attrs["config"]) == {"a": [1, 2], "b": 2}
+    assert back.attrs["config_sha256"] == netcdf.config_digest({"a": [1, 2], "b": 2})
+    assert netcdf.parameters(back) == {"a": [1, 2], "b": 2}
+
+
+def test_digest_ignores_key_order_but_not_values():
+    assert netcdf.config_digest({"a": 1, "b": 2}) == netcdf.config_digest({"b": 2, "a": 1})
+    assert netcdf.config_digest({"a": 1}) != netcdf.config_digest({"a": 1.5})
+
+
+def test_variable_without_units_is_refused(tmp_path):
+    ds = described_dataset()
+    ds["bare"] = ("time", np.zeros(5))
+    with pytest.raises(netcdf.ProvenanceError, match="bare"):
+        netcdf.write_dataset(ds, tmp_path / "out.nc", title="test")
+    assert not (tmp_path / "out.nc").exists()
+
+
+def test_failed_write_leaves_neither_target_nor_temporary(tmp_path, monkeypatch):
+    target = tmp_path / "out.nc"
+    netcdf.write_dataset(described_dataset(), target, title="first")
+
+    def killed(self, path, **kwargs):
+        with open(path, "wb") as handle:
+            handle.write(b"half a file")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", killed)
+    with pytest.raises(KeyboardInterrupt):
+        netcdf.write_dataset(described_dataset(), target, title="second")
+    assert netcdf.read_dataset(target).attrs["title"] == "first"  # the old file is intact
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.nc"]
+
+
+def test_file_not_written_by_attrition_is_refused(tmp_path):
+    described_dataset().to_netcdf(tmp_path / "foreign.nc")
+    with pytest.raises(netcdf.ProvenanceError, match="not marked complete"):
+        netcdf.read_dataset(tmp_path / "foreign.nc")
+    with pytest.raises(FileNotFoundError, match=r"missing\.nc"):
+        netcdf.read_dataset(tmp_path / "missing.nc")
