@@ -41,6 +41,7 @@ from attrition.model import PLATEAU, attrited_fraction
 __all__ = [
     "KIND_DIGITISED",
     "KIND_REPORTED",
+    "KIND_USER",
     "AxisCalibration",
     "DigitiseError",
     "Points",
@@ -48,10 +49,12 @@ __all__ = [
     "read_points",
     "reported_curve_dataset",
     "series_dataset",
+    "user_dataset",
 ]
 
 KIND_DIGITISED: Final = "digitised"
 KIND_REPORTED: Final = "reported_curve"
+KIND_USER: Final = "user_data"
 
 _VALUE_COLUMNS: Final = ("time", "attrited_fraction")
 _PIXEL_COLUMNS: Final = ("x_pixel", "y_pixel")
@@ -330,3 +333,19 @@ def series_dataset(record: Record, *, n_points: int) -> xr.Dataset:
         calibration=_calibration(record),
     )
     return points_dataset(record, points)
+
+
+def user_dataset(points: Points, series_id: str) -> xr.Dataset:
+    """The Dataset of a user's own CSV (kind = 'user_data'), with no literature metadata."""
+    return _series(
+        points.time,
+        points.fraction,
+        points.sigma,
+        {
+            "series_id": series_id,
+            "kind": KIND_USER,
+            "points_file": Path(points.source).name,
+            "n_above_plateau": int(np.count_nonzero(points.fraction > PLATEAU)),
+            "description": f"Points read from {Path(points.source).name}.",
+        },
+    )

@@ -465,7 +465,7 @@ def fits_dataset(
             best_fit[i, j, :n] = fit.best_fit
             residual[i, j, :n] = fit.residual
 
-    reported = np.array([float(s.attrs["reported_D"]) for s in series])
+    reported = np.array([float(s.attrs.get("reported_D", math.nan)) for s in series])
     level = f"{100 * confidence:g} %"
     par_dims = ("dataset", "model", "parameter")
     fit_dims = ("dataset", "model")
@@ -482,11 +482,12 @@ def fits_dataset(
         "model_equation": ("model", [MODEL_EQUATIONS[m] for m in models], {"long_name": "model"}),
     }
     for key, (long_name, units) in _SERIES_COORDS.items():
-        column = [s.attrs.get(key, "") for s in series]
         attrs = {"long_name": long_name}
-        if units is not None:
+        if units is None:
+            column = [str(s.attrs.get(key, "not given")) for s in series]
+        else:
             attrs["units"] = units
-            column = [float(c) for c in column]
+            column = [float(s.attrs.get(key, math.nan)) for s in series]
         coords[key] = ("dataset", np.array(column, dtype=object if units is None else float), attrs)
 
     if "diffusion" in models:
@@ -572,8 +573,9 @@ def fits_dataset(
         attrs={
             "confidence_level": confidence,
             "kinds": (
-                "digitised: points read from a source figure; reported_curve: NOT MEASURED, Eq. 3 "
-                "at the D reported by Lim & Wang (2005), so its diffusion fit is trivial"
+                "digitised: points read from a source figure; user_data: a user's own CSV; "
+                "reported_curve: NOT MEASURED, Eq. 3 at the D reported by Lim & Wang (2005), so "
+                "its diffusion fit is trivial"
             ),
         },
     )

@@ -1,0 +1,196 @@
+"""Verbs of the literature stage: ``digitise``, ``fit`` and ``plot-literature``.
+
+``attrition digitise data/literature/<id>.yaml --out results/literature/<id>.nc``
+    one series: its digitised CSV, checked, or (with no points yet) the paper's reported curve.
+``attrition fit <csv or nc> ... [--model diffusion gwyn first-order] [--out fits.nc]``
+    fits each input (a series file from ``digitise``, or a user's own CSV with columns
+    ``time,attrited_fraction[,sigma]``), prints a table and writes one netCDF of every fit.
+``attrition plot-literature fig1|fig2|gwyn-comparison <fits.nc> --out <png>``
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from attrition import digitise, fitting, literature
+from attrition.netcdf import read_dataset, write_dataset
+
+EQUATIONS = (
+    "Eq. 3 (attrited fraction W', exact)",
+    "Gwyn (1969) W' = K t^m",
+    "first-order kinetics W' = w_inf (1 - exp(-k t))",
+)
+
+
+def _digitise(args: argparse.Namespace) -> int:
+    record = literature.load_record(args.metadata)
+    series = digitise.series_dataset(record, n_points=args.reported_points)
+    kind = series.attrs["kind"]
+    print(
+        f"{record.id}: {series.sizes['point']} points, kind = {kind}"
+        + (f" (from {series.attrs['points_file']})" if kind == digitise.KIND_DIGITISED else ""),
+        file=sys.stderr,
+    )
+    title = f"Lim & Wang (2005) Fig. {record.figure}, {record.id}: " + (
+        "digitised points" if kind == digitise.KIND_DIGITISED else "reported curve, NOT MEASURED"
+    )
+    write_dataset(
+        series,
+        args.out,
+        title=title,
+        config={"metadata": str(args.metadata), "reported_points": args.reported_points},
+        equations=("Eq. 3 (attrited fraction W', exact)",),
+    )
+    return 0
+
+
+def _load_input(path: Path, args: argparse.Namespace) -> xr.Dataset:
+    if path.suffix == ".nc":
+        return read_dataset(path)
+    if path.suffix == ".csv":
+        points = digitise.read_points(
+            path, time_units=args.time_units, fraction_units=args.fraction_units
+        )
+        return digitise.user_dataset(points, path.stem)
+    raise ValueError(f"{path}: give a .csv (time,attrited_fraction[,sigma]) or a series .nc")
+
+
+def _format(value: float, stderr: float) -> str:
+    if not np.isfinite(value):
+        return "nan"
+    return f"{value:.4g} ± {stderr:.2g}" if np.isfinite(stderr) else f"{value:.4g} ± ?"
+
+
+def fit_table(fits: xr.Dataset) -> str:
+    """A plain-text table of every fit in a fits Dataset."""
+    header = (
+        f"{'series':<28} {'kind':<15} {'model':<12} {'parameters (± standard error)':<44} "
+        f"{'redchi':>10} {'AIC':>9} {'BIC':>9} {'ms':>6}  status"
+    )
+    lines = [header, "-" * len(header)]
+    for series in fits.dataset.values:
+        for model in fits.model.values:
+            row = fits.sel(dataset=series, model=model)
+            names = fitting.MODEL_PARAMETERS[str(model)]
+            parameters = ", ".join(
+                f"{name} = {_format(float(row.value.sel(parameter=name)), float(row.stderr.sel(parameter=name)))}"  # noqa: E501
+                for name in names
+            )
+            status = "ok" if int(row.converged) else str(row.message.values)
+            if str(row.warning.values):
+                status += f" [{row.warning.values}]"
+            lines.append(
+                f"{series!s:<28} {row.kind.values!s:<15} {model!s:<12} {parameters:<44} "
+                f"{float(row.redchi):>10.3g} {float(row.aic):>9.4g} {float(row.bic):>9.4g} "
+                f"{1e3 * float(row.fit_seconds):>6.1f}  {status}"
+            )
+    return "\n".join(lines)
+
+
+def _fit(args: argparse.Namespace) -> int:
+    series = [_load_input(Path(p), args) for p in args.inputs]
+    options = {"confidence": args.confidence, "profile_threshold": args.profile_threshold}
+    results = [fitting.fit_series(s, args.model, **options) for s in series]
+    fits = fitting.fits_dataset(series, results, confidence=args.confidence)
+    print(fit_table(fits))
+    out = args.out or Path(f"{Path(args.inputs[0]).stem}_fit.nc")
+    write_dataset(
+        fits,
+        out,
+        title="Fits of Eq. 3 (D), Gwyn (K, m) and first-order kinetics to attrition curves",
+        config={
+            "inputs": [str(p) for p in args.inputs],
+            "models": list(args.model),
+            "time_units_of_csv": args.time_units,
+            "fraction_units_of_csv": args.fraction_units,
+            **options,
+        },
+        equations=EQUATIONS,
+    )
+    print(f"wrote {out}", file=sys.stderr)
+    return 0
+
+
+def _plot(args: argparse.Namespace) -> int:
+    from attrition.figures import literature as figures
+
+    draw = {
+        "fig1": figures.figure_1,
+        "fig2": figures.figure_2,
+        "gwyn-comparison": figures.gwyn_comparison_figure,
+    }[args.figure]
+    figure = draw(read_dataset(args.input))
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(args.out, dpi=args.dpi)
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    out = {"type": Path, "required": True, "help": "file to write"}
+
+    dig = subparsers.add_parser(
+        "digitise",
+        help="one literature series: its digitised CSV (checked) or, with none, its reported curve",
+    )
+    dig.add_argument("metadata", type=Path, help="data/literature/<id>.yaml")
+    dig.add_argument("--out", **out)
+    dig.add_argument(
+        "--reported-points",
+        type=int,
+        required=True,
+        help="times at which a series without points samples the paper's reported curve",
+    )
+    dig.set_defaults(handler=_digitise)
+
+    fit = subparsers.add_parser(
+        "fit", help="fit Eq. 3 (D), Gwyn (K, m) and/or first-order kinetics; table and netCDF"
+    )
+    fit.add_argument(
+        "inputs",
+        type=Path,
+        nargs="+",
+        help="series .nc files from `attrition digitise`, or CSVs time,attrited_fraction[,sigma]",
+    )
+    fit.add_argument(
+        "--model",
+        nargs="+",
+        choices=fitting.MODEL_NAMES,
+        default=list(fitting.MODEL_NAMES),
+        help="models to fit (default: all)",
+    )
+    fit.add_argument(
+        "--out", type=Path, default=None, help="netCDF to write (default: <first input>_fit.nc)"
+    )
+    fit.add_argument(
+        "--time-units",
+        choices=sorted(literature.TIME_UNITS),
+        default="s",
+        help="time units of a CSV input (default s)",
+    )
+    fit.add_argument(
+        "--fraction-units",
+        choices=sorted(literature.FRACTION_UNITS),
+        default="1",
+        help="units of the attrited fraction of a CSV input: 1 or %% (default 1)",
+    )
+    fit.add_argument("--confidence", type=float, default=0.95, help="confidence level")
+    fit.add_argument(
+        "--profile-threshold",
+        type=float,
+        default=0.25,
+        help="relative half-width of the covariance interval above which lmfit's "
+        "profile-likelihood conf_interval is used instead",
+    )
+    fit.set_defaults(handler=_fit)
+
+    plot = subparsers.add_parser("plot-literature", help="draw Fig. 1, Fig. 2 or the Gwyn figure")
+    plot.add_argument("figure", choices=("fig1", "fig2", "gwyn-comparison"))
+    plot.add_argument("input", type=Path, help="results/fits/literature.nc")
+    plot.add_argument("--out", **out)
+    plot.add_argument("--dpi", type=int, default=150)
+    plot.set_defaults(handler=_plot)
