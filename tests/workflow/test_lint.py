@@ -1,4 +1,4 @@
-"""Style gates that CI enforces: ruff on the code, the Snakemake linter and snakefmt on the workflow."""
+"""Style gates CI enforces: ruff on the code, the Snakemake linter and snakefmt on the workflow."""
 
 import subprocess
 import sys
