@@ -12,7 +12,7 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-COMMAND_MODULES = ("attrition.commands.model",)
+COMMAND_MODULES = ("attrition.commands.model", "attrition.commands.literature")
 
 
 def build_parser() -> argparse.ArgumentParser:
