@@ -9,9 +9,11 @@ configfile: "config/config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/model.smk"
+include: "workflow/rules/literature.smk"
 
 
 rule all:
     default_target: True
     input:
         model_targets,
+        literature_targets,

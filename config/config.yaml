@@ -19,3 +19,25 @@ model:
   model_limits:
     tau_min: 1.0e-8
     tau_max: 1.0e+2
+
+literature:
+  metadata_dir: data/literature
+  series:
+    - nacl_shear_41kpa
+    - molecular_sieve_shear_41kpa
+    - silica_shear_25kpa
+    - silica_shear_50kpa
+    - silica_shear_100kpa
+    - silica_shear_200kpa
+    - soda_glass_fluidized_1p1umf
+    - soda_glass_fluidized_1p2umf
+    - soda_glass_fluidized_1p3umf
+    - lime_cfb_2ms
+    - lime_cfb_4ms
+  reported_points: 60
+  fit:
+    models: [diffusion, gwyn, first-order]
+    confidence: 0.95
+    profile_threshold: 0.25
+  figures:
+    dpi: 150

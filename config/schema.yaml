@@ -4,7 +4,7 @@ description: >-
   is validated before any rule runs.
 type: object
 additionalProperties: false
-required: [model]
+required: [model, literature]
 properties:
   model:
     description: The diffusion model of Eqs. 1-3, its exact evaluation and its verification.
@@ -104,3 +104,62 @@ properties:
             description: Largest D*t drawn.
             type: number
             exclusiveMinimum: 0
+  literature:
+    description: >-
+      The literature series of Lim & Wang (2005), Figs. 1-2: metadata records, digitised points
+      (where they exist), fits of Eq. 3, Gwyn and first-order kinetics, and their figures.
+    type: object
+    additionalProperties: false
+    required: [metadata_dir, series, reported_points, fit, figures]
+    properties:
+      metadata_dir:
+        description: Folder of the metadata records <id>.yaml and their digitised CSVs <id>.csv.
+        type: string
+        minLength: 1
+      series:
+        description: >-
+          Ids of the series to process (one record <metadata_dir>/<id>.yaml each); the eleven
+          series of the paper's Figs. 1-2.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: string, pattern: "^[a-z0-9_]+$"}
+      reported_points:
+        description: >-
+          Equally spaced times (window ends included) at which a series without digitised
+          points samples the paper's reported curve, Eq. 3 at the reported D.
+        type: integer
+        minimum: 3
+      fit:
+        description: The least-squares fits (attrition.fitting).
+        type: object
+        additionalProperties: false
+        required: [models, confidence, profile_threshold]
+        properties:
+          models:
+            description: Models fitted to every series.
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [diffusion, gwyn, first-order]}
+          confidence:
+            description: Confidence level of the parameter intervals.
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+          profile_threshold:
+            description: >-
+              Relative half-width of the covariance interval above which the curvature counts
+              as poor and lmfit's profile-likelihood conf_interval gives the interval instead.
+            type: number
+            exclusiveMinimum: 0
+      figures:
+        description: Figures 1, 2 and the Gwyn comparison.
+        type: object
+        additionalProperties: false
+        required: [dpi]
+        properties:
+          dpi:
+            description: Resolution of the PNG figures.
+            type: integer
+            minimum: 50

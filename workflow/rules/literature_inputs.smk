@@ -1,0 +1,30 @@
+# Named input functions of the literature stage (included by literature.smk; functions only, so
+# that the linter's rule "no functions beside rules" holds).
+from attrition.literature import load_record, points_path
+
+
+def literature_series_input(wildcards):
+    """A series' metadata record and, once digitised, its CSV: a new CSV reruns this series."""
+    record = f"{config['literature']['metadata_dir']}/{wildcards.series}.yaml"
+    inputs = {"metadata": record}
+    csv = points_path(load_record(record))
+    if csv is not None:
+        inputs["points"] = str(csv)
+    return inputs
+
+
+def literature_series_files(wildcards):
+    """Every series file, in the order of config literature.series."""
+    return expand(
+        "results/literature/{series}.nc", series=config["literature"]["series"]
+    )
+
+
+def literature_targets(wildcards):
+    """Results of the literature stage: the fits of every series and the three figures."""
+    return [
+        "results/fits/literature.nc",
+        "results/figures/fig1.png",
+        "results/figures/fig2.png",
+        "results/figures/gwyn_comparison.png",
+    ]
