@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 import time as _time
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Final
@@ -220,16 +221,35 @@ def _external(model: str, name: str, value: float) -> tuple[str, float]:
 
 
 def _profile_interval(result: lmfit.model.ModelResult, name: str, level: float):
-    """lmfit's profile-likelihood interval for ``name``, or None where it cannot be had."""
+    """lmfit's profile-likelihood interval for ``name`` as (low, high, method), or None.
+
+    A side on which the profile reaches a bound of the parameter before the level is met ends
+    at that bound (method 'profile, reaches bound'); a side with no bound may be infinite.
+    """
     try:
-        ci = result.conf_interval(p_names=[name], sigmas=[level])
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # "Bound reached": handled below
+            ci = result.conf_interval(p_names=[name], sigmas=[level])
     except (ValueError, RuntimeError, ZeroDivisionError, lmfit.minimizer.MinimizerException):
         return None
-    values = [v for _, v in ci[name]]
+    values = [float(v) for _, v in ci[name]]
     low, high = values[0], values[-1]
-    if not (np.isfinite(low) and np.isfinite(high)):
+    if np.isnan(low) or np.isnan(high):
         return None
-    return low, high
+    par = result.params[name]
+    method = "profile"
+    if np.isinf(low) and par.min is not None and np.isfinite(par.min):
+        low, method = float(par.min), "profile, reaches bound"
+    if np.isinf(high) and par.max is not None and np.isfinite(par.max):
+        high, method = float(par.max), "profile, reaches bound"
+    return low, high, method
+
+
+def _failure_message(result: lmfit.model.ModelResult) -> str:
+    if getattr(result, "aborted", False):
+        return f"did not converge: stopped by the limit on model evaluations ({result.nfev} made)"
+    detail = str(getattr(result, "lmdif_message", "") or "").strip()
+    return f"did not converge: {result.message}" + (f" ({detail})" if detail else "")
 
 
 def fit_curve(
@@ -240,11 +260,14 @@ def fit_curve(
     sigma: ArrayLike | None = None,
     confidence: float = 0.95,
     profile_threshold: float = 0.25,
+    max_nfev: int | None = None,
     source: str = "<data>",
 ) -> FitResult:
     """Fit ``model`` to one curve W'(t) (t in s). See the module docstring for what is reported.
 
-    Raises ValueError for a series with fewer points than the model's parameters + 1.
+    ``max_nfev`` caps the model evaluations (lmfit's default when None); a fit that reaches it
+    has not converged. Raises ValueError for a series with fewer points than the model's
+    parameters + 1.
     """
     x, data, s = _checked(t, fraction, sigma, source)
     lm = make_model(model)
@@ -269,11 +292,12 @@ def fit_curve(
         weights=weights,
         method="leastsq",
         scale_covar=s is None,
+        max_nfev=max_nfev,
         fit_kws=fit_kws,
     )
-    warnings: list[str] = []
+    notes: list[str] = []
     if model == "diffusion" and (data > PLATEAU).any():
-        warnings.append(
+        notes.append(
             f"{np.count_nonzero(data > PLATEAU)} of {data.size} fractions exceed the plateau "
             f"1/2 of Eq. 3 (largest {data.max():.3g}): Eq. 3 cannot describe them"
         )
@@ -286,7 +310,7 @@ def fit_curve(
         return FitResult(
             model=model,
             converged=False,
-            message=f"did not converge: {result.message}",
+            message=_failure_message(result),
             values=dict(nan),
             stderr=dict(nan),
             ci_lower=dict(nan),
@@ -300,7 +324,7 @@ def fit_curve(
             best_fit=np.full_like(data, math.nan),
             residual=np.full_like(data, math.nan),
             seconds=_time.perf_counter() - start,
-            warnings=warnings,
+            warnings=notes,
         )
 
     dof = max(x.size - n_parameters, 1)
@@ -326,17 +350,19 @@ def fit_curve(
         if poor:
             profiled = _profile_interval(result, name, confidence)
             if profiled is not None:
-                lo, hi = (_external(model, name, v)[1] for v in profiled)
-                method[out] = "profile"
+                lo, hi = (_external(model, name, v)[1] for v in profiled[:2])
+                method[out] = profiled[2]
             elif not np.isfinite(width):
                 lo, hi, method[out] = math.nan, math.nan, "unavailable"
+            else:
+                method[out] = "covariance (profile failed)"
         low[out], high[out] = lo, hi
         if par.min is not None and np.isfinite(par.min) and np.isclose(par.value, par.min):
-            warnings.append(f"{out} is at its lower bound {par.min:g}")
+            notes.append(f"{out} is at its lower bound {par.min:g}")
         if par.max is not None and np.isfinite(par.max) and np.isclose(par.value, par.max):
-            warnings.append(f"{out} is at its upper bound {par.max:g}")
+            notes.append(f"{out} is at its upper bound {par.max:g}")
     if not result.errorbars:
-        warnings.append("the covariance matrix could not be estimated")
+        notes.append("the covariance matrix could not be estimated")
     return FitResult(
         model=model,
         converged=True,
@@ -354,7 +380,7 @@ def fit_curve(
         best_fit=np.asarray(result.best_fit, dtype=float),
         residual=data - np.asarray(result.best_fit, dtype=float),
         seconds=_time.perf_counter() - start,
-        warnings=warnings,
+        warnings=notes,
     )
 
 
