@@ -1,0 +1,91 @@
+"""The literature rules: a digitised CSV dropped into data/ reruns only what depends on it."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+BIN = Path(sys.executable).parent
+TARGETS = [
+    "results/fits/literature.nc",
+    "results/figures/fig1.png",
+    "results/figures/fig2.png",
+    "results/figures/gwyn_comparison.png",
+]
+
+
+def dry_run(workdir: Path) -> dict[str, int]:
+    """Jobs per rule that `snakemake -n` would run for the literature targets."""
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+    result = subprocess.run(
+        [str(BIN / "snakemake"), "-n", "--cores", "1", *TARGETS],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    text = result.stdout + result.stderr
+    if "Nothing to be done" in text:
+        return {}
+    table = text[text.index("Job stats") :]
+    return {
+        rule: int(count)
+        for rule, count in re.findall(r"^(\w+)\s+(\d+)$", table, flags=re.MULTILINE)
+        if rule != "total"
+    }
+
+
+@pytest.fixture
+def workflow_copy(tmp_path):
+    """The workflow, config and literature records in a scratch folder, all results up to date."""
+    for name in ("Snakefile", "workflow", "config"):
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(source, tmp_path / name)
+        else:
+            shutil.copy(source, tmp_path / name)
+    shutil.copytree(
+        ROOT / "data" / "literature",
+        tmp_path / "data" / "literature",
+        ignore=shutil.ignore_patterns("*.csv"),
+    )
+    series = yaml.safe_load((tmp_path / "config" / "config.yaml").read_text())["literature"][
+        "series"
+    ]
+    stamp = 1_000_000_000
+    for group in (
+        [f"results/literature/{s}.nc" for s in series],
+        ["results/fits/literature.nc"],
+        TARGETS[1:],
+    ):
+        stamp += 100
+        for name in group:
+            path = tmp_path / name
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.touch()
+            os.utime(path, (stamp, stamp))
+    for record in (tmp_path / "data" / "literature").iterdir():
+        os.utime(record, (stamp - 1000, stamp - 1000))
+    return tmp_path
+
+
+def test_new_csv_reruns_its_series_the_fit_and_the_figures_only(workflow_copy):
+    assert dry_run(workflow_copy) == {}
+    csv = workflow_copy / "data" / "literature" / "silica_shear_50kpa.csv"
+    csv.write_text("time,attrited_fraction\n0,0\n60,0.05\n120,0.08\n")
+    assert dry_run(workflow_copy) == {
+        "literature_digitise": 1,
+        "literature_fit": 1,
+        "literature_fig1": 1,
+        "literature_fig2": 1,
+        "literature_gwyn_comparison": 1,
+    }
