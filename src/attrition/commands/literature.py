@@ -60,16 +60,22 @@ def _load_input(path: Path, args: argparse.Namespace) -> xr.Dataset:
     raise ValueError(f"{path}: give a .csv (time,attrited_fraction[,sigma]) or a series .nc")
 
 
-def _format(value: float, stderr: float) -> str:
+def _format(row: xr.Dataset, name: str) -> str:
+    """'name = value ± stderr [ci_lower, ci_upper]' of one parameter of one fit."""
+    par = row.sel(parameter=name)
+    value, stderr = float(par.value), float(par.stderr)
     if not np.isfinite(value):
-        return "nan"
-    return f"{value:.4g} ± {stderr:.2g}" if np.isfinite(stderr) else f"{value:.4g} ± ?"
+        return f"{name} = nan"
+    spread = f"± {stderr:.2g}" if np.isfinite(stderr) else "± ?"
+    return f"{name} = {value:.4g} {spread} [{float(par.ci_lower):.3g}, {float(par.ci_upper):.3g}]"
 
 
 def fit_table(fits: xr.Dataset) -> str:
     """A plain-text table of every fit in a fits Dataset."""
+    level = f"{100 * float(fits.attrs.get('confidence_level', 0.95)):g} %"
     header = (
-        f"{'series':<28} {'kind':<15} {'model':<12} {'parameters (± standard error)':<44} "
+        f"{'series':<28} {'kind':<15} {'model':<12} "
+        f"{f'parameters ± standard error [{level} interval]':<72} "
         f"{'redchi':>10} {'AIC':>9} {'BIC':>9} {'ms':>6}  status"
     )
     lines = [header, "-" * len(header)]
@@ -77,15 +83,12 @@ def fit_table(fits: xr.Dataset) -> str:
         for model in fits.model.values:
             row = fits.sel(dataset=series, model=model)
             names = fitting.MODEL_PARAMETERS[str(model)]
-            parameters = ", ".join(
-                f"{name} = {_format(float(row.value.sel(parameter=name)), float(row.stderr.sel(parameter=name)))}"  # noqa: E501
-                for name in names
-            )
+            parameters = ", ".join(_format(row, name) for name in names)
             status = "ok" if int(row.converged) else str(row.message.values)
             if str(row.warning.values):
                 status += f" [{row.warning.values}]"
             lines.append(
-                f"{series!s:<28} {row.kind.values!s:<15} {model!s:<12} {parameters:<44} "
+                f"{series!s:<28} {row.kind.values!s:<15} {model!s:<12} {parameters:<72} "
                 f"{float(row.redchi):>10.3g} {float(row.aic):>9.4g} {float(row.bic):>9.4g} "
                 f"{1e3 * float(row.fit_seconds):>6.1f}  {status}"
             )

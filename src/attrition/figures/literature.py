@@ -22,7 +22,20 @@ __all__ = ["figure_1", "figure_2", "gwyn_comparison_figure"]
 
 REPORTED_LABEL = "reported fit (Lim & Wang 2005), no digitised points"
 PLATEAU_LABEL = "W' → 1/2 (the paper says 1)"
-_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple", "tab:brown")
+_COLOURS = (
+    "tab:blue",
+    "tab:orange",
+    "tab:green",
+    "tab:red",
+    "tab:purple",
+    "tab:brown",
+    "tab:pink",
+    "tab:olive",
+    "tab:cyan",
+    "navy",
+    "darkgoldenrod",
+    "black",
+)  # distinct on white; no grey, which the reference lines use
 _PANELS = {
     "1": (("1a", "(a) NaCl and molecular sieve, 41 kPa"), ("1b", "(b) porous silica beads")),
     "2": (("2a", "(a) soda glass agglomerates"), ("2b", "(b) lime sorbent, CFB")),
@@ -188,9 +201,8 @@ def gwyn_comparison_figure(fits: xr.Dataset) -> Figure:
 
     taus = []
     rows_text = []
-    colours = [
-        f"C{i % 10}" for i in range(fits.sizes["dataset"])
-    ]  # one colour per series, repeated in the table
+    # one colour per series, repeated in the table
+    colours = [_COLOURS[i % len(_COLOURS)] for i in range(fits.sizes["dataset"])]
     for colour, series in zip(colours, fits.dataset.values, strict=True):
         row = fits.sel(dataset=series)
         D, origin = _collapse_D(row)
