@@ -153,7 +153,7 @@ def _footnote(n_series: int, n_reported: int) -> str:
         return f"All {n_series} series are digitised points (markers) with their Eq. 3 fits."
     return (
         f"{n_reported} of {n_series} series have no digitised points: their lines are the paper's "
-        "reported fits (Eq. 3 at the D of its caption), NOT MEASURED DATA, drawn over time "
+        "reported fits (Eq. 3 at the D of its caption),\nNOT MEASURED DATA, drawn over time "
         "windows chosen by this project (data/literature/*.yaml)."
     )
 
@@ -165,7 +165,7 @@ def _paper_figure(fits: xr.Dataset, number: str) -> Figure:
     for ax, (panel, title) in zip(axes, _PANELS[number], strict=True):
         totals += _draw_panel(ax, fits, panel, title)
     fig.suptitle(_TITLES[number])
-    fig.text(0.5, -0.02, _footnote(*totals), ha="center", va="top", fontsize=8, wrap=True)
+    fig.supxlabel(_footnote(*totals), fontsize=8.5, color="darkred")
     return fig
 
 
@@ -278,6 +278,8 @@ def gwyn_comparison_figure(fits: xr.Dataset) -> Figure:
         ylim=(min(1e-2, float(attrited_fraction_of_tau(low))), 1.0),
     )
     ax.legend(fontsize=7, loc="lower right")
+    n_reported = int(np.count_nonzero(fits.kind.values == "reported_curve"))
+    fig.suptitle(_footnote(fits.sizes["dataset"], n_reported), fontsize=9, color="darkred")
 
     columns = [
         "series",
