@@ -73,9 +73,9 @@ class PipeGrid:
     ``xface_fluid[nx + 1, ny]``, ``yface_fluid[nx, ny + 1]`` (``u_z`` nodes share
     ``cell_fluid``). ``theta_x[nx + 1, ny, 4]``, ``theta_y``, ``theta_z`` give, per velocity
     node, the arm lengths over h toward -x, +x, -y, +y (1 toward a fluid node, the distance to
-    the circle otherwise). ``incidence`` is the sparse ``[n_faces, n_cells - 1]`` difference
-    matrix of the fluid faces over the fluid cells with the first fluid cell's pressure pinned
-    to 0 (its row of the system is implied by the others); ``face_geometry[n_faces]`` is
+    the circle otherwise). ``incidence`` is the sparse ``[n_faces, n_cells]`` difference
+    matrix of the fluid faces (x-faces, y-faces, z-faces, each in C order) over the fluid cells
+    (C order, z fastest), +1 at the cell on the face's high side; ``face_geometry[n_faces]`` is
     ``A_f / h_d`` (m) of each face.
     """
 
@@ -203,10 +203,7 @@ def make_grid(radius: float, length: float, cells_across: int, nz: int) -> PipeG
     rows = np.concatenate([np.arange(n_faces), np.arange(n_faces)])
     cols = np.concatenate([upper, lower])
     vals = np.concatenate([np.ones(n_faces), -np.ones(n_faces)])
-    keep = cols != 0  # pin the first fluid cell: drop its column
-    incidence = sp.csr_matrix(
-        (vals[keep], (rows[keep], cols[keep] - 1)), shape=(n_faces, fluid_cells.size - 1)
-    )
+    incidence = sp.csr_matrix((vals, (rows, cols)), shape=(n_faces, fluid_cells.size))
     incidence.sum_duplicates()  # a z-face of a one-cell-long grid joins a cell to itself: 0
     incidence.eliminate_zeros()
 

@@ -22,11 +22,13 @@ porosity of the end of the step,
 
 so that ``div(eps' grad p) = (rho_f / dt) (div(eps' u*) + (eps' - eps) / dt)``. Porosity enters
 this pressure equation as face weights, so its matrix changes with the particles. It is solved
-by conjugate gradients preconditioned with the sparse LU factors (``scipy.sparse.linalg.splu``,
-computed once) of the same matrix at eps = 1: the preconditioned matrix has its spectrum within
-the range of the face porosities, so CG takes a few iterations; with a porosity uniform over the
-grid the LU solve is exact and used alone. The controller adds the projected response to a
-uniform axial velocity, scaled to hit the flow rate, and books it as a change of ``G``.
+by conjugate gradients (``scipy.sparse.linalg.cg``) preconditioned with an exact solver of the
+same matrix at eps = 1 (:class:`SpectralPoisson`: FFT along the periodic axis, a dense
+eigendecomposition of the small cross-section operator, built once): the preconditioned matrix
+has its spectrum within the range of the face porosities, so CG takes a few iterations; with a
+porosity uniform over the grid the preconditioner is exact and used alone. The controller adds
+the projected response to a uniform axial velocity, scaled to hit the flow rate, and books it
+as a change of ``G``.
 
 Steady states do not depend on dt (a property of the Chorin splitting with explicit terms).
 The explicit step is stable for ``dt (sum_d |u_d| / h_d + nu * diag) <= 1`` at every node
@@ -54,6 +56,7 @@ __all__ = [
     "GasStepInfo",
     "PorosityError",
     "PressureSolveError",
+    "SpectralPoisson",
     "StabilityLimits",
     "continuity_residual",
     "gas_step",
@@ -135,7 +138,7 @@ class GasState:
 
     ``u_x[nx + 1, ny, nz]``, ``u_y[nx, ny + 1, nz]``, ``u_z[nx, ny, nz]``: face velocities
     (m/s), zero at non-fluid faces. ``pressure[nx, ny, nz]``: the periodic part p of the
-    pressure (Pa, first fluid cell pinned to 0). ``porosity[nx, ny, nz]``: eps of each cell
+    pressure (Pa, zero mean over the fluid cells). ``porosity[nx, ny, nz]``: eps of each cell
     (1; set to 1 in solid cells). ``pressure_gradient``: G = -d<P>/dz (Pa/m) of the last step.
     ``time`` (s) and ``steps`` taken.
     """
@@ -174,20 +177,63 @@ class StabilityLimits:
     combined: float
 
 
+class SpectralPoisson:
+    """Exact solver of the eps = 1 pressure matrix ``K1 = B^T diag(A_f / h_d) B`` of a grid.
+
+    ``K1 = K2 (x) I + (h^2 / hz) I (x) Lz``: the cross-section's graph Laplacian ``K2`` (fluid
+    cells, weights ``hz``) and the periodic second difference ``Lz`` along z. ``Lz`` is
+    diagonalised by the discrete Fourier transform (eigenvalues ``2 - 2 cos(2 pi m / nz)``),
+    ``K2`` once by a dense symmetric eigendecomposition (it has a few hundred rows at most), so
+    a solve is a real FFT along z, two small dense products and an inverse FFT. The constant,
+    the null space of every pressure matrix here, is mapped to 0 (the pseudo-inverse), so the
+    solution has zero mean.
+    """
+
+    def __init__(self, grid: PipeGrid) -> None:
+        fluid = grid.cell_fluid
+        index = np.full(fluid.shape, -1, dtype=np.int64)
+        index[fluid] = np.arange(int(fluid.sum()))
+        n2 = int(fluid.sum())
+        k2 = np.zeros((n2, n2))
+        pair_x = fluid[:-1, :] & fluid[1:, :]
+        pair_y = fluid[:, :-1] & fluid[:, 1:]
+        for a, b in (
+            (index[:-1, :][pair_x], index[1:, :][pair_x]),
+            (index[:, :-1][pair_y], index[:, 1:][pair_y]),
+        ):
+            np.add.at(k2, (a, a), grid.hz)
+            np.add.at(k2, (b, b), grid.hz)
+            np.add.at(k2, (a, b), -grid.hz)
+            np.add.at(k2, (b, a), -grid.hz)
+        mu, self.vectors = np.linalg.eigh(k2)
+        modes = np.arange(grid.nz // 2 + 1)
+        lam = 2.0 - 2.0 * np.cos(2.0 * np.pi * modes / grid.nz)
+        denominator = mu[:, None] + grid.h * grid.h / grid.hz * lam[None, :]
+        tiny = 1.0e-10 * float(np.max(np.abs(denominator)))
+        inverse = np.where(np.abs(denominator) > tiny, 1.0 / denominator, 0.0)
+        self.inverse = np.repeat(inverse, 2, axis=1)  # real and imaginary parts side by side
+        self.n2, self.nz = n2, grid.nz
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """``K1^+ rhs`` for ``rhs`` over the fluid cells (C order, z fastest)."""
+        spectrum = np.fft.rfft(rhs.reshape(self.n2, self.nz), axis=1)
+        parts = spectrum.view(np.float64)  # (n2, 2 modes): real arithmetic with real vectors
+        parts = self.vectors @ (self.inverse * (self.vectors.T @ parts))
+        return np.fft.irfft(parts.view(np.complex128), n=self.nz, axis=1).ravel()
+
+
 @dataclass(frozen=True)
 class GasModel:
-    """The grid, the parameters and the factorised eps = 1 pressure matrix (built once)."""
+    """The grid, the parameters and the exact eps = 1 pressure solver (built once)."""
 
     grid: PipeGrid
     params: GasParameters
-    lu: spla.SuperLU = field(repr=False)
+    poisson: SpectralPoisson = field(repr=False)
 
 
 def make_gas_model(grid: PipeGrid, params: GasParameters) -> GasModel:
-    """Factorise the pressure matrix of ``grid`` at eps = 1 (the preconditioner) once."""
-    b = grid.incidence
-    matrix = (b.T @ b.multiply(grid.face_geometry[:, None])).tocsc()
-    return GasModel(grid=grid, params=params, lu=spla.splu(matrix))
+    """Prepare the eps = 1 pressure solver of ``grid`` (the preconditioner) once."""
+    return GasModel(grid=grid, params=params, poisson=SpectralPoisson(grid))
 
 
 # ---------------------------------------------------------------------------------- interpolation
@@ -255,17 +301,18 @@ def _face_weights(grid: PipeGrid, ex, ey, ez) -> np.ndarray:
 
 
 def _solve_pressure(model: GasModel, weights: np.ndarray, rhs: np.ndarray, state: GasState):
-    """Solve ``B^T W B phi = rhs`` (reduced system); return (phi, iterations)."""
+    """Solve ``B^T W B phi = rhs`` for zero-mean phi; return (phi, iterations)."""
     params = model.params
     geometry = model.grid.face_geometry
+    rhs = rhs - np.mean(rhs)  # compatibility: the rows of B^T W B sum to zero
     ratio = weights / geometry
     if np.all(ratio == ratio[0]):
-        return model.lu.solve(rhs) / ratio[0], 0
+        return model.poisson.solve(rhs) / ratio[0], 0
     b = model.grid.incidence
     bt = b.T.tocsr()
     n = rhs.size
     operator = spla.LinearOperator((n, n), matvec=lambda v: bt @ (weights * (b @ v)))
-    preconditioner = spla.LinearOperator((n, n), matvec=model.lu.solve)
+    preconditioner = spla.LinearOperator((n, n), matvec=model.poisson.solve)
     iterations = 0
 
     def count(_: np.ndarray) -> None:
@@ -275,7 +322,7 @@ def _solve_pressure(model: GasModel, weights: np.ndarray, rhs: np.ndarray, state
     phi, info = spla.cg(
         operator,
         rhs,
-        x0=model.lu.solve(rhs),
+        x0=model.poisson.solve(rhs),
         rtol=params.pressure_rtol,
         atol=0.0,
         maxiter=params.pressure_maxiter,
@@ -304,7 +351,7 @@ def _project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cel
     div = _divergence(grid, ux, uy, uz, ex, ey, ez)
     if source_cells is not None:
         div = div + source_cells
-    rhs = -div.ravel()[grid.fluid_cells][1:]
+    rhs = -div.ravel()[grid.fluid_cells]
     weights = _face_weights(grid, ex, ey, ez)
     phi, iterations = _solve_pressure(model, weights, rhs, state)
     grad = grid.incidence @ phi
@@ -313,7 +360,7 @@ def _project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cel
     uy.ravel()[grid.yfaces] -= grad[nxf : nxf + nyf] / grid.h
     uz.ravel()[grid.zfaces] -= grad[nxf + nyf :] / grid.hz
     cells = np.zeros(grid.shape)
-    cells.ravel()[grid.fluid_cells[1:]] = phi
+    cells.ravel()[grid.fluid_cells] = phi
     return cells, iterations
 
 
