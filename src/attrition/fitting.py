@@ -304,13 +304,22 @@ def fit_curve(
     converged = bool(result.success) and all(
         np.isfinite(p.value) for p in result.params.values() if p.vary
     )
+    message = _failure_message(result)
+    if converged and model == "diffusion":
+        log10_D = result.params["log10_D"].value
+        if abs(log10_D) >= _LOG10_D_LIMIT - 1.0:
+            converged = False
+            message = (
+                f"did not converge: D ran off to 1e{log10_D:+.0f} 1/s "
+                "(the data do not constrain Eq. 3: all zero, or all at the plateau)"
+            )
     names = MODEL_PARAMETERS[model]
     nan = dict.fromkeys(names, math.nan)
     if not converged:
         return FitResult(
             model=model,
             converged=False,
-            message=_failure_message(result),
+            message=message,
             values=dict(nan),
             stderr=dict(nan),
             ci_lower=dict(nan),

@@ -133,6 +133,12 @@ def test_unconverged_fit_is_stored_as_such_never_as_a_number():
     assert math.isnan(fit.aic) and np.isnan(fit.best_fit).all()
 
 
+def test_diffusion_fit_to_zeros_does_not_converge():
+    fit = fitting.fit_curve(np.linspace(0.0, 100.0, 10), np.zeros(10), model="diffusion")
+    assert not fit.converged
+    assert "D ran off" in fit.message and math.isnan(fit.values["D"])
+
+
 def test_fractions_above_the_plateau_are_flagged():
     t = np.linspace(0.0, 100.0, 10)
     w = np.minimum(0.01 * t, 0.8)
