@@ -1,0 +1,27 @@
+"""Discrete element method (Eqs. 4-9 of Lim & Wang 2005), compiled with Numba.
+
+Modules: :mod:`~attrition.dem.contact` (force laws, damping from restitution, contact time),
+:mod:`~attrition.dem.state` (the state and checkpoints), :mod:`~attrition.dem.scene` (geometry,
+parameters, insertion), :mod:`~attrition.dem.neighbours` (Verlet lists), :mod:`~attrition.dem.
+kernels` (the compiled loops), :mod:`~attrition.dem.engine` (running, safety, diagnostics),
+:mod:`~attrition.dem.output` (xarray datasets), :mod:`~attrition.dem.benchmark`.
+"""
+
+from attrition.dem.engine import ImpactLog, SimulationError, advance, diagnostics, run
+from attrition.dem.scene import Scene, check_time_step, insert_particles, time_step_limit
+from attrition.dem.state import ParticleState, load_checkpoint, save_checkpoint
+
+__all__ = [
+    "ImpactLog",
+    "ParticleState",
+    "Scene",
+    "SimulationError",
+    "advance",
+    "check_time_step",
+    "diagnostics",
+    "insert_particles",
+    "load_checkpoint",
+    "run",
+    "save_checkpoint",
+    "time_step_limit",
+]

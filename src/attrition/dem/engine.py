@@ -1,0 +1,366 @@
+"""Running the DEM: thin keyword-only wrappers around the compiled kernels, with safety checks.
+
+* :func:`advance` moves a state ``n_steps`` steps in one compiled call (the neighbour list is
+  rebuilt inside it). An ``external_force`` array ``(N, 3)`` in newtons (the gas drag of Eq. 10,
+  ``f_f`` of Eq. 4) is added to every particle on every step; a caller that updates it between
+  calls (say, every few steps) couples the particles to a gas phase.
+* :func:`run` advances in chunks, records whole-system diagnostics and snapshots, checks for
+  NaN and runaway energy after every chunk and reports progress.
+
+Before any step the time step is checked against the contact time (refused above ``t_c/10``);
+during a run, an overlap beyond ``scene.overlap_limit`` times the radius, a NaN or a runaway of
+the kinetic energy stops it with :class:`SimulationError`, the state saved when asked.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time as _time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from attrition.dem import kernels
+from attrition.dem.contact import restitution_damping_factor
+from attrition.dem.scene import Scene, check_time_step
+from attrition.dem.state import ParticleState, save_checkpoint
+
+__all__ = ["ImpactLog", "SimulationError", "advance", "diagnostics", "run"]
+
+
+class SimulationError(RuntimeError):
+    """A run was stopped because its state became unphysical.
+
+    Attributes: ``state`` (the state when stopped) and ``checkpoint`` (where it was saved, or None).
+    """
+
+    def __init__(self, message: str, state: ParticleState, checkpoint: Path | None):
+        if checkpoint is not None:
+            message += f"; state saved to {checkpoint}"
+        super().__init__(message)
+        self.state = state
+        self.checkpoint = checkpoint
+
+
+@dataclass
+class ImpactLog:
+    """Record of particle-wall impacts: one entry per contact, at its first step.
+
+    ``speed`` is the normal approach speed (m/s) at first contact, ``wall`` 0 for the pipe's
+    cylinder, 1 for the bottom wall, 2 for the top wall. Passing a log to :func:`advance`
+    compiles the recording in; without one the kernels do no such work.
+    """
+
+    capacity: int = 1 << 16
+    time: list[np.ndarray] = field(default_factory=list)
+    particle: list[np.ndarray] = field(default_factory=list)
+    wall: list[np.ndarray] = field(default_factory=list)
+    speed: list[np.ndarray] = field(default_factory=list)
+
+    def buffers(self, n_particles: int):
+        size = max(self.capacity, 3 * n_particles + 1024)
+        return (
+            np.empty(size),
+            np.empty(size, np.int64),
+            np.empty(size, np.int8),
+            np.empty(size),
+            np.zeros(1, np.int64),
+        )
+
+    def drain(self, buffers) -> None:
+        t, i, w, v, count = buffers
+        c = int(count[0])
+        self.time.append(t[:c].copy())
+        self.particle.append(i[:c].copy())
+        self.wall.append(w[:c].copy())
+        self.speed.append(v[:c].copy())
+        count[0] = 0
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        cat = np.concatenate
+        return {
+            "time": cat(self.time) if self.time else np.zeros(0),
+            "particle": cat(self.particle) if self.particle else np.zeros(0, np.int64),
+            "wall": cat(self.wall) if self.wall else np.zeros(0, np.int8),
+            "speed": cat(self.speed) if self.speed else np.zeros(0),
+        }
+
+    def clear(self) -> None:
+        self.time.clear()
+        self.particle.clear()
+        self.wall.clear()
+        self.speed.clear()
+
+
+_EMPTY_HIST = np.zeros((0, 3))
+_EMPTY_TOUCH = np.zeros(0, np.uint8)
+
+
+def _work(state: ParticleState, name: str, shape, dtype=np.float64) -> np.ndarray:
+    arr = state._work.get(name)
+    if arr is None or arr.shape != shape:
+        arr = np.zeros(shape, dtype)
+        state._work[name] = arr
+    return arr
+
+
+def _fail(state: ParticleState, message: str, checkpoint) -> SimulationError:
+    path = save_checkpoint(state, checkpoint) if checkpoint is not None else None
+    return SimulationError(message, state, path)
+
+
+def advance(
+    state: ParticleState,
+    scene: Scene,
+    *,
+    n_steps: int,
+    external_force: np.ndarray | None = None,
+    impacts: ImpactLog | None = None,
+    failure_checkpoint: str | os.PathLike[str] | None = None,
+    timers: np.ndarray | None = None,
+) -> int:
+    """Advance ``state`` in place by ``n_steps`` time steps; return the neighbour-list rebuilds.
+
+    ``timers`` (uint64 array of ``kernels.N_TIMERS``; benchmarks only) compiles in cycle
+    counters around the parts of a step.
+
+    Raises ValueError for bad arguments or a time step above ``t_c/10``, and
+    :class:`SimulationError` when an overlap exceeds the scene's limit or the state is not finite.
+    """
+    if not (isinstance(n_steps, int | np.integer) and n_steps >= 0):
+        raise ValueError(f"n_steps must be an integer >= 0, got {n_steps!r}")
+    n = state.n_particles
+    if n == 0 or n_steps == 0:
+        return 0
+    if not np.all(state.mass > 0) or not np.all(state.radius > 0):
+        raise ValueError("every particle needs a positive radius and mass")
+    check_time_step(scene, float(state.mass.min()))
+    if external_force is not None:
+        external_force = np.asarray(external_force)
+        if external_force.shape != (n, 3) or external_force.dtype != np.float64:
+            raise ValueError(
+                f"external_force must be a float64 array of shape ({n}, 3), got "
+                f"{external_force.dtype} {external_force.shape}"
+            )
+        external_force = np.ascontiguousarray(external_force)
+    if scene.has_friction and (state.wall_history is None or state.neighbours.pair_history is None):
+        raise ValueError("the scene has friction but the state carries no tangential histories")
+    if impacts is not None and state.wall_touch is None:
+        state.wall_touch = np.zeros((n, 3), np.uint8)
+    rotation = scene.has_friction
+    force = _work(state, "force", (n, 3))
+    torque = _work(state, "torque", (n, 3)) if rotation else None
+    inv_mass = 1.0 / state.mass
+    wall_eta = (
+        2.0
+        * restitution_damping_factor(scene.restitution_pw)
+        * np.sqrt(state.mass * scene.stiffness_normal)
+    )
+    inv_inertia = 1.0 / state.inertia if rotation else None
+    lo, hi = scene.wrap_bounds()
+    glo, ghi = scene.grid_bounds()
+    period = scene.period()
+    params = scene.params()
+    gravity = np.asarray(scene.gravity, dtype=np.float64)
+    pipe = scene.pipe_array()
+    end_walls = scene.end_wall_array()
+    nl = state.neighbours
+    info = np.zeros(kernels.N_INFO, np.int64)
+    ratio = np.zeros(1)
+    buffers = impacts.buffers(n) if impacts is not None else (None,) * 5
+    wall_touch = state.wall_touch if (rotation or impacts is not None) else None
+    done = 0
+    while done < n_steps:
+        offsets, index, pair_hist, pair_touch = kernels.run_chunk(
+            n_steps - done, scene.time_step, state.time, state.position, state.velocity,
+            state.acceleration, state.acceleration_prev, force, state.radius, state.mass,
+            inv_mass,
+            state.angular_velocity if rotation else None,
+            state.angular_acceleration if rotation else None,
+            state.angular_acceleration_prev if rotation else None,
+            torque, inv_inertia, gravity, external_force, lo, hi, period, glo, ghi,
+            pipe, end_walls, nl.offsets, nl.index,
+            nl.pair_history if rotation else _EMPTY_HIST,
+            nl.pair_touch if rotation else _EMPTY_TOUCH,
+            state.wall_history if rotation else None, wall_touch,
+            *buffers, params, nl.bookkeeping, wall_eta, info, ratio, timers,
+        )  # fmt: skip
+        nl.offsets, nl.index = offsets, index
+        if rotation:
+            nl.pair_history, nl.pair_touch = pair_hist, pair_touch
+        steps = int(info[kernels.I_STEPS])
+        done += steps
+        state.step += steps
+        state.time += steps * scene.time_step
+        if impacts is not None:
+            impacts.drain(buffers)
+        status = int(info[kernels.I_STATUS])
+        if status == kernels.STATUS_OVERLAP:
+            i = int(info[kernels.I_PARTICLE])
+            raise _fail(
+                state,
+                f"overlap of {ratio[0]:.3g} radii near particle {i} at t = {state.time:.6g} s "
+                f"exceeds overlap_limit = {scene.overlap_limit!r} (time step too large or "
+                "stiffness too low for these speeds)",
+                failure_checkpoint,
+            )
+        if not (np.isfinite(state.position).all() and np.isfinite(state.velocity).all()):
+            raise _fail(
+                state, f"non-finite positions or velocities at t = {state.time:.6g} s",
+                failure_checkpoint,
+            )  # fmt: skip
+    nl.rebuilds += int(info[kernels.I_REBUILDS])
+    return int(info[kernels.I_REBUILDS])
+
+
+def kinetic_energy(state: ParticleState) -> tuple[float, float]:
+    """Translational and rotational kinetic energy (J)."""
+    trans = 0.5 * float(np.dot(state.mass, np.einsum("ij,ij->i", state.velocity, state.velocity)))
+    w = state.angular_velocity
+    rot = 0.5 * float(np.dot(state.inertia, np.einsum("ij,ij->i", w, w)))
+    return trans, rot
+
+
+def diagnostics(state: ParticleState, scene: Scene) -> dict[str, float]:
+    """Whole-system quantities at this instant (SI units).
+
+    ``granular_temperature`` is ``<|v - <v>|^2> / 3`` (m^2/s^2), ``<v>`` the mass-weighted mean.
+    """
+    trans, rot = kinetic_energy(state)
+    total_mass = float(state.mass.sum())
+    mean_v = state.mass @ state.velocity / total_mass
+    fluct = state.velocity - mean_v
+    temperature = float(np.dot(state.mass, np.einsum("ij,ij->i", fluct, fluct))) / (
+        3.0 * total_mass
+    )
+    nl = state.neighbours
+    friction = scene.has_friction
+    n_pair, n_wall, elastic = kernels.contact_diagnostics(
+        state.position, state.radius, scene.period(), nl.offsets, nl.index,
+        nl.pair_history if friction else None, scene.pipe_array(), scene.end_wall_array(),
+        state.wall_history if friction else None, scene.stiffness_normal,
+        scene.stiffness_tangential,
+    )  # fmt: skip
+    g = np.asarray(scene.gravity)
+    potential = -float(np.dot(state.mass, state.position @ g))
+    return {
+        "kinetic_energy": trans,
+        "rotational_energy": rot,
+        "elastic_energy": float(elastic),
+        "gravitational_energy": potential,
+        "granular_temperature": temperature,
+        "solids_velocity_x": float(mean_v[0]),
+        "solids_velocity_y": float(mean_v[1]),
+        "solids_velocity_z": float(mean_v[2]),
+        "pair_contacts": int(n_pair),
+        "wall_contacts": int(n_wall),
+        "momentum_x": float(state.mass @ state.velocity[:, 0]),
+        "momentum_y": float(state.mass @ state.velocity[:, 1]),
+        "momentum_z": float(state.mass @ state.velocity[:, 2]),
+    }
+
+
+@dataclass
+class RunRecord:
+    """What :func:`run` recorded: diagnostics per record step, snapshots, impacts, timing."""
+
+    times: list[float] = field(default_factory=list)
+    diagnostics: list[dict[str, float]] = field(default_factory=list)
+    snapshot_times: list[float] = field(default_factory=list)
+    snapshots: list[dict[str, np.ndarray]] = field(default_factory=list)
+    wall_seconds: float = 0.0
+    particle_steps: int = 0
+
+
+def _snapshot(state: ParticleState) -> dict[str, np.ndarray]:
+    return {
+        "position": state.position.copy(),
+        "velocity": state.velocity.copy(),
+        "angular_velocity": state.angular_velocity.copy(),
+        "radius": state.radius.copy(),
+    }
+
+
+def _progress_line(t: float, t_end: float, rate: float, left: float) -> str:
+    return f"dem: t = {t:.4g} of {t_end:.4g} s, {rate:.3g} particle-steps/s, {left:.0f} s left"
+
+
+def run(
+    state: ParticleState,
+    scene: Scene,
+    *,
+    n_steps: int,
+    record_every: int,
+    snapshot_every: int | None = None,
+    external_force: np.ndarray | None = None,
+    impacts: ImpactLog | None = None,
+    progress: bool | Callable[[str], None] = False,
+    progress_seconds: float = 10.0,
+    failure_checkpoint: str | os.PathLike[str] | None = None,
+) -> RunRecord:
+    """Advance ``n_steps`` steps, recording diagnostics every ``record_every`` steps.
+
+    Snapshots (positions, velocities, radii) are kept every ``snapshot_every`` steps (a multiple
+    of ``record_every``). Progress (simulated time, particle-steps per second, time left) goes to
+    ``progress`` (a callable taking a line, or True for standard error) every
+    ``progress_seconds``.
+    """
+    if not (isinstance(record_every, int | np.integer) and record_every > 0):
+        raise ValueError(f"record_every must be a positive integer, got {record_every!r}")
+    if snapshot_every is not None and (snapshot_every <= 0 or snapshot_every % record_every):
+        raise ValueError(
+            f"snapshot_every = {snapshot_every!r} must be a positive multiple of "
+            f"record_every = {record_every!r}"
+        )
+    say = (lambda line: print(line, file=sys.stderr)) if progress is True else progress
+    record = RunRecord()
+    first = diagnostics(state, scene)
+    reference = first["kinetic_energy"] + first["rotational_energy"]
+    extent = scene.length if scene.geometry == "pipe" else 0.0
+    reference += float(state.mass.sum()) * float(np.linalg.norm(scene.gravity)) * extent
+    reference = max(reference, 1e-300)
+    record.times.append(state.time)
+    record.diagnostics.append(first)
+    if snapshot_every is not None:
+        record.snapshot_times.append(state.time)
+        record.snapshots.append(_snapshot(state))
+    start = _time.perf_counter()
+    last_report = start
+    t_end = state.time + n_steps * scene.time_step
+    done = 0
+    while done < n_steps:
+        chunk = min(record_every, n_steps - done)
+        advance(
+            state, scene, n_steps=chunk, external_force=external_force, impacts=impacts,
+            failure_checkpoint=failure_checkpoint,
+        )  # fmt: skip
+        done += chunk
+        d = diagnostics(state, scene)
+        record.times.append(state.time)
+        record.diagnostics.append(d)
+        energy = d["kinetic_energy"] + d["rotational_energy"]
+        if not math.isfinite(energy) or energy > scene.max_energy_ratio * reference:
+            raise _fail(
+                state,
+                f"runaway energy at t = {state.time:.6g} s: kinetic energy {energy:.4g} J "
+                f"exceeds max_energy_ratio = {scene.max_energy_ratio!r} times the reference "
+                f"{reference:.4g} J",
+                failure_checkpoint,
+            )
+        if snapshot_every is not None and done % snapshot_every == 0:
+            record.snapshot_times.append(state.time)
+            record.snapshots.append(_snapshot(state))
+        now = _time.perf_counter()
+        if say and (now - last_report >= progress_seconds or done == n_steps):
+            elapsed = now - start
+            rate = done * state.n_particles / max(elapsed, 1e-12)
+            left = (n_steps - done) * state.n_particles / max(rate, 1e-12)
+            say(_progress_line(state.time, t_end, rate, left))
+            last_report = now
+    record.wall_seconds = _time.perf_counter() - start
+    record.particle_steps = n_steps * state.n_particles
+    return record

@@ -1,0 +1,357 @@
+"""Scenes: the geometry, contact parameters and time step of a DEM run, and particle insertion.
+
+A :class:`Scene` is everything that stays fixed during a run. It decides which specialised
+kernel runs (:meth:`Scene.has_friction`, walls, periodic wrap): a frictionless scene carries no
+tangential histories and no rotation, a scene without walls no wall loop.
+
+Geometries (z is the pipe axis, gravity usually along -z):
+
+* ``"pipe"``: a vertical cylinder of diameter ``pipe_diameter`` around the z axis, ``z`` in
+  ``[0, length)``; ``periodic`` wraps z (a particle leaving the top re-enters at the bottom with
+  the same velocity and radial position, as in the paper), or flat end walls close it
+  (``bottom_wall`` at ``z = 0``, ``top_wall`` at ``z = length``: the bend of the paper's Fig. 3).
+* ``"box"``: a periodic box ``box_width x box_width x length``, no walls.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from attrition.dem import kernels
+from attrition.dem.contact import (
+    contact_time,
+    damping_from_restitution,
+    restitution_damping_factor,
+)
+from attrition.dem.neighbours import build_neighbour_list
+from attrition.dem.state import NeighbourList, ParticleState
+
+__all__ = ["Scene", "check_time_step", "insert_particles", "time_step_limit"]
+
+
+def _positive(name: str, value: float) -> float:
+    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Fixed parameters of a DEM run (SI units).
+
+    Attributes:
+        geometry: ``"pipe"`` or ``"box"``.
+        length: m, extent along z.
+        pipe_diameter: m (pipe only).
+        box_width: m, x and y extent (box only).
+        periodic: wrap along z (pipe; a box wraps along every axis).
+        bottom_wall, top_wall: flat walls at z = 0 and z = length (pipe, not periodic).
+        stiffness_normal: k_n, N/m (Eq. 6; particle-particle and particle-wall).
+        stiffness_tangential: k_t, N/m (Eq. 7).
+        friction: tan(phi) (Coulomb rule under Eq. 9).
+        cohesion: c, N (same rule).
+        restitution_pp, restitution_pw: requested coefficients of restitution, particle-particle
+            and particle-wall; the normal dashpots (Eq. 8) are derived from them per contact.
+        tangential_damping_ratio: eta_t / eta_n (Eq. 9).
+        time_step: s.
+        gravity: m/s^2, vector.
+        skin: m, Verlet skin of the neighbour list.
+        overlap_limit: a run stops when an overlap exceeds this fraction of the (smaller) radius.
+        max_energy_ratio: a run stops when its kinetic energy exceeds this multiple of the
+            reference (initial kinetic energy plus the work gravity can do across the domain).
+    """
+
+    geometry: str = "pipe"
+    length: float = 1.0
+    pipe_diameter: float = 0.04
+    box_width: float = 0.0
+    periodic: bool = True
+    bottom_wall: bool = False
+    top_wall: bool = False
+    stiffness_normal: float = 1000.0
+    stiffness_tangential: float = 2000.0 / 7.0
+    friction: float = 0.3
+    cohesion: float = 0.0
+    restitution_pp: float = 0.3
+    restitution_pw: float = 0.3
+    tangential_damping_ratio: float = 0.5
+    time_step: float = 1.0e-5
+    gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
+    skin: float = 2.8e-3
+    overlap_limit: float = 0.1
+    max_energy_ratio: float = 100.0
+
+    def __post_init__(self) -> None:
+        if self.geometry not in ("pipe", "box"):
+            raise ValueError(f"geometry must be 'pipe' or 'box', got {self.geometry!r}")
+        _positive("length", self.length)
+        if self.geometry == "pipe":
+            _positive("pipe_diameter", self.pipe_diameter)
+            if self.periodic and (self.bottom_wall or self.top_wall):
+                raise ValueError(
+                    "a periodic pipe has no end walls: set periodic = False to use "
+                    f"bottom_wall = {self.bottom_wall!r} / top_wall = {self.top_wall!r}"
+                )
+        else:
+            _positive("box_width", self.box_width)
+            if self.bottom_wall or self.top_wall or not self.periodic:
+                raise ValueError("a box is periodic along every axis and has no walls")
+        _positive("stiffness_normal", self.stiffness_normal)
+        for name in ("friction", "cohesion", "tangential_damping_ratio"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+        if self.has_friction:
+            _positive("stiffness_tangential", self.stiffness_tangential)
+        for name in ("restitution_pp", "restitution_pw"):
+            value = getattr(self, name)
+            if not 0.0 < value <= 1.0:
+                raise ValueError(f"{name} must be in (0, 1], got {value!r}")
+        _positive("time_step", self.time_step)
+        _positive("skin", self.skin)
+        _positive("overlap_limit", self.overlap_limit)
+        _positive("max_energy_ratio", self.max_energy_ratio)
+        if len(self.gravity) != 3 or not all(math.isfinite(g) for g in self.gravity):
+            raise ValueError(f"gravity must be three finite numbers, got {self.gravity!r}")
+
+    @classmethod
+    def from_config(cls, section: dict[str, Any], **overrides: Any) -> Scene:
+        """A scene from the ``dem.scene`` mapping of ``config/config.yaml`` (plus overrides)."""
+        keys = {f.name for f in cls.__dataclass_fields__.values()}
+        values = {k: v for k, v in section.items() if k in keys}
+        if "gravity" in values:
+            values["gravity"] = tuple(float(g) for g in values["gravity"])
+        values.update(overrides)
+        return cls(**values)
+
+    @property
+    def has_friction(self) -> bool:
+        """Tangential forces (and so rotation and contact histories) are present."""
+        return self.friction > 0.0 or self.cohesion > 0.0
+
+    @property
+    def has_walls(self) -> bool:
+        return self.geometry == "pipe"
+
+    # --- geometry -----------------------------------------------------------------------------
+    def half_width(self) -> float:
+        return 0.5 * (self.pipe_diameter if self.geometry == "pipe" else self.box_width)
+
+    def period(self) -> np.ndarray:
+        """Period per axis (m), ``inf`` on axes that do not wrap."""
+        if self.geometry == "box":
+            return np.array([self.box_width, self.box_width, self.length])
+        return np.array([np.inf, np.inf, self.length if self.periodic else np.inf])
+
+    def grid_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Finite box of the cell grid (m)."""
+        if self.geometry == "box":
+            return np.zeros(3), np.array([self.box_width, self.box_width, self.length])
+        h = self.half_width()
+        return np.array([-h, -h, 0.0]), np.array([h, h, self.length])
+
+    def wrap_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds at which positions wrap (``-inf``/``inf`` on axes that do not)."""
+        lo, hi = self.grid_bounds()
+        periodic = np.isfinite(self.period())
+        return np.where(periodic, lo, -np.inf), np.where(periodic, hi, np.inf)
+
+    def volume(self) -> float:
+        if self.geometry == "box":
+            return self.box_width**2 * self.length
+        return math.pi * self.half_width() ** 2 * self.length
+
+    # --- kernel arguments ---------------------------------------------------------------------
+    def params(self) -> np.ndarray:
+        p = np.zeros(kernels.N_PARAMS)
+        p[kernels.P_KN] = self.stiffness_normal
+        p[kernels.P_KT] = self.stiffness_tangential if self.has_friction else 1.0
+        p[kernels.P_TAN_PHI] = self.friction
+        p[kernels.P_COHESION] = self.cohesion
+        p[kernels.P_BETA_PP] = restitution_damping_factor(self.restitution_pp)
+        p[kernels.P_BETA_PW] = restitution_damping_factor(self.restitution_pw)
+        p[kernels.P_ETA_T_RATIO] = self.tangential_damping_ratio
+        p[kernels.P_OVERLAP_LIMIT] = self.overlap_limit
+        return p
+
+    def pipe_array(self) -> np.ndarray | None:
+        return np.array([self.half_width()]) if self.geometry == "pipe" else None
+
+    def end_wall_array(self) -> np.ndarray | None:
+        if not (self.bottom_wall or self.top_wall):
+            return None
+        return np.array(
+            [0.0 if self.bottom_wall else -np.inf, self.length if self.top_wall else np.inf]
+        )
+
+
+def time_step_limit(scene: Scene, mass_min: float) -> tuple[float, float]:
+    """Shortest contact time ``t_c`` (s) for the lightest particle, and the limit ``t_c / 10``."""
+    t_c = math.inf
+    for e, m_eff in ((scene.restitution_pp, 0.5 * mass_min), (scene.restitution_pw, mass_min)):
+        eta = damping_from_restitution(e, m_eff, scene.stiffness_normal)
+        t_c = min(t_c, contact_time(scene.stiffness_normal, m_eff, eta))
+    return t_c, t_c / 10.0
+
+
+def check_time_step(scene: Scene, mass_min: float) -> None:
+    """Refuse a time step above a tenth of the contact time ``pi / sqrt(k/m* - gamma^2)``."""
+    t_c, limit = time_step_limit(scene, mass_min)
+    if scene.time_step > limit:
+        raise ValueError(
+            f"time_step = {scene.time_step:.4g} s exceeds t_c/10 = {limit:.4g} s "
+            f"(contact time t_c = {t_c:.4g} s for the lightest particle, m = {mass_min:.4g} kg, "
+            f"k_n = {scene.stiffness_normal:.4g} N/m)"
+        )
+
+
+def new_state(
+    scene: Scene,
+    position: np.ndarray,
+    velocity: np.ndarray,
+    radius: np.ndarray,
+    density: float,
+    *,
+    impacts: bool = False,
+) -> ParticleState:
+    """A state at rest in the contact sense (accelerations = gravity), with its neighbour list."""
+    n = position.shape[0]
+    radius = np.ascontiguousarray(radius, dtype=np.float64)
+    mass = density * 4.0 / 3.0 * math.pi * radius**3
+    acc = np.tile(np.asarray(scene.gravity, dtype=np.float64), (n, 1))
+    state = ParticleState(
+        position=np.ascontiguousarray(position, dtype=np.float64),
+        velocity=np.ascontiguousarray(velocity, dtype=np.float64),
+        angular_velocity=np.zeros((n, 3)),
+        acceleration=acc,
+        acceleration_prev=acc.copy(),
+        angular_acceleration=np.zeros((n, 3)),
+        angular_acceleration_prev=np.zeros((n, 3)),
+        radius=radius,
+        mass=mass,
+        inertia=0.4 * mass * radius**2,
+        neighbours=empty_neighbour_list(scene, n),
+        wall_history=np.zeros((n, 3, 3)) if scene.has_friction else None,
+        wall_touch=np.zeros((n, 3), np.uint8) if (scene.has_friction or impacts) else None,
+    )
+    rebuild_neighbours(scene, state)
+    return state
+
+
+def empty_neighbour_list(scene: Scene, n: int) -> NeighbourList:
+    book = np.zeros(kernels.N_NL)
+    book[kernels.NL_SKIN] = scene.skin
+    return NeighbourList(
+        offsets=np.zeros(n + 1, np.int64),
+        index=np.zeros(0, np.int64),
+        pair_history=np.zeros((0, 3)) if scene.has_friction else None,
+        pair_touch=np.zeros(0, np.uint8) if scene.has_friction else None,
+        bookkeeping=book,
+    )
+
+
+def rebuild_neighbours(scene: Scene, state: ParticleState) -> None:
+    """Build the list now, carrying contact histories over (after particles were changed)."""
+    from attrition.dem.neighbours import carry_history
+
+    lo, hi = scene.grid_bounds()
+    period = scene.period()
+    _check_grid(scene, float(state.radius.max(initial=0.0)))
+    nl = state.neighbours
+    offsets, index = build_neighbour_list(
+        state.position, state.radius, scene.skin, lo, hi, period, nl.index.size + 16
+    )
+    if nl.pair_history is not None:
+        nl.pair_history, nl.pair_touch = carry_history(
+            nl.offsets, nl.index, nl.pair_history, nl.pair_touch, offsets, index
+        )
+    nl.offsets, nl.index = offsets, index
+    nl.bookkeeping[kernels.NL_SKIN] = scene.skin
+    kernels.reference_velocity(state.velocity, nl.bookkeeping)
+    nl.rebuilds += 1
+
+
+def _check_grid(scene: Scene, radius_max: float) -> None:
+    cutoff = 2.0 * radius_max + scene.skin
+    for axis, p in zip("xyz", scene.period(), strict=True):
+        if math.isfinite(p) and p < 3.0 * cutoff:
+            raise ValueError(
+                f"periodic {axis} extent {p!r} m is shorter than three neighbour cells "
+                f"(3 x (2 r_max + skin) = {3.0 * cutoff!r} m)"
+            )
+
+
+def insert_particles(
+    scene: Scene,
+    *,
+    n_particles: int,
+    diameter: float,
+    density: float,
+    seed: int,
+    velocity_mean: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    velocity_spread: tuple[float, float, float] = (0.0, 0.0, 0.0),
+    impacts: bool = False,
+    max_candidates_factor: int = 200,
+) -> ParticleState:
+    """``n_particles`` spheres at random non-overlapping positions inside the scene.
+
+    Random sequential addition from a ``numpy.random.default_rng(seed)`` stream: the same seed
+    gives the same state bit for bit. Velocities are ``velocity_mean + U(-s, s)`` per component.
+    Particles are numbered in order of height (z), which keeps neighbours close in memory.
+    Raises ValueError when they cannot all be placed.
+    """
+    if not (isinstance(n_particles, int | np.integer) and n_particles > 0):
+        raise ValueError(f"n_particles must be a positive integer, got {n_particles!r}")
+    _positive("diameter", diameter)
+    _positive("density", density)
+    r = 0.5 * diameter
+    rng = np.random.default_rng(seed)
+    lo, hi = scene.grid_bounds()
+    period = scene.period()
+    if scene.geometry == "pipe":
+        room = scene.half_width() - r
+        z_lo = 0.0 if scene.periodic else r
+        z_hi = scene.length if scene.periodic else scene.length - r
+        if room <= 0 or z_hi <= z_lo:
+            raise ValueError(
+                f"diameter = {diameter!r} m does not fit in the pipe "
+                f"(pipe_diameter = {scene.pipe_diameter!r} m, length = {scene.length!r} m)"
+            )
+    phi = n_particles * math.pi / 6.0 * diameter**3 / scene.volume()
+    if phi > 0.35:
+        raise ValueError(
+            f"n_particles = {n_particles} of diameter {diameter!r} m would fill a solid fraction "
+            f"{phi:.3f} of the scene; random insertion cannot exceed 0.35"
+        )
+    kept = np.zeros((0, 3))
+    batch = max(4 * n_particles, 1024)
+    drawn = 0
+    while kept.shape[0] < n_particles:
+        if drawn > max_candidates_factor * n_particles:
+            raise ValueError(
+                f"could place only {kept.shape[0]} of n_particles = {n_particles} spheres of "
+                f"diameter {diameter!r} m without overlap (solid fraction {phi:.3f}); "
+                "use a larger scene or fewer particles"
+            )
+        if scene.geometry == "pipe":
+            # uniform over the disc of radius ``room`` by rejection from its square
+            xy = rng.uniform(-room, room, size=(batch, 2))
+            z = rng.uniform(z_lo, z_hi, size=(batch, 1))
+            cand = np.hstack([xy, z])
+            cand = cand[np.einsum("ij,ij->i", xy, xy) < room * room]
+        else:
+            cand = rng.uniform(lo, hi, size=(batch, 3))
+        drawn += batch
+        pool = np.vstack([kept, cand])
+        radii = np.full(pool.shape[0], r)
+        keep = kernels.accept_without_overlap(pool, radii, lo, hi, period, n_particles)
+        kept = pool[keep]
+    kept = kept[np.argsort(kept[:, 2], kind="stable")]
+    mean = np.asarray(velocity_mean, dtype=np.float64)
+    spread = np.asarray(velocity_spread, dtype=np.float64)
+    velocity = mean + rng.uniform(-1.0, 1.0, size=(n_particles, 3)) * spread
+    return new_state(scene, kept, velocity, np.full(n_particles, r), density, impacts=impacts)
