@@ -10,6 +10,7 @@ configfile: "config/config.yaml"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/literature.smk"
+include: "workflow/rules/gas.smk"
 
 
 rule all:
@@ -17,3 +18,4 @@ rule all:
     input:
         model_targets,
         literature_targets,
+        gas_targets,

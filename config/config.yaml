@@ -41,3 +41,31 @@ literature:
     profile_threshold: 0.25
   figures:
     dpi: 150
+
+gas:
+  fluid_density: 1.205
+  viscosity: 1.81e-5
+  gravity: 9.81
+  superficial_velocity: 20.0
+  grid:
+    cells_across: 8
+    axial_cells: 100
+  cfl: 0.8
+  pressure_rtol: 1.0e-10
+  pressure_maxiter: 200
+  coupling:
+    interval: 10
+    hold: beta
+  benchmark:
+    poiseuille:
+      pipe_diameter: 0.04
+      cells_across: [8, 12, 16, 24, 32]
+      superficial_velocity: 0.01
+      steady_tolerance: 1.0e-8
+    coupled:
+      pipe_length: 1.0
+      particles: 1000
+      particle_diameter: 2.8e-3
+      particle_density: 1000.0
+      particle_speed: 12.75
+      steps: 200

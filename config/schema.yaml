@@ -4,7 +4,7 @@ description: >-
   is validated before any rule runs.
 type: object
 additionalProperties: false
-required: [model, literature]
+required: [model, literature, gas]
 properties:
   model:
     description: The diffusion model of Eqs. 1-3, its exact evaluation and its verification.
@@ -163,3 +163,155 @@ properties:
             description: Resolution of the PNG figures.
             type: integer
             minimum: 50
+  gas:
+    description: >-
+      The gas phase (Eqs. 15-16, attrition.gas) and its coupling to the particles (Eqs. 10-14,
+      attrition.coupling): air at room conditions in the periodic vertical pipe of the paper.
+    type: object
+    additionalProperties: false
+    required: [fluid_density, viscosity, gravity, superficial_velocity, grid, cfl, pressure_rtol,
+               pressure_maxiter, coupling, benchmark]
+    properties:
+      fluid_density:
+        description: Gas density rho_f (kg/m^3); air at 20 C and 1 atm, 1.205.
+        type: number
+        exclusiveMinimum: 0
+      viscosity:
+        description: >-
+          Gas dynamic viscosity mu_f (Pa s); air at 20 C, 1.81e-5. It is the mu_f of Eq. 14
+          (printed there as u_c, a misprint).
+        type: number
+        exclusiveMinimum: 0
+      gravity:
+        description: Gravitational acceleration (m/s^2), acting along -z, the pipe axis.
+        type: number
+        minimum: 0
+      superficial_velocity:
+        description: >-
+          Superficial gas velocity U_s (m/s: gas volume flow over the pipe cross-section) held
+          by the flow-rate controller. The paper gives none. A 2.8 mm, 1000 kg/m^3 sphere settles
+          in air at v_t = 7.25 m/s by Eqs. 10-14 (attrition.drag.terminal_velocity, weight =
+          drag), so in dilute developed upflow particles travel near U_s - v_t. U_s = 20 m/s
+          puts that at about 12.7 m/s, inside the chipping range of Eq. 19 (4-13 m/s) and near
+          the 13 m/s onset of fragmentation (Eq. 20), so that the spread of impact speeds at the
+          bend covers both mechanisms; it is also in the usual 15-30 m/s range of dilute-phase
+          conveying of millimetre particles.
+        type: number
+        exclusiveMinimum: 0
+      grid:
+        description: >-
+          The gas grid over the pipe (attrition.gas.grid): square cells across, a staircase of
+          whole cells inside the circular wall with the no-slip wall at the true circle.
+        type: object
+        additionalProperties: false
+        required: [cells_across, axial_cells]
+        properties:
+          cells_across:
+            description: >-
+              Cells over the pipe diameter; 8 gives 5 mm cells across the 40 mm pipe, 1.8
+              particle diameters, so that a cell's porosity averages over several particles.
+            type: integer
+            minimum: 3
+          axial_cells:
+            description: Cells along the pipe length; 100 gives 10 mm cells along the 1 m pipe.
+            type: integer
+            minimum: 1
+      cfl:
+        description: >-
+          Fraction of the explicit step's stability limit (advection CFL plus viscous) that a
+          gas time step may use; a larger step is refused with a message naming the limit.
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      pressure_rtol:
+        description: Relative residual at which the conjugate-gradient pressure solve stops.
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+      pressure_maxiter:
+        description: Iterations after which an unconverged pressure solve stops the run.
+        type: integer
+        minimum: 1
+      coupling:
+        description: How particle and gas steps interleave (attrition.coupling).
+        type: object
+        additionalProperties: false
+        required: [interval, hold]
+        properties:
+          interval:
+            description: Particle (DEM) steps per gas step.
+            type: integer
+            minimum: 1
+          hold:
+            description: >-
+              What is held between gas steps: 'drag' (the force) or 'beta' (the drag per unit
+              slip and the gas velocity at each particle, the force following its velocity).
+            enum: [drag, beta]
+      benchmark:
+        description: Verification and cost of the gas solver (attrition gas-benchmark).
+        type: object
+        additionalProperties: false
+        required: [poiseuille, coupled]
+        properties:
+          poiseuille:
+            description: >-
+              Laminar flow in the empty periodic pipe against Poiseuille's solution as the grid
+              is refined: errors of the pressure gradient and profile, fitted order, cost.
+            type: object
+            additionalProperties: false
+            required: [pipe_diameter, cells_across, superficial_velocity, steady_tolerance]
+            properties:
+              pipe_diameter:
+                description: Pipe diameter (m), of both benchmarks; the paper's 0.04.
+                type: number
+                exclusiveMinimum: 0
+              cells_across:
+                description: Grids of the refinement (cells over the diameter).
+                type: array
+                minItems: 2
+                items: {type: integer, minimum: 3}
+              superficial_velocity:
+                description: >-
+                  Mean gas velocity (m/s); 0.01 m/s in the 40 mm pipe is Re_D = 27, laminar.
+                type: number
+                exclusiveMinimum: 0
+              steady_tolerance:
+                description: >-
+                  Estimated remaining distance to the steady state, relative to U_s, at which
+                  a run stops.
+                type: number
+                exclusiveMinimum: 0
+          coupled:
+            description: >-
+              Time per gas step on the paper's grid with moving particles: porosity, drag,
+              reaction and the gas step, timed apart.
+            type: object
+            additionalProperties: false
+            required: [pipe_length, particles, particle_diameter, particle_density,
+                       particle_speed, steps]
+            properties:
+              pipe_length:
+                description: Pipe length (m); the paper's 1.0.
+                type: number
+                exclusiveMinimum: 0
+              particles:
+                description: Number of particles; the paper's 1000.
+                type: integer
+                minimum: 1
+              particle_diameter:
+                description: Particle diameter (m); the paper's 2.8 mm.
+                type: number
+                exclusiveMinimum: 0
+              particle_density:
+                description: >-
+                  Particle density (kg/m^3), 1000 (the paper gives none; the value used in the
+                  superficial_velocity choice), for the terminal velocity reported.
+                type: number
+                exclusiveMinimum: 0
+              particle_speed:
+                description: Axial speed of the moved particles (m/s), about U_s - v_t.
+                type: number
+              steps:
+                description: Gas steps timed.
+                type: integer
+                minimum: 1

@@ -12,7 +12,11 @@ import importlib
 import sys
 from collections.abc import Sequence
 
-COMMAND_MODULES = ("attrition.commands.model", "attrition.commands.literature")
+COMMAND_MODULES = (
+    "attrition.commands.model",
+    "attrition.commands.literature",
+    "attrition.commands.gas",
+)
 
 
 def build_parser() -> argparse.ArgumentParser:
