@@ -163,6 +163,9 @@ def write_dataset(
     os.close(handle)
     try:
         out.to_netcdf(temporary, engine="netcdf4")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(temporary, 0o666 & ~umask)  # mkstemp makes 0600; results are for everyone
         os.replace(temporary, target)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
