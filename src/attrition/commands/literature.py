@@ -18,6 +18,7 @@ import numpy as np
 import xarray as xr
 
 from attrition import digitise, fitting, literature
+from attrition.commands.common import add_plot_verb
 from attrition.netcdf import read_dataset, write_dataset
 
 EQUATIONS = (
@@ -119,18 +120,10 @@ def _fit(args: argparse.Namespace) -> int:
     return 0
 
 
-def _plot(args: argparse.Namespace) -> int:
+def _figures():
     from attrition.figures import literature as figures
 
-    draw = {
-        "fig1": figures.figure_1,
-        "fig2": figures.figure_2,
-        "gwyn-comparison": figures.gwyn_comparison_figure,
-    }[args.figure]
-    figure = draw(read_dataset(args.input))
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(args.out, dpi=args.dpi)
-    return 0
+    return figures
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -191,9 +184,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     fit.set_defaults(handler=_fit)
 
-    plot = subparsers.add_parser("plot-literature", help="draw Fig. 1, Fig. 2 or the Gwyn figure")
-    plot.add_argument("figure", choices=("fig1", "fig2", "gwyn-comparison"))
-    plot.add_argument("input", type=Path, help="results/fits/literature.nc")
-    plot.add_argument("--out", **out)
-    plot.add_argument("--dpi", type=int, default=150)
-    plot.set_defaults(handler=_plot)
+    add_plot_verb(
+        subparsers,
+        "plot-literature",
+        help="draw Fig. 1, Fig. 2 or the Gwyn figure",
+        figures={
+            "fig1": lambda: _figures().figure_1,
+            "fig2": lambda: _figures().figure_2,
+            "gwyn-comparison": lambda: _figures().gwyn_comparison_figure,
+        },
+        input_help="results/fits/literature.nc",
+    )

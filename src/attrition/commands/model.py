@@ -8,7 +8,8 @@ import sys
 from pathlib import Path
 
 from attrition import model, studies
-from attrition.netcdf import read_dataset, write_dataset
+from attrition.commands.common import add_plot_verb
+from attrition.netcdf import write_dataset
 
 EQUATIONS_3 = ("Eq. 3 (attrited fraction W', exact: Fourier and image forms)",)
 
@@ -78,18 +79,10 @@ def _model_limits(args: argparse.Namespace) -> int:
     return 0
 
 
-def _plot(args: argparse.Namespace) -> int:
+def _figures():
     from attrition.figures import model as figures
 
-    draw = {
-        "series-benchmark": figures.series_benchmark_figure,
-        "pde-verification": figures.pde_verification_figure,
-        "model-limits": figures.model_limits_figure,
-    }[args.figure]
-    figure = draw(read_dataset(args.input))
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(args.out, dpi=args.dpi)
-    return 0
+    return figures
 
 
 def _evaluate(args: argparse.Namespace) -> int:
@@ -134,12 +127,16 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     limits.add_argument("--tau-max", type=float, required=True)
     limits.set_defaults(handler=_model_limits)
 
-    plot = subparsers.add_parser("plot-model", help="draw a figure of the model stage")
-    plot.add_argument("figure", choices=["series-benchmark", "pde-verification", "model-limits"])
-    plot.add_argument("input", type=Path, help="netCDF result to draw")
-    plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    plot.add_argument("--dpi", type=int, default=150)
-    plot.set_defaults(handler=_plot)
+    add_plot_verb(
+        subparsers,
+        "plot-model",
+        help="draw a figure of the model stage",
+        figures={
+            "series-benchmark": lambda: _figures().series_benchmark_figure,
+            "pde-verification": lambda: _figures().pde_verification_figure,
+            "model-limits": lambda: _figures().model_limits_figure,
+        },
+    )
 
     evaluate = subparsers.add_parser(
         "evaluate", help="print W'(t) and dW'/dt of Eq. 3 (exact) at the given times"
