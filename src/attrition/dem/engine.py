@@ -29,7 +29,15 @@ from attrition.dem.contact import restitution_damping_factor
 from attrition.dem.scene import Scene, check_time_step
 from attrition.dem.state import ParticleState, save_checkpoint
 
-__all__ = ["ImpactLog", "SimulationError", "advance", "diagnostics", "run"]
+__all__ = [
+    "ImpactLog",
+    "SimulationError",
+    "advance",
+    "diagnostics",
+    "remove_particles",
+    "run",
+    "set_radius",
+]
 
 
 class SimulationError(RuntimeError):
@@ -364,3 +372,69 @@ def run(
     record.wall_seconds = _time.perf_counter() - start
     record.particle_steps = n_steps * state.n_particles
     return record
+
+
+def remove_particles(state: ParticleState, keep: np.ndarray) -> ParticleState:
+    """A new state without the particles where ``keep`` is False (between chunks of a run).
+
+    Contact histories of the remaining pairs are kept: the Verlet list stays valid, minus the
+    removed particles' entries, so the run continues as if those particles had vanished.
+    """
+    keep = np.asarray(keep, dtype=bool)
+    n = state.n_particles
+    if keep.shape != (n,):
+        raise ValueError(f"keep must be a boolean array of shape ({n},), got {keep.shape}")
+    new_id = np.cumsum(keep) - 1
+    nl = state.neighbours
+    rows = np.repeat(np.arange(n), np.diff(nl.offsets))
+    entry = keep[rows] & keep[nl.index]
+    n_new = int(keep.sum())
+    counts = np.bincount(new_id[rows[entry]], minlength=n_new)
+    from attrition.dem.state import NeighbourList
+
+    new_nl = NeighbourList(
+        offsets=np.concatenate([[0], np.cumsum(counts)]).astype(np.int64),
+        index=new_id[nl.index[entry]].astype(np.int64),
+        pair_history=None if nl.pair_history is None else nl.pair_history[entry].copy(),
+        pair_touch=None if nl.pair_touch is None else nl.pair_touch[entry].copy(),
+        bookkeeping=nl.bookkeeping.copy(),
+        rebuilds=nl.rebuilds,
+    )
+    sliced = {
+        name: getattr(state, name)[keep].copy()
+        for name in (
+            "position", "velocity", "angular_velocity", "acceleration", "acceleration_prev",
+            "angular_acceleration", "angular_acceleration_prev", "radius", "mass", "inertia",
+        )
+    }  # fmt: skip
+    return ParticleState(
+        **sliced,
+        neighbours=new_nl,
+        wall_history=None if state.wall_history is None else state.wall_history[keep].copy(),
+        wall_touch=None if state.wall_touch is None else state.wall_touch[keep].copy(),
+        time=state.time,
+        step=state.step,
+    )
+
+
+def set_radius(
+    state: ParticleState, scene: Scene, index: np.ndarray, radius: np.ndarray, density: float
+) -> None:
+    """Give particles ``index`` new radii (m), with mass and inertia of solid spheres of
+    ``density`` (kg/m^3): attrition shrinking a particle between chunks. A particle that grows
+    triggers a neighbour-list rebuild; shrinking keeps the list (and contact histories) valid."""
+    from attrition.dem.scene import rebuild_neighbours
+
+    index = np.atleast_1d(np.asarray(index))
+    radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), index.shape)
+    if not np.all(radius > 0):
+        raise ValueError(f"radius must be positive, got {radius[radius <= 0][:3]!r}")
+    if not density > 0:
+        raise ValueError(f"density must be positive, got {density!r}")
+    grew = bool(np.any(radius > state.radius[index]))
+    state.radius[index] = radius
+    state.mass[index] = density * 4.0 / 3.0 * math.pi * radius**3
+    state.inertia[index] = 0.4 * state.mass[index] * radius**2
+    state._work.clear()
+    if grew:
+        rebuild_neighbours(scene, state)

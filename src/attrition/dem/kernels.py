@@ -495,9 +495,11 @@ def _particle_pass(
                 omega[i, 1] += h * by
                 omega[i, 2] += h * bz
         else:
-            vx = vel[i, 0] + dt * ax
-            vy = vel[i, 1] + dt * ay
-            vz = vel[i, 2] + dt * az
+            # two half kicks, not one of dt: the same arithmetic as a chunk boundary, so that
+            # a run split into chunks is bit for bit the same as one call
+            vx = (vel[i, 0] + h * ax) + h * ax
+            vy = (vel[i, 1] + h * ay) + h * ay
+            vz = (vel[i, 2] + h * az) + h * az
             vel[i, 0] = vx
             vel[i, 1] = vy
             vel[i, 2] = vz
@@ -512,9 +514,9 @@ def _particle_pass(
             ez = vz - vrz
             dev2 = max(dev2, ex * ex + ey * ey + ez * ez)
             if rotating:
-                omega[i, 0] += dt * bx
-                omega[i, 1] += dt * by
-                omega[i, 2] += dt * bz
+                omega[i, 0] = (omega[i, 0] + h * bx) + h * bx
+                omega[i, 1] = (omega[i, 1] + h * by) + h * by
+                omega[i, 2] = (omega[i, 2] + h * bz) + h * bz
     return math.sqrt(dev2)
 
 
