@@ -51,7 +51,7 @@ gas:
     cells_across: 8
     axial_cells: 100
   cfl: 0.8
-  pressure_rtol: 1.0e-10
+  pressure_rtol: 1.0e-8
   pressure_maxiter: 200
   coupling:
     interval: 10

@@ -38,6 +38,7 @@ from attrition.gas.solver import GasModel, GasState
 __all__ = [
     "CouplingParameters",
     "gas_at_particles",
+    "held_drag",
     "particle_drag",
     "porosity_field",
     "reaction_source",
@@ -155,3 +156,18 @@ def particle_drag(
     beta = np.empty(pos.shape[0])
     di_felice_drag_loop(u, vel, r, eps, params.fluid_density, params.viscosity, drag, beta)
     return drag, beta
+
+
+def held_drag(beta: np.ndarray, gas_velocity: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+    """Drag ``beta (u - v)`` (N, ``[N, 3]``) with ``beta[N]`` (kg/s) and the gas velocity
+    ``u[N, 3]`` held from the last gas step and the particles' current ``velocity[N, 3]``:
+    the ``"beta"`` option of :class:`CouplingParameters` between gas steps."""
+    b = np.asarray(beta, dtype=np.float64)
+    u = np.asarray(gas_velocity, dtype=np.float64)
+    v = np.asarray(velocity, dtype=np.float64)
+    if u.shape != v.shape or b.shape != v.shape[:1]:
+        raise ValueError(
+            f"beta [N], gas_velocity and velocity [N, 3] must agree, got {b.shape}, "
+            f"{u.shape}, {v.shape}"
+        )
+    return b[:, None] * (u - v)  # Eq. 10 with beta and u held

@@ -69,3 +69,17 @@ def test_overfull_cell_and_outside_particle_are_refused(grid):
         porosity_field(grid, np.array([[R, 0.01, 0.0]]), np.array([R_P]))
     with pytest.raises(ValueError, match="radius"):
         porosity_field(grid, np.zeros((1, 3)), np.array([-1.0]))
+
+
+def test_held_drag_equals_fresh_drag_at_the_same_velocities(grid):
+    from attrition.coupling import held_drag, particle_drag
+
+    rng = np.random.default_rng(10)
+    model = make_gas_model(grid, GasParameters(1.205, 1.81e-5, 15.0))
+    gas = init_gas(model)
+    pos = random_particles(rng, 30, R, L, R_P)
+    vel = rng.normal(5.0, 2.0, pos.shape)
+    radius = np.full(30, R_P)
+    drag, beta = particle_drag(model, gas, pos, vel, radius)
+    u, _ = gas_at_particles(grid, gas, pos)
+    np.testing.assert_allclose(held_drag(beta, u, vel), drag, rtol=1e-14)

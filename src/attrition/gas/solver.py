@@ -42,6 +42,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from attrition.gas.grid import PipeGrid
@@ -229,11 +230,17 @@ class GasModel:
     grid: PipeGrid
     params: GasParameters
     poisson: SpectralPoisson = field(repr=False)
+    incidence_t: sp.csr_matrix = field(repr=False)
 
 
 def make_gas_model(grid: PipeGrid, params: GasParameters) -> GasModel:
     """Prepare the eps = 1 pressure solver of ``grid`` (the preconditioner) once."""
-    return GasModel(grid=grid, params=params, poisson=SpectralPoisson(grid))
+    return GasModel(
+        grid=grid,
+        params=params,
+        poisson=SpectralPoisson(grid),
+        incidence_t=grid.incidence.T.tocsr(),
+    )
 
 
 # ---------------------------------------------------------------------------------- interpolation
@@ -308,11 +315,12 @@ def _solve_pressure(model: GasModel, weights: np.ndarray, rhs: np.ndarray, state
     ratio = weights / geometry
     if np.all(ratio == ratio[0]):
         return model.poisson.solve(rhs) / ratio[0], 0
-    b = model.grid.incidence
-    bt = b.T.tocsr()
+    b, bt = model.grid.incidence, model.incidence_t
     n = rhs.size
-    operator = spla.LinearOperator((n, n), matvec=lambda v: bt @ (weights * (b @ v)))
-    preconditioner = spla.LinearOperator((n, n), matvec=model.poisson.solve)
+    operator = spla.LinearOperator(
+        (n, n), matvec=lambda v: bt @ (weights * (b @ v)), dtype=np.float64
+    )
+    preconditioner = spla.LinearOperator((n, n), matvec=model.poisson.solve, dtype=np.float64)
     iterations = 0
 
     def count(_: np.ndarray) -> None:
