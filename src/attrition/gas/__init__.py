@@ -2,8 +2,8 @@
 
 :mod:`.grid` (the staggered grid and the circular wall), :mod:`.solver` (state, init and step),
 :mod:`.kernels` (the Numba momentum kernel), :mod:`.drag_kernels` (Eqs. 10-14 in Numba),
-:mod:`.coupling_kernels` (deposit and interpolation), :mod:`.benchmark` (Poiseuille
-verification and timing).
+:mod:`.coupling_kernels` (deposit and interpolation), :mod:`.io` (the state as netCDF
+variables, for exact restarts), :mod:`.benchmark` (Poiseuille verification and timing).
 """
 
 from attrition.gas.grid import PipeGrid, make_grid
