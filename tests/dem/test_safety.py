@@ -33,7 +33,7 @@ def test_excessive_overlap_stops_the_run_and_saves_the_state(tmp_path):
     vel = np.array([[0.0, 0.0, 2.0], [0.0, 0.0, -2.0]])
     state = new_state(soft, pos, vel, np.full(2, r), RHO)
     path = tmp_path / "failed.npz"
-    with pytest.raises(SimulationError, match="exceeds overlap_limit = 0.1") as info:
+    with pytest.raises(SimulationError, match=r"exceeds overlap_limit = 0\.1") as info:
         advance(state, soft, n_steps=2000, failure_checkpoint=path)
     assert info.value.checkpoint == path and path.is_file()
     saved = load_checkpoint(path)

@@ -10,7 +10,6 @@ step (a build's time over the steps between builds in the full run).
 
 from __future__ import annotations
 
-import math
 import time
 
 import numba
@@ -18,12 +17,17 @@ import numpy as np
 import xarray as xr
 
 from attrition.dem import kernels
-from attrition.dem.contact import contact_time, damping_from_restitution
 from attrition.dem.engine import advance, diagnostics
-from attrition.dem.neighbours import build_neighbour_list
 from attrition.dem.scene import Scene, insert_particles
 
-__all__ = ["accuracy_sweep", "benchmark_scene", "split", "throughput", "throughput_dataset"]
+__all__ = [
+    "accuracy_sweep",
+    "benchmark_scene",
+    "integration_cost",
+    "split",
+    "throughput",
+    "throughput_dataset",
+]
 
 
 def benchmark_scene(config: dict, n_particles: int) -> tuple[Scene, dict]:
@@ -58,18 +62,6 @@ def benchmark_scene(config: dict, n_particles: int) -> tuple[Scene, dict]:
 
 
 @numba.njit(cache=True)
-def _loop_pairs(reps, dt, pos, vel, acc, accp, force, rad, mass, om, al, alp, torque, period,
-                off, idx, ph, pt, params, busy, info, ratio):  # fmt: skip
-    for _ in range(reps):
-        kernels._pair_pass(
-            dt, pos, vel, acc, accp, force, rad, mass, om, al, alp, torque, period, off, idx,
-            ph, ph, pt, params, 3.0 * dt, busy, info, ratio,
-        )  # fmt: skip
-        force[:] = 0.0
-        busy[:] = 0
-
-
-@numba.njit(cache=True)
 def _loop_particles(reps, dt, pos, vel, acc, accp, force, rad, mass, im, om, al, alp, torque,
                     ii, g, lo, hi, period, pipe, wh, wt, params, nl, busy, wall_eta, info,
                     ratio):  # fmt: skip
@@ -81,66 +73,60 @@ def _loop_particles(reps, dt, pos, vel, acc, accp, force, rad, mass, im, om, al,
         )  # fmt: skip
 
 
-def split(scene: Scene, state, *, steps: int) -> dict[str, float]:
-    """Seconds per step of each part, on copies of ``state`` (which is left unchanged)."""
-    s = state.copy()
-    n = s.n_particles
+def integration_cost(scene: Scene, state, *, steps: int) -> float:
+    """Seconds per step of the per-particle pass without walls (free flight: integration, wrap
+    and list bookkeeping only), on a copy of ``state``."""
+    c = state.copy()
+    n = c.n_particles
     dt = scene.time_step
-    force = np.zeros((n, 3))
-    torque = np.zeros((n, 3))
-    busy = np.zeros(n, np.uint8)
-    info = np.zeros(kernels.N_INFO, np.int64)
-    ratio = np.zeros(1)
-    nl = s.neighbours
-    period = scene.period()
-    params = scene.params()
-    pair_args = (
-        dt, s.position, s.velocity, s.acceleration, s.acceleration_prev, force, s.radius,
-        s.mass, s.angular_velocity, s.angular_acceleration, s.angular_acceleration_prev,
-        torque, period, nl.offsets, nl.index, nl.pair_history, nl.pair_touch, params, busy,
-        info, ratio,
-    )  # fmt: skip
-    _loop_pairs(1, *pair_args)
-    t0 = time.perf_counter()
-    _loop_pairs(steps, *pair_args)
-    t_pairs = (time.perf_counter() - t0) / steps
-
     lo, hi = scene.wrap_bounds()
-    timings = {}
-    for label, pipe in (("with_walls", scene.pipe_array()), ("no_walls", None)):
-        c = state.copy()
-        part_args = (
-            dt, c.position, c.velocity, c.acceleration, c.acceleration_prev, force, c.radius,
-            c.mass, 1.0 / c.mass, c.angular_velocity, c.angular_acceleration,
-            c.angular_acceleration_prev, torque, 1.0 / c.inertia,
-            np.asarray(scene.gravity, dtype=np.float64), lo, hi, period, pipe,
-            c.wall_history, c.wall_touch, params, c.neighbours.bookkeeping, busy,
-            2.0 * params[kernels.P_BETA_PW] * np.sqrt(c.mass * params[kernels.P_KN]), info, ratio,
-        )  # fmt: skip
-        _loop_particles(1, *part_args)
-        t0 = time.perf_counter()
-        _loop_particles(steps, *part_args)
-        timings[label] = (time.perf_counter() - t0) / steps
-
-    glo, ghi = scene.grid_bounds()
-    builds = max(steps // 50, 3)
-    build_neighbour_list(s.position, s.radius, scene.skin, glo, ghi, period, nl.index.size + 16)
+    params = scene.params()
+    args = (
+        dt, c.position, c.velocity, c.acceleration, c.acceleration_prev, np.zeros((n, 3)),
+        c.radius, c.mass, 1.0 / c.mass, c.angular_velocity, c.angular_acceleration,
+        c.angular_acceleration_prev, np.zeros((n, 3)), 1.0 / c.inertia,
+        np.asarray(scene.gravity, dtype=np.float64), lo, hi, scene.period(), None,
+        c.wall_history, c.wall_touch, params, c.neighbours.bookkeeping, np.zeros(n, np.uint8),
+        np.zeros(n), np.zeros(kernels.N_INFO, np.int64), np.zeros(1),
+    )  # fmt: skip
+    _loop_particles(1, *args)
     t0 = time.perf_counter()
-    for _ in range(builds):
-        build_neighbour_list(s.position, s.radius, scene.skin, glo, ghi, period, nl.index.size + 16)
-    t_build = (time.perf_counter() - t0) / builds
+    _loop_particles(steps, *args)
+    return (time.perf_counter() - t0) / steps
+
+
+def split(scene: Scene, state, *, steps: int) -> dict[str, float]:
+    """Seconds per step in each part: neighbours (list builds), pairs, walls, integration.
+
+    Cycle counters around the parts of a real run of ``steps`` steps (on a copy of ``state``),
+    converted to seconds by the run's wall time; the per-particle pass is then split into
+    integration (timed alone, free flight) and walls (the rest of that pass).
+    """
+    s = state.copy()
+    timers = np.zeros(kernels.N_TIMERS, np.uint64)
+    advance(s.copy(), scene, n_steps=2, timers=timers.copy())  # compile the timed variant
+    c0 = kernels.read_cycles()
+    t0 = time.perf_counter()
+    advance(s, scene, n_steps=steps, timers=timers)
+    seconds = time.perf_counter() - t0
+    per_cycle = seconds / max(int(kernels.read_cycles()) - int(c0), 1)
+    t = {k: float(timers[i]) * per_cycle / steps for i, k in enumerate(("p", "q", "n"))}
+    integration = min(integration_cost(scene, state, steps=max(steps // 5, 100)), t["q"])
     return {
-        "pairs": t_pairs,
-        "integration": timings["no_walls"],
-        "walls": max(timings["with_walls"] - timings["no_walls"], 0.0),
-        "build": t_build,
+        "neighbours": t["n"],
+        "pairs": t["p"],
+        "walls": t["q"] - integration,
+        "integration": integration,
+        "other": max(seconds / steps - t["n"] - t["p"] - t["q"], 0.0),
     }
 
 
 def throughput(
-    scene: Scene, insertion: dict, *, steps: int, threads: int, warmup_steps: int = 50
-) -> dict[str, float]:
-    """Particle-steps per second of one run: stepping loop after warm-up, and whole process."""
+    scene: Scene, insertion: dict, *, steps: int, threads: int, warmup_steps: int = 50,
+    split_steps: int = 2000,
+) -> dict[str, float]:  # fmt: skip
+    """Particle-steps per second of one run: stepping loop after warm-up, and whole process
+    (set-up, compilation or cache load, stepping), plus the split of a step."""
     process_start = time.perf_counter()
     numba.set_num_threads(threads)
     state = insert_particles(scene, **insertion)
@@ -149,21 +135,21 @@ def throughput(
     t0 = time.perf_counter()
     advance(state, scene, n_steps=steps)
     loop = time.perf_counter() - t0
+    process = time.perf_counter() - process_start
     n = state.n_particles
     d = diagnostics(state, scene)
-    parts = split(scene, state, steps=max(steps // 20, 200))
     rebuilds = state.neighbours.rebuilds - rebuilds_before
+    parts = split(scene, state, steps=split_steps)
     return {
         "loop_rate": n * steps / loop,
-        "process_rate": n * (steps + warmup_steps) / (time.perf_counter() - process_start),
+        "process_rate": n * (steps + warmup_steps) / process,
         "loop_seconds": loop,
+        "cost_per_particle_step": loop / (n * steps),
         "rebuild_interval": steps / max(rebuilds, 1),
         "pairs_listed_per_particle": state.neighbours.index.size / n,
         "pair_contacts_per_particle": d["pair_contacts"] / n,
-        "split_pairs": parts["pairs"],
-        "split_integration": parts["integration"],
-        "split_walls": parts["walls"],
-        "split_neighbours": parts["build"] * rebuilds / steps,
+        "wall_contacts_per_particle": d["wall_contacts"] / n,
+        **{f"split_{k}": v for k, v in parts.items()},
     }
 
 
@@ -178,10 +164,13 @@ def throughput_dataset(results: dict[tuple[int, int], dict[str, float]]) -> xr.D
         "rebuild_interval": ("1", "steps between neighbour-list builds"),
         "pairs_listed_per_particle": ("1", "Verlet-list pairs per particle"),
         "pair_contacts_per_particle": ("1", "particle-particle contacts per particle, at the end"),
-        "split_pairs": ("s", "seconds per step in the pair pass"),
-        "split_integration": ("s", "seconds per step in the per-particle pass without walls"),
-        "split_walls": ("s", "seconds per step added by the pipe wall"),
-        "split_neighbours": ("s", "seconds per step of neighbour-list builds (amortised)"),
+        "cost_per_particle_step": ("s", "stepping-loop seconds per particle-step"),
+        "wall_contacts_per_particle": ("1", "particle-wall contacts per particle, at the end"),
+        "split_neighbours": ("s", "seconds per step in neighbour-list builds (amortised)"),
+        "split_pairs": ("s", "seconds per step in the pair pass (Eqs. 6-9)"),
+        "split_walls": ("s", "seconds per step in wall contacts (fused particle pass)"),
+        "split_integration": ("s", "seconds per step integrating Eqs. 4-5 (fused particle pass)"),
+        "split_other": ("s", "seconds per step outside the timed parts"),
     }
     data = {}
     for name, (units, long_name) in meta.items():
@@ -198,71 +187,61 @@ def throughput_dataset(results: dict[tuple[int, int], dict[str, float]]) -> xr.D
     )
 
 
-def _two_sphere_impact(e: float, dt_fraction: float, wall: bool, k: float = 1000.0):
-    """Head-on impact at 1 m/s; returns (measured e, contact duration, analytic t_c, dt)."""
-    r = 1.4e-3
-    density = 1000.0
-    m = density * 4.0 / 3.0 * math.pi * r**3
-    m_eff = m if wall else 0.5 * m
-    eta = damping_from_restitution(e, m_eff, k)
-    t_c = contact_time(k, m_eff, eta)
-    dt = t_c * dt_fraction
-    common = {
-        "stiffness_normal": k, "friction": 0.0, "cohesion": 0.0, "restitution_pp": e,
-        "restitution_pw": e, "time_step": dt, "gravity": (0.0, 0.0, 0.0), "skin": r,
-    }  # fmt: skip
-    from attrition.dem.scene import new_state
+def accuracy_sweep(
+    *, restitutions: list[float], dt_fractions: list[float], box_contact_times: float,
+    box_particles: int, seed: int,
+) -> xr.Dataset:  # fmt: skip
+    """Run time against error as dt varies: restitution error of a head-on particle-wall impact
+    and relative energy drift of the elastic frictionless periodic box over a fixed simulated
+    time (``box_contact_times`` contact times), with that run's stepping seconds."""
+    from attrition.dem.engine import run
+    from attrition.dem.scene import time_step_limit
+    from attrition.dem.verification import RADIUS, head_on_impact
 
-    if wall:
-        scene = Scene(
-            geometry="pipe", length=0.05, pipe_diameter=0.04, periodic=False, bottom_wall=True,
-            **common,
-        )  # fmt: skip
-        pos = np.array([[0.0, 0.0, r + 0.37 * dt]])
-        vel = np.array([[0.0, 0.0, -1.0]])
-    else:
-        scene = Scene(geometry="box", length=0.03, box_width=0.03, **common)
-        gap = 0.37 * dt
-        pos = np.array([[0.015, 0.015, 0.015 - r - gap / 2], [0.015, 0.015, 0.015 + r + gap / 2]])
-        vel = np.array([[0.0, 0.0, 0.5], [0.0, 0.0, -0.5]])
-    state = new_state(scene, pos, vel, np.full(len(pos), r), density)
-    n_steps = round(3.0 * t_c / dt)
-    touching = []
-    for _ in range(n_steps):
-        advance(state, scene, n_steps=1)
-        if wall:
-            touching.append(state.position[0, 2] < r)
-        else:
-            touching.append(state.position[1, 2] - state.position[0, 2] < 2 * r)
-    if wall:
-        e_measured = state.velocity[0, 2] / 1.0
-    else:
-        e_measured = (state.velocity[1, 2] - state.velocity[0, 2]) / 1.0
-    duration = float(np.count_nonzero(touching)) * dt
-    return e_measured, duration, t_c, dt
-
-
-def accuracy_sweep(restitutions: list[float], fractions: list[float]) -> xr.Dataset:
-    """Restitution error against dt / t_c (particle-wall head-on impact)."""
-    err = np.zeros((len(restitutions), len(fractions)))
+    err = np.zeros((len(restitutions), len(dt_fractions)))
     for a, e in enumerate(restitutions):
-        for b, f in enumerate(fractions):
-            measured, _, _, _ = _two_sphere_impact(e, f, wall=True)
-            err[a, b] = abs(measured - e) / e
+        for b, f in enumerate(dt_fractions):
+            result = head_on_impact(e, wall=True, dt_fraction=f)
+            err[a, b] = abs(result.restitution - e) / e
+    drift = np.zeros(len(dt_fractions))
+    seconds = np.zeros(len(dt_fractions))
+    width = 10.0 * RADIUS * (box_particles / 60.0) ** (1.0 / 3.0)
+    for b, f in enumerate(dt_fractions):
+        probe = Scene(geometry="box", length=width, box_width=width, friction=0.0,
+                      restitution_pp=1.0, restitution_pw=1.0, gravity=(0.0, 0.0, 0.0),
+                      skin=0.5 * RADIUS)  # fmt: skip
+        state = insert_particles(
+            probe, n_particles=box_particles, diameter=2 * RADIUS, density=1000.0, seed=seed,
+            velocity_spread=(0.3, 0.3, 0.3),
+        )  # fmt: skip
+        t_c, _ = time_step_limit(probe, float(state.mass.min()))
+        scene = Scene(**{**probe.__dict__, "time_step": f * t_c})
+        n_steps = round(box_contact_times / f)
+        record = run(state, scene, n_steps=n_steps, record_every=max(n_steps // 200, 1))
+        energy = np.array([d["kinetic_energy"] + d["elastic_energy"] for d in record.diagnostics])
+        tenth = max(len(energy) // 10, 1)
+        drift[b] = abs(energy[-tenth:].mean() - energy[:tenth].mean()) / energy.mean()
+        seconds[b] = record.wall_seconds
     return xr.Dataset(
         {
             "restitution_error": (
-                ("restitution", "dt_fraction"),
-                err,
-                {"units": "1", "long_name": "relative error of the coefficient of restitution"},
-            )
+                ("restitution", "dt_fraction"), err,
+                {"units": "1", "long_name": "relative error of e, head-on particle-wall impact"},
+            ),
+            "energy_drift": (
+                "dt_fraction", drift,
+                {"units": "1", "long_name": "relative energy drift, elastic periodic box"},
+            ),
+            "box_run_seconds": (
+                "dt_fraction", seconds,
+                {"units": "s", "long_name": "run time of the elastic box over the fixed time"},
+            ),
         },
         coords={
             "restitution": (
-                "restitution",
-                restitutions,
-                {"units": "1", "long_name": "requested e"},
+                "restitution", restitutions, {"units": "1", "long_name": "requested e"}
             ),
-            "dt_fraction": ("dt_fraction", fractions, {"units": "1", "long_name": "dt / t_c"}),
+            "dt_fraction": ("dt_fraction", dt_fractions, {"units": "1", "long_name": "dt / t_c"}),
         },
-    )
+        attrs={"box_particles": box_particles, "box_contact_times": box_contact_times},
+    )  # fmt: skip

@@ -1,0 +1,94 @@
+"""Verbs of the DEM stage: ``dem-benchmark`` (throughput, split and cost against accuracy of the
+engine on the paper's pipe, Eqs. 4-9)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import xarray as xr
+
+from attrition.config import load_config
+from attrition.netcdf import write_dataset
+
+EQUATIONS = (
+    "Eqs. 4-5 (translation and rotation of each particle)",
+    "Eqs. 6-9 (linear spring-dashpot contacts with Coulomb sliding and cohesion)",
+)
+
+
+def _dem_benchmark(args: argparse.Namespace) -> int:
+    from attrition.dem import benchmark
+
+    config = load_config(args.config)["dem"]
+    scene_cfg = config["scene"]
+    bench = config["benchmark"]
+    particles = args.particles or bench["particles"]
+    threads = args.threads or bench["threads"]
+    steps = args.steps or bench["steps"]
+    results = {}
+    for n in particles:
+        scene, insertion = benchmark.benchmark_scene(scene_cfg, n)
+        for t in threads:
+            r = benchmark.throughput(
+                scene, insertion, steps=steps, threads=t, split_steps=bench["split_steps"]
+            )
+            results[(n, t)] = r
+            print(
+                f"dem benchmark: N = {n}, threads = {t}: {r['loop_rate']:.3g} particle-steps/s "
+                f"(loop), {r['process_rate']:.3g} (process); per step: neighbours "
+                f"{r['split_neighbours'] * 1e6:.2f} us, pairs {r['split_pairs'] * 1e6:.2f} us, "
+                f"walls {r['split_walls'] * 1e6:.2f} us, integration "
+                f"{r['split_integration'] * 1e6:.2f} us",
+                file=sys.stderr,
+            )
+    ds = benchmark.throughput_dataset(results)
+    acc = bench["accuracy"]
+    if not args.skip_accuracy:
+        sweep = benchmark.accuracy_sweep(
+            restitutions=acc["restitutions"], dt_fractions=acc["dt_fractions"],
+            box_contact_times=acc["box_contact_times"], box_particles=acc["box_particles"],
+            seed=scene_cfg["seed"],
+        )  # fmt: skip
+        for f, drift in zip(sweep.dt_fraction.values, sweep.energy_drift.values, strict=True):
+            errs = ", ".join(
+                f"e={e}: {v:.2e}"
+                for e, v in zip(
+                    sweep.restitution.values,
+                    sweep.restitution_error.sel(dt_fraction=f).values,
+                    strict=True,
+                )
+            )
+            print(
+                f"dem accuracy: dt = t_c x {f}: energy drift {drift:.2e}; {errs}", file=sys.stderr
+            )
+        ds = xr.merge([ds, sweep], combine_attrs="drop_conflicts")
+    ds.attrs["steps"] = steps
+    ds.attrs["kernels"] = "serial Numba kernels; the threads axis sets numba.set_num_threads"
+    write_dataset(
+        ds,
+        args.out,
+        title="DEM engine throughput (particle-steps per second), its split, and cost vs error",
+        config={"dem": config, "particles": particles, "threads": threads, "steps": steps},
+        equations=EQUATIONS,
+    )
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "dem-benchmark",
+        help="throughput and accuracy of the DEM engine on the paper's pipe",
+        description=(
+            "Particle-steps per second on the benchmark scene of config 'dem.scene' (the pipe "
+            "lengthened with N at constant solid fraction), the split of a step, and "
+            "restitution error and energy drift against the time step."
+        ),
+    )
+    p.add_argument("--config", required=True, help="config/config.yaml (its 'dem' section)")
+    p.add_argument("--out", required=True, help="netCDF file to write")
+    p.add_argument("--particles", type=int, nargs="+", help="override dem.benchmark.particles")
+    p.add_argument("--threads", type=int, nargs="+", help="override dem.benchmark.threads")
+    p.add_argument("--steps", type=int, help="override dem.benchmark.steps")
+    p.add_argument("--skip-accuracy", action="store_true", help="throughput only")
+    p.set_defaults(handler=_dem_benchmark)
