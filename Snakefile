@@ -11,6 +11,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/literature.smk"
 include: "workflow/rules/gas.smk"
+include: "workflow/rules/dem.smk"
 
 
 rule all:
@@ -19,3 +20,4 @@ rule all:
         model_targets,
         literature_targets,
         gas_targets,
+        dem_targets,

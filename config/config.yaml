@@ -69,3 +69,35 @@ gas:
       particle_density: 1000.0
       particle_speed: 12.75
       steps: 200
+
+dem:
+  scene:
+    n_particles: 1000
+    diameter: 2.8e-3
+    density: 1000.0
+    pipe_diameter: 0.04
+    pipe_length: 1.0
+    stiffness_normal: 1000.0
+    stiffness_tangential: 285.7142857142857
+    friction: 0.3
+    cohesion: 0.0
+    restitution_pp: 0.3
+    restitution_pw: 0.3
+    tangential_damping_ratio: 0.5
+    time_step: 1.0e-5
+    gravity: [0.0, 0.0, -9.81]
+    skin: 2.8e-3
+    overlap_limit: 0.1
+    seed: 20051030
+    velocity_mean: [0.0, 0.0, 10.0]
+    velocity_spread: [1.0, 1.0, 1.0]
+  benchmark:
+    particles: [1000, 10000, 100000]
+    threads: [1]
+    steps: 20000
+    split_steps: 2000
+    accuracy:
+      restitutions: [0.06, 0.3, 0.4, 0.9]
+      dt_fractions: [0.05, 0.02, 0.01, 0.005]
+      box_particles: 60
+      box_contact_times: 400

@@ -4,7 +4,7 @@ description: >-
   is validated before any rule runs.
 type: object
 additionalProperties: false
-required: [model, literature, gas]
+required: [model, literature, gas, dem]
 properties:
   model:
     description: The diffusion model of Eqs. 1-3, its exact evaluation and its verification.
@@ -315,3 +315,173 @@ properties:
                 description: Gas steps timed.
                 type: integer
                 minimum: 1
+  dem:
+    description: >-
+      The DEM engine (Eqs. 4-9, attrition.dem) and its benchmark: the paper's pipe of Fig. 3
+      (1000 spheres of 2.8 mm in a vertical pipe 1.0 m long and 0.04 m across, periodic along
+      it), with no gas.
+    type: object
+    additionalProperties: false
+    required: [scene, benchmark]
+    properties:
+      scene:
+        description: >-
+          The benchmark scene. Values the paper gives are its own (number, diameter, pipe,
+          restitution 0.3 of its Fig. 3 cases); the others are chosen here, each with its reason.
+        type: object
+        additionalProperties: false
+        required: [n_particles, diameter, density, pipe_diameter, pipe_length, stiffness_normal,
+                   stiffness_tangential, friction, cohesion, restitution_pp, restitution_pw,
+                   tangential_damping_ratio, time_step, gravity, skin, overlap_limit, seed,
+                   velocity_mean, velocity_spread]
+        properties:
+          n_particles:
+            description: Spheres in the 1.0 m pipe (the paper's 1000); longer pipes keep N/L.
+            type: integer
+            minimum: 1
+          diameter:
+            description: Sphere diameter (m), the paper's 2.8 mm.
+            type: number
+            exclusiveMinimum: 0
+          density:
+            description: >-
+              Solid density (kg/m^3). The paper gives none; 1000 is that of a polymer or porous
+              catalyst bead of this size, and the value the gas stage uses too.
+            type: number
+            exclusiveMinimum: 0
+          pipe_diameter:
+            description: Pipe diameter (m), the paper's 0.04.
+            type: number
+            exclusiveMinimum: 0
+          pipe_length:
+            description: Pipe length (m) for n_particles, the paper's 1.0 (periodic along z).
+            type: number
+            exclusiveMinimum: 0
+          stiffness_normal:
+            description: >-
+              Normal spring k_n (N/m, Eq. 6). The paper gives none; 1000 N/m is the soft-sphere
+              value of CFD-DEM of pneumatic conveying of mm beads (Tsuji et al. 1992 used about
+              800 N/m): overlaps stay below 10 % of the radius at the ~1 m/s relative speeds of
+              this flow, and the contact time (0.24 ms) spans 24 steps of 1e-5 s.
+            type: number
+            exclusiveMinimum: 0
+          stiffness_tangential:
+            description: >-
+              Tangential spring k_t (N/m, Eq. 7): 2/7 k_n, which makes the tangential and normal
+              oscillations of a solid sphere's contact equally fast (Schaefer et al. 1996).
+            type: number
+            exclusiveMinimum: 0
+          friction:
+            description: >-
+              tan(phi) of the Coulomb rule under Eq. 9. The paper gives none; 0.3 is the
+              usual value for glass or polymer beads against each other and steel.
+            type: number
+            minimum: 0
+          cohesion:
+            description: Cohesion c (N) of the same rule; 0 for dry, free-flowing beads.
+            type: number
+            minimum: 0
+          restitution_pp:
+            description: >-
+              Particle-particle coefficient of restitution (one of the paper's 0.06, 0.3, 0.4).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+          restitution_pw:
+            description: Particle-wall coefficient of restitution (same meaning, own dashpot).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+          tangential_damping_ratio:
+            description: eta_t / eta_n (Eq. 9); one half, as the benchmark scene prescribes.
+            type: number
+            minimum: 0
+          time_step:
+            description: >-
+              Time step (s). 1e-5 s is t_c/24 for particle-particle and t_c/34 for particle-wall
+              contacts at e = 0.3; the engine refuses anything above t_c/10.
+            type: number
+            exclusiveMinimum: 0
+          gravity:
+            description: Gravity vector (m/s^2), -9.81 along the pipe axis z.
+            type: array
+            minItems: 3
+            maxItems: 3
+            items: {type: number}
+          skin:
+            description: >-
+              Verlet skin (m); one diameter: the list is rebuilt about every 80 steps in this
+              flow (the displacement is measured against the bulk velocity) and holds ~0.3 pairs
+              per particle.
+            type: number
+            exclusiveMinimum: 0
+          overlap_limit:
+            description: A run stops when an overlap exceeds this fraction of the radius.
+            type: number
+            exclusiveMinimum: 0
+          seed:
+            description: Seed of the random insertion and initial velocities.
+            type: integer
+            minimum: 0
+          velocity_mean:
+            description: Mean initial velocity (m/s), 10 m/s up the pipe.
+            type: array
+            minItems: 3
+            maxItems: 3
+            items: {type: number}
+          velocity_spread:
+            description: Initial velocities are velocity_mean + U(-s, s) per component (m/s).
+            type: array
+            minItems: 3
+            maxItems: 3
+            items: {type: number, minimum: 0}
+      benchmark:
+        description: >-
+          Throughput (particle-steps per second) of the engine on the scene, and its cost
+          against accuracy; written to results/benchmarks/dem_throughput.nc.
+        type: object
+        additionalProperties: false
+        required: [particles, threads, steps, split_steps, accuracy]
+        properties:
+          particles:
+            description: Particle counts; the pipe is lengthened to keep the solid fraction.
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 1}
+          threads:
+            description: Numba thread counts to measure with (the kernels are serial).
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 1}
+          steps:
+            description: Time steps of the timed stepping loop (after a 50-step warm-up).
+            type: integer
+            minimum: 1
+          split_steps:
+            description: Steps of the separately timed run that splits a step into its parts.
+            type: integer
+            minimum: 1
+          accuracy:
+            description: Restitution error and energy drift as the time step varies.
+            type: object
+            additionalProperties: false
+            required: [restitutions, dt_fractions, box_particles, box_contact_times]
+            properties:
+              restitutions:
+                description: Coefficients of restitution of the head-on particle-wall impacts.
+                type: array
+                minItems: 1
+                items: {type: number, exclusiveMinimum: 0, maximum: 1}
+              dt_fractions:
+                description: Time steps as fractions of the contact time t_c.
+                type: array
+                minItems: 1
+                items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
+              box_particles:
+                description: Spheres in the elastic, frictionless periodic box (energy drift).
+                type: integer
+                minimum: 2
+              box_contact_times:
+                description: Simulated time of each box run, in contact times.
+                type: number
+                exclusiveMinimum: 0

@@ -16,6 +16,7 @@ COMMAND_MODULES = (
     "attrition.commands.model",
     "attrition.commands.literature",
     "attrition.commands.gas",
+    "attrition.commands.dem",
 )
 
 
