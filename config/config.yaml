@@ -54,8 +54,8 @@ gas:
   pressure_rtol: 1.0e-8
   pressure_maxiter: 200
   coupling:
-    interval: 10
-    hold: beta
+    interval: 25
+    hold: drag
   benchmark:
     poiseuille:
       pipe_diameter: 0.04

@@ -239,7 +239,11 @@ properties:
         required: [interval, hold]
         properties:
           interval:
-            description: Particle (DEM) steps per gas step.
+            description: >-
+              Particle (DEM) steps per gas step. 25 with the DEM's 1e-5 s step makes the gas
+              step 2.5e-4 s, inside its CFL limit (about 4e-4 s at U_s = 20 m/s with 10 mm axial
+              cells, 3.3e-4 s at cfl = 0.8) with room for faster gas; the particles' drag
+              response time (m / beta, about 0.5 s) spans thousands of gas steps.
             type: integer
             minimum: 1
           hold:

@@ -42,6 +42,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.fft
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
@@ -217,10 +218,10 @@ class SpectralPoisson:
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``K1^+ rhs`` for ``rhs`` over the fluid cells (C order, z fastest)."""
-        spectrum = np.fft.rfft(rhs.reshape(self.n2, self.nz), axis=1)
+        spectrum = scipy.fft.rfft(rhs.reshape(self.n2, self.nz), axis=1)
         parts = spectrum.view(np.float64)  # (n2, 2 modes): real arithmetic with real vectors
         parts = self.vectors @ (self.inverse * (self.vectors.T @ parts))
-        return np.fft.irfft(parts.view(np.complex128), n=self.nz, axis=1).ravel()
+        return scipy.fft.irfft(parts.view(np.complex128), n=self.nz, axis=1).ravel()
 
 
 @dataclass(frozen=True)
