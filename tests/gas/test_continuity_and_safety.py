@@ -100,3 +100,14 @@ def test_bad_parameters_name_themselves():
         GasParameters(1.2, 1e-5, 1.0, cfl=1.5)
     with pytest.raises(ValueError, match="cells_across"):
         make_grid(0.02, 0.1, 2, 4)
+
+
+def test_parameters_from_the_study_config():
+    from pathlib import Path
+
+    from attrition.config import load_config
+
+    config = load_config(Path(__file__).resolve().parents[2] / "config" / "config.yaml")
+    params = GasParameters.from_config(config["gas"])
+    assert params.fluid_density == 1.205 and params.viscosity == 1.81e-5
+    assert params.gravity[2] < 0.0

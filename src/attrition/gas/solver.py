@@ -133,6 +133,19 @@ class GasParameters:
     def kinematic_viscosity(self) -> float:
         return self.viscosity / self.fluid_density
 
+    @classmethod
+    def from_config(cls, gas: dict) -> GasParameters:
+        """From the ``gas`` section of ``config/config.yaml`` (gravity along -z)."""
+        return cls(
+            fluid_density=float(gas["fluid_density"]),
+            viscosity=float(gas["viscosity"]),
+            superficial_velocity=float(gas["superficial_velocity"]),
+            gravity=(0.0, 0.0, -float(gas["gravity"])),
+            cfl=float(gas["cfl"]),
+            pressure_rtol=float(gas["pressure_rtol"]),
+            pressure_maxiter=int(gas["pressure_maxiter"]),
+        )
+
 
 @dataclass
 class GasState:
