@@ -33,7 +33,7 @@ import numpy as np
 from attrition.gas.coupling_kernels import deposit, gather_cells, interpolate_staggered
 from attrition.gas.drag_kernels import di_felice_drag_loop
 from attrition.gas.grid import PipeGrid
-from attrition.gas.solver import GasModel, GasState
+from attrition.gas.solver import GasModel, GasState, PorosityError
 
 __all__ = [
     "CouplingParameters",
@@ -90,7 +90,10 @@ def _x0(grid: PipeGrid) -> float:
 
 
 def porosity_field(grid: PipeGrid, position: np.ndarray, radius: np.ndarray) -> np.ndarray:
-    """Cell porosity ``eps[nx, ny, nz]`` in (0, 1] of particles (1 in solid cells)."""
+    """Cell porosity ``eps[nx, ny, nz]`` in (0, 1] of particles (1 in solid cells).
+
+    Raises :class:`attrition.gas.PorosityError` (a ValueError) if a cell would reach eps <= 0.
+    """
     pos = _positions(grid, position)
     r = _per_particle("radius", radius, pos.shape[0])
     volume = (4.0 / 3.0 * np.pi * r**3)[:, None]
@@ -100,7 +103,7 @@ def porosity_field(grid: PipeGrid, position: np.ndarray, radius: np.ndarray) -> 
     eps[~grid.cell_fluid] = 1.0
     if np.any(eps <= 0.0):
         where = np.unravel_index(int(np.argmin(eps)), eps.shape)
-        raise ValueError(
+        raise PorosityError(
             f"porosity must stay in (0, 1]: cell {tuple(int(w) for w in where)} holds more "
             f"particle volume than its volume {grid.cell_weight:.6g} m^3 (eps = "
             f"{eps[where]:.6g}); use larger gas cells"
