@@ -57,3 +57,12 @@ def test_impact_log_does_not_change_the_physics():
     advance(logged, scene, n_steps=800, impacts=log)
     assert_states_equal(plain, logged)
     assert log.arrays()["time"].size > 0
+
+
+def test_parallel_particle_pass_gives_the_serial_result_bit_for_bit():
+    scene, serial = _fresh(8)
+    _, threaded = _fresh(8)
+    advance(serial, scene, n_steps=600)
+    advance(threaded, scene, n_steps=600, parallel=True)
+    assert_states_equal(serial, threaded)
+    np.testing.assert_array_equal(serial.wall_history, threaded.wall_history)

@@ -31,8 +31,9 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
         scene, insertion = benchmark.benchmark_scene(scene_cfg, n)
         for t in threads:
             r = benchmark.throughput(
-                scene, insertion, steps=steps, threads=t, split_steps=bench["split_steps"]
-            )
+                scene, insertion, steps=steps if t == 1 else min(steps, bench["parallel_steps"]),
+                threads=t, split_steps=bench["split_steps"],
+            )  # fmt: skip
             results[(n, t)] = r
             print(
                 f"dem benchmark: N = {n}, threads = {t}: {r['loop_rate']:.3g} particle-steps/s "
@@ -64,7 +65,11 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
             )
         ds = xr.merge([ds, sweep], combine_attrs="drop_conflicts")
     ds.attrs["steps"] = steps
-    ds.attrs["kernels"] = "serial Numba kernels; the threads axis sets numba.set_num_threads"
+    ds.attrs["kernels"] = (
+        "threads = 1: serial kernels; threads > 1: the per-particle pass on that many Numba "
+        "threads (numba.prange), pair pass and list builds serial"
+    )
+    ds.attrs["parallel_steps"] = bench["parallel_steps"]
     write_dataset(
         ds,
         args.out,

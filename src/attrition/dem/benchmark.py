@@ -69,7 +69,7 @@ def _loop_particles(reps, dt, pos, vel, acc, accp, force, rad, mass, im, om, al,
         kernels._particle_pass(
             False, False, dt, 0.0, pos, vel, acc, accp, force, rad, mass, im, om, al, alp,
             torque, ii, g, None, lo, hi, period, pipe, None, wh, wt, None, None, None, None,
-            None, params, nl, busy, wall_eta, 1.5 * dt * 12.0, info, ratio,
+            None, params, nl, busy, wall_eta, 1.5 * dt * 12.0, info, ratio, np.empty(pos.shape[0]),
         )  # fmt: skip
 
 
@@ -126,14 +126,16 @@ def throughput(
     split_steps: int = 2000,
 ) -> dict[str, float]:  # fmt: skip
     """Particle-steps per second of one run: stepping loop after warm-up, and whole process
-    (set-up, compilation or cache load, stepping), plus the split of a step."""
+    (set-up, compilation or cache load, stepping), plus the split of a step (serial kernels).
+    With ``threads > 1`` the per-particle pass runs on that many Numba threads."""
     process_start = time.perf_counter()
     numba.set_num_threads(threads)
+    parallel = threads > 1
     state = insert_particles(scene, **insertion)
-    advance(state, scene, n_steps=warmup_steps)
+    advance(state, scene, n_steps=warmup_steps, parallel=parallel)
     rebuilds_before = state.neighbours.rebuilds
     t0 = time.perf_counter()
-    advance(state, scene, n_steps=steps)
+    advance(state, scene, n_steps=steps, parallel=parallel)
     loop = time.perf_counter() - t0
     process = time.perf_counter() - process_start
     n = state.n_particles

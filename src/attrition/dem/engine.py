@@ -106,6 +106,7 @@ class ImpactLog:
 
 _EMPTY_HIST = np.zeros((0, 3))
 _EMPTY_TOUCH = np.zeros(0, np.uint8)
+_PARALLEL = np.zeros(1)
 
 
 def _work(state: ParticleState, name: str, shape, dtype=np.float64) -> np.ndarray:
@@ -130,11 +131,13 @@ def advance(
     impacts: ImpactLog | None = None,
     failure_checkpoint: str | os.PathLike[str] | None = None,
     timers: np.ndarray | None = None,
+    parallel: bool = False,
 ) -> int:
     """Advance ``state`` in place by ``n_steps`` time steps; return the neighbour-list rebuilds.
 
     ``timers`` (uint64 array of ``kernels.N_TIMERS``; benchmarks only) compiles in cycle
-    counters around the parts of a step.
+    counters around the parts of a step. ``parallel`` runs the per-particle pass on
+    ``numba.get_num_threads()`` threads (same result bit for bit; not with ``impacts``).
 
     Raises ValueError for bad arguments or a time step above ``t_c/10``, and
     :class:`SimulationError` when an overlap exceeds the scene's limit or the state is not finite.
@@ -157,6 +160,8 @@ def advance(
         external_force = np.ascontiguousarray(external_force)
     if scene.has_friction and (state.wall_history is None or state.neighbours.pair_history is None):
         raise ValueError("the scene has friction but the state carries no tangential histories")
+    if parallel and impacts is not None:
+        raise ValueError("parallel = True cannot record impacts (the event buffer is serial)")
     if impacts is not None and state.wall_touch is None:
         state.wall_touch = np.zeros((n, 3), np.uint8)
     rotation = scene.has_friction
@@ -196,6 +201,7 @@ def advance(
             nl.pair_touch if rotation else _EMPTY_TOUCH,
             state.wall_history if rotation else None, wall_touch,
             *buffers, params, nl.bookkeeping, wall_eta, info, ratio, timers,
+            _PARALLEL if parallel else None,
         )  # fmt: skip
         nl.offsets, nl.index = offsets, index
         if rotation:

@@ -27,6 +27,7 @@ compile time, so no switch is tested per particle per step.
 from __future__ import annotations
 
 import math
+import types as pytypes
 
 import numba
 import numpy as np
@@ -292,7 +293,7 @@ def _particle_pass(
     omega, alpha, alpha_prev, torque, inv_inertia,
     gravity, external, lo, hi, period, pipe, end_walls,
     wall_hist, wall_touch, ev_time, ev_index, ev_wall, ev_speed, ev_count,
-    params, nl, busy, wall_eta, wall_margin, info, ratio,
+    params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf,
 ):  # fmt: skip
     """Walls, external force, gravity; the kick that ends this step; unless ``last``, the next
     step's kick and drift, periodic wrap and the largest speed relative to the list's reference.
@@ -320,7 +321,7 @@ def _particle_pass(
     cohesion = params[P_COHESION]
     overlap_limit = params[P_OVERLAP_LIMIT]
     dev2 = 0.0
-    for i in range(n):
+    for i in numba.prange(n):
         x = pos[i, 0]
         y = pos[i, 1]
         z = pos[i, 2]
@@ -433,6 +434,7 @@ def _particle_pass(
             wtz += wf[5]
         b = busy[i]
         rotating = False
+        d2 = 0.0
         if full or b != 0 or touching:
             fx = force[i, 0]
             fy = force[i, 1]
@@ -512,12 +514,30 @@ def _particle_pass(
             ex = vx - vrx
             ey = vy - vry
             ez = vz - vrz
-            dev2 = max(dev2, ex * ex + ey * ey + ez * ez)
+            d2 = ex * ex + ey * ey + ez * ez
             if rotating:
                 omega[i, 0] = (omega[i, 0] + h * bx) + h * bx
                 omega[i, 1] = (omega[i, 1] + h * by) + h * by
                 omega[i, 2] = (omega[i, 2] + h * bz) + h * bz
+        devbuf[i] = d2
+    for i in range(n):
+        dev2 = max(dev2, devbuf[i])
     return math.sqrt(dev2)
+
+
+def _compiled_copy(dispatcher, name: str, **options):
+    """The same Python function compiled again under another name (its own cache entry)."""
+    py = dispatcher.py_func
+    f = pytypes.FunctionType(py.__code__, py.__globals__, name, py.__defaults__, py.__closure__)
+    f.__qualname__ = name
+    f.__doc__ = py.__doc__
+    return numba.njit(cache=True, **options)(f)
+
+
+# The per-particle pass on several threads (numba.prange; no event buffer, whose counter the
+# threads would share). Every particle's update is independent and the one reduction is a
+# maximum, so it gives the serial pass's result bit for bit.
+_particle_pass_parallel = _compiled_copy(_particle_pass, "_particle_pass_parallel", parallel=True)
 
 
 @numba.njit(cache=True)
@@ -567,7 +587,7 @@ def run_chunk(
     gravity, external, lo, hi, period, grid_lo, grid_hi, pipe, end_walls,
     offsets, index, pair_hist, pair_touch, wall_hist, wall_touch,
     ev_time, ev_index, ev_wall, ev_speed, ev_count,
-    params, nl, wall_eta, info, ratio, timers,
+    params, nl, wall_eta, info, ratio, timers, parallel,
 ):  # fmt: skip
     """Advance ``n_steps`` steps from a whole-step state; return the (possibly rebuilt) list.
 
@@ -587,6 +607,7 @@ def run_chunk(
     if n_steps <= 0:
         return offsets, index, pair_hist, pair_touch
     busy = np.zeros(n, np.uint8)
+    devbuf = np.empty(n)
     vref_speed = math.sqrt(nl[NL_VREF_X] ** 2 + nl[NL_VREF_Y] ** 2 + nl[NL_VREF_Z] ** 2)
     dev = _first_half(dt, pos, vel, acc, omega, alpha, lo, hi, period, nl)
     nl[NL_ACCUM] += dt * dev
@@ -626,13 +647,22 @@ def run_chunk(
             if ev_count[0] + 3 * n > ev_time.size:
                 last = True
         wall_margin = 1.5 * dt * (vref_speed + dev) + 1e-12
-        dev = _particle_pass(
-            last, s == 0, dt, t, pos, vel, acc, acc_prev, force, radius, mass, inv_mass,
-            omega, alpha, alpha_prev, torque, inv_inertia,
-            gravity, external, lo, hi, period, pipe, end_walls,
-            wall_hist, wall_touch, ev_time, ev_index, ev_wall, ev_speed, ev_count,
-            params, nl, busy, wall_eta, wall_margin, info, ratio,
-        )  # fmt: skip
+        if parallel is not None:
+            dev = _particle_pass_parallel(
+                last, s == 0, dt, t, pos, vel, acc, acc_prev, force, radius, mass, inv_mass,
+                omega, alpha, alpha_prev, torque, inv_inertia,
+                gravity, external, lo, hi, period, pipe, end_walls,
+                wall_hist, wall_touch, None, None, None, None, None,
+                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf,
+            )  # fmt: skip
+        else:
+            dev = _particle_pass(
+                last, s == 0, dt, t, pos, vel, acc, acc_prev, force, radius, mass, inv_mass,
+                omega, alpha, alpha_prev, torque, inv_inertia,
+                gravity, external, lo, hi, period, pipe, end_walls,
+                wall_hist, wall_touch, ev_time, ev_index, ev_wall, ev_speed, ev_count,
+                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf,
+            )  # fmt: skip
         if timers is not None:
             timers[T_PARTICLES] += cycle_counter() - c2
         info[I_STEPS] = s + 1
