@@ -93,8 +93,9 @@ dem:
     velocity_spread: [1.0, 1.0, 1.0]
   benchmark:
     particles: [1000, 10000, 100000]
-    threads: [1]
+    threads: [1, 2]
     steps: 20000
+    parallel_steps: 2000
     split_steps: 2000
     accuracy:
       restitutions: [0.06, 0.3, 0.4, 0.9]

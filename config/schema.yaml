@@ -445,7 +445,7 @@ properties:
           against accuracy; written to results/benchmarks/dem_throughput.nc.
         type: object
         additionalProperties: false
-        required: [particles, threads, steps, split_steps, accuracy]
+        required: [particles, threads, steps, parallel_steps, split_steps, accuracy]
         properties:
           particles:
             description: Particle counts; the pipe is lengthened to keep the solid fraction.
@@ -453,10 +453,18 @@ properties:
             minItems: 1
             items: {type: integer, minimum: 1}
           threads:
-            description: Numba thread counts to measure with (the kernels are serial).
+            description: >-
+              Numba thread counts to measure with: 1 runs the serial kernels, more run the
+              per-particle pass on that many threads.
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
+          parallel_steps:
+            description: >-
+              Steps of the timed loop with more than one thread (bounded: on a shared machine a
+              per-step fork-join can cost milliseconds).
+            type: integer
+            minimum: 1
           steps:
             description: Time steps of the timed stepping loop (after a 50-step warm-up).
             type: integer
