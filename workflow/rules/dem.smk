@@ -2,9 +2,7 @@
 # paper's pipe (no gas).
 
 
-def dem_targets(wildcards):
-    """Results of the DEM stage."""
-    return ["results/benchmarks/dem_throughput.nc"]
+include: "dem_inputs.smk"
 
 
 rule dem_benchmark:

@@ -1,0 +1,6 @@
+# Named input functions of the DEM stage (kept apart from its rules, as the linter asks).
+
+
+def dem_targets(wildcards):
+    """Results of the DEM stage (Eqs. 4-9): the engine's throughput and accuracy."""
+    return ["results/benchmarks/dem_throughput.nc"]
