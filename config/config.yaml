@@ -49,12 +49,12 @@ gas:
   superficial_velocity: 20.0
   grid:
     cells_across: 8
-    axial_cells: 100
+    axial_cells: 50
   cfl: 0.8
   pressure_rtol: 1.0e-8
   pressure_maxiter: 200
   coupling:
-    interval: 25
+    interval: 50
     hold: drag
   benchmark:
     poiseuille:

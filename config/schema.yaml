@@ -213,7 +213,13 @@ properties:
             type: integer
             minimum: 3
           axial_cells:
-            description: Cells along the pipe length; 100 gives 10 mm cells along the 1 m pipe.
+            description: >-
+              Cells along the pipe length; 50 gives 20 mm (7 particle diameters) along the 1 m
+              pipe. The explicit gas step is limited by the axial CFL number (u_z dt / hz), so
+              halving hz halves the gas step and doubles the cells: measured on one core with
+              1000 moving particles, 8 x 50 cells cost 6.7 s of gas and coupling per simulated
+              second at dt = 5e-4 s, 8 x 100 cells 20.6 s at 2.5e-4 s (attrition gas-benchmark
+              times the configured grid). 50 keeps the 5 s development run near 35 s of gas.
             type: integer
             minimum: 1
       cfl:
@@ -240,10 +246,11 @@ properties:
         properties:
           interval:
             description: >-
-              Particle (DEM) steps per gas step. 25 with the DEM's 1e-5 s step makes the gas
-              step 2.5e-4 s, inside its CFL limit (about 4e-4 s at U_s = 20 m/s with 10 mm axial
-              cells, 3.3e-4 s at cfl = 0.8) with room for faster gas; the particles' drag
-              response time (m / beta, about 0.5 s) spans thousands of gas steps.
+              Particle (DEM) steps per gas step. 50 with the DEM's 1e-5 s step makes the gas
+              step 5e-4 s, inside its CFL limit (about 8e-4 s at U_s = 20 m/s with 20 mm axial
+              cells, 6.3e-4 s at cfl = 0.8; use 25 with 10 mm cells); a particle moves a third
+              of an axial cell per gas step, and its drag response time (m / beta, about 0.5 s)
+              spans a thousand gas steps.
             type: integer
             minimum: 1
           hold:
