@@ -19,8 +19,10 @@ rates are sums of face fluxes over the face areas ``h^2`` (exact for continuity,
 because the velocity vanishes at the wall) referred to the true area ``pi R^2``. ``theta`` is
 bounded below by ``THETA_MIN`` (a wall shift of at most ``THETA_MIN * h`` at few nodes) so that
 the explicit viscous limit, which shrinks like ``theta``, stays finite. Measured on Poiseuille
-flow (:mod:`attrition.gas.benchmark`): the pressure gradient and the profile converge at order
-about 2 or better.
+flow (:mod:`attrition.gas.benchmark`, 8 to 32 cells across): the errors of the pressure gradient
+and of the profile fall from 1e-2 to 1e-4 at a fitted order of about 3 (the scheme's nominal
+order is 2), not monotonically, since the staircase's fit to the circle varies from grid to
+grid.
 
 Staggered unknowns (indices ``i, j, k`` of cells; ``x_i = -R - h + (i + 1/2) h``):
 

@@ -30,6 +30,10 @@ porosity uniform over the grid the preconditioner is exact and used alone. The c
 the projected response to a uniform axial velocity, scaled to hit the flow rate, and books it
 as a change of ``G``.
 
+The gas stress is the molecular viscosity of Eq. 16 alone: the paper names no turbulence
+model, although its pipe flow (Re_D = 5e4 at 20 m/s) is turbulent; on the coarse grid the
+first-order upwind advection adds a numerical diffusion of order |u| h / 2.
+
 Steady states do not depend on dt (a property of the Chorin splitting with explicit terms).
 The explicit step is stable for ``dt (sum_d |u_d| / h_d + nu * diag) <= 1`` at every node
 (advection CFL plus viscous limit; :func:`stability_limits`); every step checks it, with the
