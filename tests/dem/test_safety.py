@@ -89,3 +89,19 @@ def test_bad_external_force_shape_is_refused():
     state = insert_particles(scene, n_particles=4, diameter=D, density=RHO, seed=2)
     with pytest.raises(ValueError, match="external_force"):
         advance(state, scene, n_steps=1, external_force=np.zeros((3, 3)))
+
+
+def test_shipped_benchmark_scene_is_valid_and_its_time_step_allowed():
+    from pathlib import Path
+
+    from attrition.config import load_config
+    from attrition.dem.benchmark import benchmark_scene
+
+    root = Path(__file__).resolve().parents[2]
+    section = load_config(root / "config" / "config.yaml")["dem"]["scene"]
+    scene, insertion = benchmark_scene(section, 200)
+    assert scene.length == pytest.approx(0.2 * section["pipe_length"])
+    mass = RHO * np.pi / 6 * section["diameter"] ** 3
+    t_c, limit = time_step_limit(scene, mass)
+    assert scene.time_step <= limit
+    assert t_c / scene.time_step > 20  # the contact is resolved by > 20 steps

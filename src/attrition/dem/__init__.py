@@ -7,8 +7,23 @@ kernels` (the compiled loops), :mod:`~attrition.dem.engine` (running, safety, di
 :mod:`~attrition.dem.output` (xarray datasets), :mod:`~attrition.dem.benchmark`.
 """
 
-from attrition.dem.engine import ImpactLog, SimulationError, advance, diagnostics, run
-from attrition.dem.scene import Scene, check_time_step, insert_particles, time_step_limit
+from attrition.dem.engine import (
+    ImpactLog,
+    SimulationError,
+    advance,
+    diagnostics,
+    remove_particles,
+    run,
+    set_radius,
+)
+from attrition.dem.scene import (
+    Scene,
+    check_time_step,
+    insert_particles,
+    new_state,
+    rebuild_neighbours,
+    time_step_limit,
+)
 from attrition.dem.state import ParticleState, load_checkpoint, save_checkpoint
 
 __all__ = [
@@ -21,7 +36,11 @@ __all__ = [
     "diagnostics",
     "insert_particles",
     "load_checkpoint",
+    "new_state",
+    "rebuild_neighbours",
+    "remove_particles",
     "run",
     "save_checkpoint",
+    "set_radius",
     "time_step_limit",
 ]

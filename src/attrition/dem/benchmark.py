@@ -49,6 +49,7 @@ def benchmark_scene(config: dict, n_particles: int) -> tuple[Scene, dict]:
         time_step=b["time_step"],
         gravity=tuple(b["gravity"]),
         skin=b["skin"],
+        overlap_limit=b["overlap_limit"],
     )
     insertion = {
         "n_particles": n_particles,
@@ -65,11 +66,13 @@ def benchmark_scene(config: dict, n_particles: int) -> tuple[Scene, dict]:
 def _loop_particles(reps, dt, pos, vel, acc, accp, force, rad, mass, im, om, al, alp, torque,
                     ii, g, lo, hi, period, pipe, wh, wt, params, nl, busy, wall_eta, info,
                     ratio):  # fmt: skip
+    devbuf = np.empty(pos.shape[0])
+    rmax = rad.max()
     for _ in range(reps):
         kernels._particle_pass(
             False, False, dt, 0.0, pos, vel, acc, accp, force, rad, mass, im, om, al, alp,
             torque, ii, g, None, lo, hi, period, pipe, None, wh, wt, None, None, None, None,
-            None, params, nl, busy, wall_eta, 1.5 * dt * 12.0, info, ratio, np.empty(pos.shape[0]),
+            None, params, nl, busy, wall_eta, 1.5 * dt * 12.0, info, ratio, devbuf, rmax,
         )  # fmt: skip
 
 

@@ -20,8 +20,16 @@ inside one compiled call (:func:`run_chunk`); the neighbour list is rebuilt insi
 
 Specialisation: everything a scene does not have is passed as ``None`` (no rotation arrays for a
 frictionless scene, no tangential histories, no pipe, no end walls, no external force, no event
-buffer). Numba compiles one version per combination and removes the ``is None`` branches at
-compile time, so no switch is tested per particle per step.
+buffer, no timers). Numba compiles one version per combination and removes the ``is None``
+branches at compile time, so no switch is tested per particle per step.
+
+Free flight is cheap: a particle with no contact in this step or the two before skips the force
+and acceleration bookkeeping (its acceleration is the stored free one), which leaves only the
+kick, drift, wrap and list bound; that is most particles in a dilute flow.
+
+Threads: ``_particle_pass_parallel`` is the same per-particle pass under ``numba.prange`` (bit
+for bit the serial result); the pair pass and list builds stay serial (the pair pass writes both
+particles of a pair).
 """
 
 from __future__ import annotations
@@ -58,6 +66,9 @@ STATUS_OK, STATUS_OVERLAP, STATUS_EVENTS_FULL = 0, 1, 2
 T_PAIRS, T_PARTICLES, T_NEIGHBOURS = range(3)
 N_TIMERS = 3
 WALL_PIPE, WALL_BOTTOM, WALL_TOP = 0, 1, 2
+# compile-time switch of the per-particle pass: True only in its multi-threaded copy, where the
+# largest relative speed is reduced through a buffer (Numba's prange cannot reduce it in place)
+_PARALLEL = False
 
 
 @intrinsic
@@ -293,7 +304,7 @@ def _particle_pass(
     omega, alpha, alpha_prev, torque, inv_inertia,
     gravity, external, lo, hi, period, pipe, end_walls,
     wall_hist, wall_touch, ev_time, ev_index, ev_wall, ev_speed, ev_count,
-    params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf,
+    params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf, radius_max,
 ):  # fmt: skip
     """Walls, external force, gravity; the kick that ends this step; unless ``last``, the next
     step's kick and drift, periodic wrap and the largest speed relative to the list's reference.
@@ -321,11 +332,14 @@ def _particle_pass(
     cohesion = params[P_COHESION]
     overlap_limit = params[P_OVERLAP_LIMIT]
     dev2 = 0.0
+    inner_free = -1.0
+    if pipe is not None:
+        inner_free = pipe[0] - radius_max - wall_margin
     for i in numba.prange(n):
         x = pos[i, 0]
         y = pos[i, 1]
         z = pos[i, 2]
-        r = radius[i]
+        r = 0.0
         wfx = 0.0
         wfy = 0.0
         wfz = 0.0
@@ -338,12 +352,12 @@ def _particle_pass(
                 if pipe is None:
                     continue
                 rho2 = x * x + y * y
-                inner = pipe[0] - r - wall_margin
-                if inner > 0.0 and rho2 <= inner * inner:
+                if inner_free > 0.0 and rho2 <= inner_free * inner_free:
                     if wall_touch is not None:
                         if wall_touch[i, wall]:
                             wall_touch[i, wall] = 0
                     continue
+                r = radius[i]
                 rho = math.sqrt(rho2)
                 nz = 0.0
                 if rho > 0.0:
@@ -360,16 +374,18 @@ def _particle_pass(
                 nx = 0.0
                 ny = 0.0
                 if wall == WALL_BOTTOM:
-                    delta = end_walls[0] - z + r
+                    reach = end_walls[0] - z + radius_max
                     nz = -1.0
                 else:
-                    delta = z + r - end_walls[1]
+                    reach = z + radius_max - end_walls[1]
                     nz = 1.0
-                if delta <= -wall_margin:
+                if reach <= -wall_margin:
                     if wall_touch is not None:
                         if wall_touch[i, wall]:
                             wall_touch[i, wall] = 0
                     continue
+                r = radius[i]
+                delta = reach - radius_max + r
             vpx = vel[i, 0] + h * (2.0 * acc[i, 0] - acc_prev[i, 0])
             vpy = vel[i, 1] + h * (2.0 * acc[i, 1] - acc_prev[i, 1])
             vpz = vel[i, 2] + h * (2.0 * acc[i, 2] - acc_prev[i, 2])
@@ -482,9 +498,15 @@ def _particle_pass(
             else:
                 busy[i] = (2 if (b & 1) or touching else 0) | ((b & 2) << 1)
         else:
-            ax = acc[i, 0]
-            ay = acc[i, 1]
-            az = acc[i, 2]
+            if external is not None:
+                ax = acc[i, 0]
+                ay = acc[i, 1]
+                az = acc[i, 2]
+            else:
+                # the stored free acceleration is 0 * inv_mass + g = g exactly
+                ax = gx
+                ay = gy
+                az = gz
             bx = 0.0
             by = 0.0
             bz = 0.0
@@ -515,20 +537,26 @@ def _particle_pass(
             ey = vy - vry
             ez = vz - vrz
             d2 = ex * ex + ey * ey + ez * ez
+            if not _PARALLEL:
+                dev2 = max(dev2, d2)
             if rotating:
                 omega[i, 0] = (omega[i, 0] + h * bx) + h * bx
                 omega[i, 1] = (omega[i, 1] + h * by) + h * by
                 omega[i, 2] = (omega[i, 2] + h * bz) + h * bz
-        devbuf[i] = d2
-    for i in range(n):
-        dev2 = max(dev2, devbuf[i])
+        if _PARALLEL:
+            devbuf[i] = d2
+    if _PARALLEL:
+        for i in range(n):
+            dev2 = max(dev2, devbuf[i])
     return math.sqrt(dev2)
 
 
-def _compiled_copy(dispatcher, name: str, **options):
-    """The same Python function compiled again under another name (its own cache entry)."""
+def _compiled_copy(dispatcher, name: str, constants: dict, **options):
+    """The same Python function compiled again under another name (its own cache entry), with
+    some of its global constants replaced (Numba freezes globals at compile time)."""
     py = dispatcher.py_func
-    f = pytypes.FunctionType(py.__code__, py.__globals__, name, py.__defaults__, py.__closure__)
+    scope = {**py.__globals__, **constants}
+    f = pytypes.FunctionType(py.__code__, scope, name, py.__defaults__, py.__closure__)
     f.__qualname__ = name
     f.__doc__ = py.__doc__
     return numba.njit(cache=True, **options)(f)
@@ -537,7 +565,9 @@ def _compiled_copy(dispatcher, name: str, **options):
 # The per-particle pass on several threads (numba.prange; no event buffer, whose counter the
 # threads would share). Every particle's update is independent and the one reduction is a
 # maximum, so it gives the serial pass's result bit for bit.
-_particle_pass_parallel = _compiled_copy(_particle_pass, "_particle_pass_parallel", parallel=True)
+_particle_pass_parallel = _compiled_copy(
+    _particle_pass, "_particle_pass_parallel", {"_PARALLEL": True}, parallel=True
+)
 
 
 @numba.njit(cache=True)
@@ -608,6 +638,9 @@ def run_chunk(
         return offsets, index, pair_hist, pair_touch
     busy = np.zeros(n, np.uint8)
     devbuf = np.empty(n)
+    radius_max = 0.0
+    for i in range(n):
+        radius_max = max(radius_max, radius[i])
     vref_speed = math.sqrt(nl[NL_VREF_X] ** 2 + nl[NL_VREF_Y] ** 2 + nl[NL_VREF_Z] ** 2)
     dev = _first_half(dt, pos, vel, acc, omega, alpha, lo, hi, period, nl)
     nl[NL_ACCUM] += dt * dev
@@ -653,7 +686,7 @@ def run_chunk(
                 omega, alpha, alpha_prev, torque, inv_inertia,
                 gravity, external, lo, hi, period, pipe, end_walls,
                 wall_hist, wall_touch, None, None, None, None, None,
-                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf,
+                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf, radius_max,
             )  # fmt: skip
         else:
             dev = _particle_pass(
@@ -661,7 +694,7 @@ def run_chunk(
                 omega, alpha, alpha_prev, torque, inv_inertia,
                 gravity, external, lo, hi, period, pipe, end_walls,
                 wall_hist, wall_touch, ev_time, ev_index, ev_wall, ev_speed, ev_count,
-                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf,
+                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf, radius_max,
             )  # fmt: skip
         if timers is not None:
             timers[T_PARTICLES] += cycle_counter() - c2

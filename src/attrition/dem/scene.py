@@ -30,7 +30,14 @@ from attrition.dem.contact import (
 from attrition.dem.neighbours import build_neighbour_list
 from attrition.dem.state import NeighbourList, ParticleState
 
-__all__ = ["Scene", "check_time_step", "insert_particles", "time_step_limit"]
+__all__ = [
+    "Scene",
+    "check_time_step",
+    "insert_particles",
+    "new_state",
+    "rebuild_neighbours",
+    "time_step_limit",
+]
 
 
 def _positive(name: str, value: float) -> float:
