@@ -87,7 +87,7 @@ dem:
     time_step: 1.0e-5
     gravity: [0.0, 0.0, -9.81]
     skin: 2.8e-3
-    overlap_limit: 0.1
+    overlap_limit: 0.25
     seed: 20051030
     velocity_mean: [0.0, 0.0, 10.0]
     velocity_spread: [1.0, 1.0, 1.0]

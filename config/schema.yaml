@@ -427,7 +427,11 @@ properties:
             type: number
             exclusiveMinimum: 0
           overlap_limit:
-            description: A run stops when an overlap exceeds this fraction of the radius.
+            description: >-
+              A run stops when an overlap exceeds this fraction of the radius. 0.25: with the
+              soft k_n of 1000 N/m, the rare head-on collisions at the scene's largest relative
+              speed (2 sqrt(3) m/s) reach 0.13 radii; a quarter radius means the time step or
+              stiffness is wrong, not the flow.
             type: number
             exclusiveMinimum: 0
           seed:
