@@ -99,7 +99,7 @@ def test_shipped_benchmark_scene_is_valid_and_its_time_step_allowed():
 
     root = Path(__file__).resolve().parents[2]
     section = load_config(root / "config" / "config.yaml")["dem"]["scene"]
-    scene, insertion = benchmark_scene(section, 200)
+    scene, _ = benchmark_scene(section, 200)
     assert scene.length == pytest.approx(0.2 * section["pipe_length"])
     mass = RHO * np.pi / 6 * section["diameter"] ** 3
     t_c, limit = time_step_limit(scene, mass)
