@@ -1,0 +1,132 @@
+"""CFD-DEM: the DEM particles (Eqs. 4-9) two-way coupled with the gas (Eqs. 10-16).
+
+A coupled step is ``interval`` DEM steps with the drag on each particle held (Eq. 4's f_f, an
+external force of :func:`attrition.dem.engine.advance`), then one gas step of ``interval * dt``
+with the porosity and the particles' reaction F of that instant (Eqs. 15-16), then the Di Felice
+drag (Eqs. 10-14) evaluated afresh from the new gas. Holding the drag is the "drag" option of
+:class:`attrition.coupling.CouplingParameters`: the particles' drag response time
+(m / beta, about 0.5 s for the paper's 2.8 mm spheres in air) is thousands of gas steps.
+
+A scene without gas (``gas=None``) runs the DEM alone and does no coupling work at all.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from attrition import coupling
+from attrition.dem import engine
+from attrition.dem.scene import Scene
+from attrition.dem.state import ParticleState
+from attrition.gas import GasModel, GasState, GasStepInfo, gas_step, init_gas
+
+__all__ = ["CoupledScene", "CoupledState", "advance", "start"]
+
+
+@dataclass(frozen=True)
+class CoupledScene:
+    """The fixed parameters of a coupled run.
+
+    particles : the DEM scene (geometry, contact law, time step dt in s).
+    gas : the gas model (grid and parameters), or None for particles alone.
+    interval : DEM steps per gas step (the gas step is ``interval * dt``).
+    """
+
+    particles: Scene
+    gas: GasModel | None = None
+    interval: int = 10
+
+    def __post_init__(self) -> None:
+        if int(self.interval) != self.interval or self.interval < 1:
+            raise ValueError(f"interval must be an integer >= 1, got {self.interval!r}")
+        if self.gas is not None:
+            grid = self.gas.grid
+            if abs(grid.length - self.particles.length) > 1e-12 * grid.length:
+                raise ValueError(
+                    f"gas grid length {grid.length!r} m differs from the pipe length "
+                    f"{self.particles.length!r} m"
+                )
+
+    @property
+    def gas_time_step(self) -> float:
+        """s."""
+        return self.interval * self.particles.time_step
+
+
+@dataclass
+class CoupledState:
+    """The state of a coupled run.
+
+    particles : the DEM state (positions, velocities, contact histories, time).
+    gas : the gas state, or None without gas.
+    drag : (N, 3) N, the drag held on each particle until the next gas step.
+    gas_info : diagnostics of the last gas step (None before the first).
+    """
+
+    particles: ParticleState
+    gas: GasState | None
+    drag: np.ndarray
+    gas_info: GasStepInfo | None = field(default=None)
+
+
+def _drag(scene: CoupledScene, gas: GasState, particles: ParticleState) -> np.ndarray:
+    drag, _ = coupling.particle_drag(
+        scene.gas, gas, particles.position, particles.velocity, particles.radius
+    )
+    return drag
+
+
+def start(scene: CoupledScene, particles: ParticleState) -> CoupledState:
+    """A coupled state from particles: the gas at its superficial velocity through them."""
+    if scene.gas is None:
+        return CoupledState(particles, None, np.zeros_like(particles.position))
+    grid = scene.gas.grid
+    porosity = coupling.porosity_field(grid, particles.position, particles.radius)
+    gas = init_gas(scene.gas, porosity)
+    return CoupledState(particles, gas, _drag(scene, gas, particles))
+
+
+def advance(
+    state: CoupledState,
+    scene: CoupledScene,
+    *,
+    n_steps: int,
+    impacts: engine.ImpactLog | None = None,
+    failure_checkpoint=None,
+) -> CoupledState:
+    """Advance ``n_steps`` DEM steps (a multiple of ``scene.interval`` when there is gas).
+
+    The particle state is advanced in place; the returned state holds the new gas and drag.
+    """
+    if scene.gas is None:
+        engine.advance(
+            state.particles,
+            scene.particles,
+            n_steps=n_steps,
+            impacts=impacts,
+            failure_checkpoint=failure_checkpoint,
+        )
+        return state
+    if n_steps % scene.interval:
+        raise ValueError(
+            f"n_steps = {n_steps!r} must be a multiple of the coupling interval "
+            f"{scene.interval!r}"
+        )
+    particles, gas, drag, info = state.particles, state.gas, state.drag, state.gas_info
+    grid = scene.gas.grid
+    for _ in range(n_steps // scene.interval):
+        engine.advance(
+            particles,
+            scene.particles,
+            n_steps=scene.interval,
+            external_force=drag,
+            impacts=impacts,
+            failure_checkpoint=failure_checkpoint,
+        )
+        porosity = coupling.porosity_field(grid, particles.position, particles.radius)
+        source = coupling.reaction_source(grid, particles.position, drag)  # F of Eq. 16
+        gas, info = gas_step(scene.gas, gas, scene.gas_time_step, porosity=porosity, source=source)
+        drag = _drag(scene, gas, particles)
+    return CoupledState(particles, gas, drag, info)

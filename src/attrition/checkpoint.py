@@ -1,0 +1,97 @@
+"""A coupled CFD-DEM state as netCDF variables: everything needed to continue a run exactly.
+
+:func:`coupled_state_dataset` stores the particle state (every array of
+:class:`attrition.dem.state.ParticleState`, including the neighbour list and the tangential
+spring histories of every contact), the gas state (:mod:`attrition.gas.io`) and the drag held on
+the particles, under names prefixed ``state_``. :func:`coupled_state_from_dataset` reads them
+back; all fields are float64 or integers and round-trip bit for bit, so a run continued from a
+file takes exactly the steps it would have taken without stopping.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from attrition.cfd_dem import CoupledState
+from attrition.dem.state import _from_flat, _to_flat
+from attrition.gas.grid import PipeGrid
+from attrition.gas.io import gas_state_dataset, gas_state_from_dataset
+
+__all__ = ["coupled_state_dataset", "coupled_state_from_dataset"]
+
+PREFIX = "state_"
+
+_UNITS = {
+    "position": ("m", "particle centre"),
+    "velocity": ("m s-1", "particle velocity"),
+    "angular_velocity": ("rad s-1", "particle angular velocity"),
+    "acceleration": ("m s-2", "particle acceleration at the last step"),
+    "acceleration_prev": ("m s-2", "particle acceleration one step earlier"),
+    "angular_acceleration": ("rad s-2", "particle angular acceleration at the last step"),
+    "angular_acceleration_prev": ("rad s-2", "particle angular acceleration one step earlier"),
+    "radius": ("m", "particle radius"),
+    "mass": ("kg", "particle mass"),
+    "inertia": ("kg m2", "particle moment of inertia"),
+    "wall_history": ("m", "tangential spring against the pipe, bottom and top walls"),
+    "wall_touch": ("1", "1 while touching the pipe, bottom, top wall"),
+    "nl_offsets": ("1", "neighbour list: first pair of each particle"),
+    "nl_index": ("1", "neighbour list: partner of each listed pair"),
+    "nl_bookkeeping": ("1", "neighbour list bookkeeping (SI units, see attrition.dem.state)"),
+    "nl_rebuilds": ("1", "neighbour list builds so far"),
+    "nl_pair_history": ("m", "tangential spring of each listed pair"),
+    "nl_pair_touch": ("1", "1 while the listed pair is in contact"),
+    "time": ("s", "simulated time of the particle state"),
+    "step": ("1", "DEM steps taken"),
+    "checkpoint_version": ("1", "version of the particle checkpoint layout"),
+    "drag": ("N", "Di Felice drag held on each particle until the next gas step"),
+}
+
+_DIMS = {
+    "position": ("particle", "xyz"),
+    "velocity": ("particle", "xyz"),
+    "angular_velocity": ("particle", "xyz"),
+    "acceleration": ("particle", "xyz"),
+    "acceleration_prev": ("particle", "xyz"),
+    "angular_acceleration": ("particle", "xyz"),
+    "angular_acceleration_prev": ("particle", "xyz"),
+    "drag": ("particle", "xyz"),
+    "radius": ("particle",),
+    "mass": ("particle",),
+    "inertia": ("particle",),
+    "wall_history": ("particle", "wall", "xyz"),
+    "wall_touch": ("particle", "wall"),
+    "nl_offsets": ("particle_boundary",),
+    "nl_index": ("pair",),
+    "nl_pair_history": ("pair", "xyz"),
+    "nl_pair_touch": ("pair",),
+    "nl_bookkeeping": ("bookkeeping",),
+}
+
+
+def coupled_state_dataset(state: CoupledState, grid: PipeGrid | None) -> xr.Dataset:
+    """The coupled state as a Dataset (``state_*`` particle variables, ``gas_*`` gas ones)."""
+    flat = _to_flat(state.particles)
+    flat["drag"] = np.asarray(state.drag, dtype=np.float64)
+    variables = {}
+    for name, value in flat.items():
+        units, long_name = _UNITS[name]
+        variables[PREFIX + name] = xr.DataArray(
+            value, dims=_DIMS.get(name, ()), attrs={"units": units, "long_name": long_name}
+        )
+    ds = xr.Dataset(variables)
+    if state.gas is not None and grid is not None:
+        ds = ds.merge(gas_state_dataset(grid, state.gas))
+    return ds
+
+
+def coupled_state_from_dataset(ds: xr.Dataset) -> CoupledState:
+    """The :class:`CoupledState` held by a dataset written from :func:`coupled_state_dataset`."""
+    names = [str(v) for v in ds.data_vars if str(v).startswith(PREFIX)]
+    if not names:
+        raise ValueError("dataset holds no coupled state (no state_* variables)")
+    flat = {name[len(PREFIX) :]: np.asarray(ds[name].values) for name in names}
+    drag = np.array(flat.pop("drag"), dtype=np.float64)
+    particles = _from_flat(flat)
+    gas = gas_state_from_dataset(ds) if "gas_u_z" in ds else None
+    return CoupledState(particles, gas, drag)

@@ -1,0 +1,365 @@
+"""The paper's pneumatic-conveying scene and its 5 s development run (Lim & Wang 2005).
+
+1000 spheres of 2.8 mm in a vertical pipe 1.0 m long and 0.04 m across, carried by air, periodic
+along the pipe (a particle leaving the top re-enters at the bottom with the same velocity and
+radial position), run until the flow is fully developed. The developed state starts every bend
+experiment (:mod:`attrition.bend`).
+
+:func:`coupled_scene` builds the coupled scene from the ``dem`` and ``gas`` sections of the
+configuration; :func:`develop` runs it, recording flow diagnostics, checkpointing as it goes (a
+killed run resumes from its last checkpoint) and returning a Dataset that holds the diagnostics,
+the radial profiles at the end and the whole final state (:mod:`attrition.checkpoint`).
+
+**Developed flow**, the criterion used: over the last two windows of ``developed_window`` s each,
+the mean solids velocity and the mean pressure gradient each change by less than
+``developed_tolerance`` (relative). The result records both changes and the verdict.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time as _time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from attrition import cfd_dem, coupling
+from attrition.checkpoint import coupled_state_dataset, coupled_state_from_dataset
+from attrition.dem import engine
+from attrition.dem.scene import Scene, insert_particles
+from attrition.gas import GasParameters, make_gas_model, make_grid, superficial_velocity
+from attrition.netcdf import config_digest, write_dataset
+
+__all__ = [
+    "DEVELOPMENT_EQUATIONS",
+    "DevelopmentSettings",
+    "coupled_scene",
+    "develop",
+    "flow_diagnostics",
+    "initial_state",
+    "radial_profiles",
+]
+
+DEVELOPMENT_EQUATIONS = (
+    "Eqs. 4-5 (Newton's laws for each particle)",
+    "Eqs. 6-9 (linear spring-dashpot contacts, Coulomb sliding)",
+    "Eqs. 10-14 (Di Felice drag; Eq. 14 with the gas viscosity mu_f for the misprinted u_c)",
+    "Eqs. 15-16 (volume-averaged gas continuity and momentum)",
+)
+
+_DIAGNOSTICS = {
+    "gas_superficial_velocity": ("m s-1", "superficial gas velocity <eps u_z>"),
+    "gas_velocity": ("m s-1", "mean interstitial gas velocity, superficial / mean porosity"),
+    "solids_velocity": ("m s-1", "mass-weighted mean particle velocity along the pipe"),
+    "slip_velocity": ("m s-1", "mean of gas velocity at the particle minus particle velocity, z"),
+    "pressure_gradient": ("Pa m-1", "mean pressure gradient -dP/dz driving the gas"),
+    "solids_volume_fraction": ("1", "particle volume over pipe volume"),
+    "granular_temperature": ("m2 s-2", "granular temperature <|v - <v>|^2>/3"),
+    "kinetic_energy": ("J", "translational kinetic energy of the particles"),
+    "wall_contacts": ("1", "particle-wall contacts"),
+    "pair_contacts": ("1", "particle-particle contacts"),
+}
+
+
+@dataclass(frozen=True)
+class DevelopmentSettings:
+    """How long and how finely a development run records (s)."""
+
+    duration: float = 5.0
+    record_interval: float = 0.01
+    checkpoint_interval: float = 0.5
+    developed_window: float = 0.5
+    developed_tolerance: float = 0.02
+    radial_bins: int = 8
+
+    @classmethod
+    def from_config(cls, section: dict[str, Any]) -> DevelopmentSettings:
+        return cls(**{k: section[k] for k in cls.__dataclass_fields__ if k in section})
+
+
+def particle_scene(
+    config: dict[str, Any],
+    *,
+    restitution: float,
+    time_step: float | None = None,
+    bend: bool = False,
+) -> Scene:
+    """The DEM scene of the pipe: periodic (development) or with a top wall and no wrap (bend)."""
+    section = config["dem"]["scene"]
+    overrides: dict[str, Any] = {
+        "length": section["pipe_length"],
+        "restitution_pp": restitution,
+        "restitution_pw": restitution,
+    }
+    if time_step is not None:
+        overrides["time_step"] = time_step
+    if bend:
+        overrides.update(periodic=False, top_wall=True, bottom_wall=False)
+    return Scene.from_config(section, **overrides)
+
+
+def coupled_scene(
+    config: dict[str, Any],
+    *,
+    restitution: float,
+    time_step: float | None = None,
+    bend: bool = False,
+) -> cfd_dem.CoupledScene:
+    """The paper's pipe with its gas; the coupling interval keeps the gas step fixed when
+    ``time_step`` differs from the configured one."""
+    particles = particle_scene(config, restitution=restitution, time_step=time_step, bend=bend)
+    gas_section = config["gas"]
+    base_dt = float(config["dem"]["scene"]["time_step"])
+    interval = int(gas_section["coupling"]["interval"])
+    if time_step is not None:
+        interval = max(1, round(interval * base_dt / time_step))
+    grid = make_grid(
+        0.5 * particles.pipe_diameter,
+        particles.length,
+        int(gas_section["grid"]["cells_across"]),
+        int(gas_section["grid"]["axial_cells"]),
+    )
+    model = make_gas_model(grid, GasParameters.from_config(gas_section))
+    return cfd_dem.CoupledScene(particles, model, interval)
+
+
+def initial_state(
+    config: dict[str, Any], scene: cfd_dem.CoupledScene, *, seed: int
+) -> cfd_dem.CoupledState:
+    """Particles inserted at random without overlap (seeded), the gas flowing through them."""
+    section = config["dem"]["scene"]
+    particles = insert_particles(
+        scene.particles,
+        n_particles=int(section["n_particles"]),
+        diameter=float(section["diameter"]),
+        density=float(section["density"]),
+        seed=int(seed),
+        velocity_mean=tuple(section["velocity_mean"]),
+        velocity_spread=tuple(section["velocity_spread"]),
+        impacts=True,
+    )
+    return cfd_dem.start(scene, particles)
+
+
+def flow_diagnostics(scene: cfd_dem.CoupledScene, state: cfd_dem.CoupledState) -> dict[str, float]:
+    """The whole-pipe quantities of :data:`_DIAGNOSTICS` at this instant (SI units)."""
+    particles = state.particles
+    base = engine.diagnostics(particles, scene.particles)
+    volume = float(np.sum(4.0 / 3.0 * math.pi * particles.radius**3))
+    out = {
+        "solids_velocity": base["solids_velocity_z"],
+        "solids_volume_fraction": volume / scene.particles.volume(),
+        "granular_temperature": base["granular_temperature"],
+        "kinetic_energy": base["kinetic_energy"],
+        "wall_contacts": float(base["wall_contacts"]),
+        "pair_contacts": float(base["pair_contacts"]),
+    }
+    if state.gas is None:
+        nan = float("nan")
+        out.update(
+            gas_superficial_velocity=nan, gas_velocity=nan, slip_velocity=nan, pressure_gradient=nan
+        )
+        return out
+    grid = scene.gas.grid
+    u_s = superficial_velocity(grid, state.gas)
+    u_at_particles, _ = coupling.gas_at_particles(grid, state.gas, particles.position)
+    mean_porosity = float(state.gas.porosity[grid.cell_fluid].mean())
+    out.update(
+        gas_superficial_velocity=u_s,
+        gas_velocity=u_s / mean_porosity,
+        slip_velocity=float(np.mean(u_at_particles[:, 2] - particles.velocity[:, 2])),
+        pressure_gradient=float(state.gas.pressure_gradient),
+    )
+    return out
+
+
+def radial_profiles(
+    scene: cfd_dem.CoupledScene, state: cfd_dem.CoupledState, n_bins: int
+) -> xr.Dataset:
+    """Solids volume fraction, solids and gas axial velocity against the radius, in equal-area
+    annuli (the gas from cell centres, the solids from particle centres)."""
+    radius = scene.particles.half_width()
+    edges = radius * np.sqrt(np.linspace(0.0, 1.0, n_bins + 1))
+    centres = 0.5 * (edges[1:] + edges[:-1])
+    particles = state.particles
+    r_p = np.hypot(particles.position[:, 0], particles.position[:, 1])
+    which = np.clip(np.searchsorted(edges, r_p, side="right") - 1, 0, n_bins - 1)
+    annulus = math.pi * np.diff(edges**2) * scene.particles.length
+    volume = np.bincount(which, 4.0 / 3.0 * math.pi * particles.radius**3, n_bins)
+    count = np.bincount(which, minlength=n_bins)
+    solids_v = np.bincount(which, particles.velocity[:, 2], n_bins)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        solids_v = np.where(count > 0, solids_v / np.maximum(count, 1), np.nan)
+    gas_v = np.full(n_bins, np.nan)
+    if state.gas is not None:
+        grid = scene.gas.grid
+        centre_u = 0.5 * (state.gas.u_z + np.roll(state.gas.u_z, -1, axis=2)).mean(axis=2)
+        xx, yy = np.meshgrid(grid.x, grid.y, indexing="ij")
+        r_cell = np.hypot(xx, yy)[grid.cell_fluid]
+        cell_bin = np.clip(np.searchsorted(edges, r_cell, side="right") - 1, 0, n_bins - 1)
+        sums = np.bincount(cell_bin, centre_u[grid.cell_fluid], n_bins)
+        cells = np.bincount(cell_bin, minlength=n_bins)
+        gas_v = np.where(cells > 0, sums / np.maximum(cells, 1), np.nan)
+    attrs = {"units": "m", "long_name": "radius of the annulus centre"}
+    return xr.Dataset(
+        {
+            "profile_solids_volume_fraction": (
+                "radius",
+                volume / annulus,
+                {"units": "1", "long_name": "solids volume fraction in the annulus"},
+            ),
+            "profile_solids_velocity": (
+                "radius",
+                solids_v,
+                {"units": "m s-1", "long_name": "mean particle axial velocity in the annulus"},
+            ),
+            "profile_gas_velocity": (
+                "radius",
+                gas_v,
+                {"units": "m s-1", "long_name": "mean gas axial velocity in the annulus"},
+            ),
+        },
+        coords={"radius": ("radius", centres, attrs)},
+    )
+
+
+def _diagnostics_dataset(times: list[float], rows: list[dict[str, float]]) -> xr.Dataset:
+    data = {
+        name: ("time", np.array([row[name] for row in rows]), {"units": u, "long_name": ln})
+        for name, (u, ln) in _DIAGNOSTICS.items()
+    }
+    time_attrs = {"units": "s", "long_name": "simulated time", "axis": "T"}
+    return xr.Dataset(data, coords={"time": ("time", np.array(times), time_attrs)})
+
+
+def developed_verdict(diagnostics: xr.Dataset, settings: DevelopmentSettings) -> dict[str, Any]:
+    """The developed-flow criterion (module docstring) on a diagnostics time series."""
+    t = diagnostics.time.values
+    end = t[-1]
+    late = t > end - settings.developed_window
+    early = (t > end - 2 * settings.developed_window) & ~late
+    verdict: dict[str, Any] = {"developed_window": settings.developed_window}
+    changes = []
+    for name in ("solids_velocity", "pressure_gradient"):
+        values = diagnostics[name].values
+        if not (early.any() and late.any()) or not np.isfinite(values).all():
+            change = float("nan")
+        else:
+            a, b = values[early].mean(), values[late].mean()
+            change = float(abs(b - a) / max(abs(b), 1e-300))
+        verdict[f"developed_change_{name}"] = change
+        changes.append(change)
+    finite = [c for c in changes if np.isfinite(c)]
+    ok = bool(finite) and all(c < settings.developed_tolerance for c in finite)
+    verdict["developed"] = "true" if ok else "false"
+    verdict["developed_criterion"] = (
+        f"mean solids velocity and pressure gradient over the last two {settings.developed_window}"
+        f" s windows differ by less than {settings.developed_tolerance:.0%}"
+    )
+    return verdict
+
+
+def develop(
+    config: dict[str, Any],
+    *,
+    restitution: float,
+    seed: int,
+    settings: DevelopmentSettings,
+    time_step: float | None = None,
+    checkpoint: str | Path | None = None,
+    progress: Callable[[str], None] | None = None,
+    progress_seconds: float = 10.0,
+) -> xr.Dataset:
+    """Run the periodic conveying scene for ``settings.duration`` s; return the developed state.
+
+    With ``checkpoint``, the run writes its state and diagnostics there every
+    ``checkpoint_interval`` s and, if that file already holds a run of the same parameters,
+    continues from it.
+    """
+    say = progress or (lambda line: print(line, file=sys.stderr))
+    scene = coupled_scene(config, restitution=restitution, time_step=time_step)
+    dt = scene.particles.time_step
+    unit = scene.interval
+    steps_per_record = max(unit, unit * round(settings.record_interval / (dt * unit)))
+    n_records = round(settings.duration / (steps_per_record * dt))
+    per_checkpoint = max(1, round(settings.checkpoint_interval / (steps_per_record * dt)))
+    identity = {
+        "restitution": restitution,
+        "seed": seed,
+        "time_step": dt,
+        "settings": settings.__dict__,
+        "dem": config["dem"]["scene"],
+        "gas": config["gas"],
+    }
+
+    times: list[float] = []
+    rows: list[dict[str, float]] = []
+    state = None
+    if checkpoint is not None and Path(checkpoint).is_file():
+        with xr.open_dataset(checkpoint) as saved:
+            saved = saved.load()
+        if saved.attrs.get("run_identity_sha256") == config_digest(identity):
+            state = coupled_state_from_dataset(saved)
+            times = [float(t) for t in saved.time.values]
+            rows = [{name: float(saved[name].values[i]) for name in _DIAGNOSTICS} for i in
+                    range(len(times))]  # fmt: skip
+            say(f"develop: resuming from {checkpoint} at t = {state.particles.time:.4g} s")
+    if state is None:
+        state = initial_state(config, scene, seed=seed)
+        times, rows = [0.0], [flow_diagnostics(scene, state)]
+
+    start = _time.perf_counter()
+    last_report = start
+    done_at_start = len(times) - 1
+    for record in range(len(times) - 1, n_records):
+        state = cfd_dem.advance(state, scene, n_steps=steps_per_record)
+        times.append(state.particles.time)
+        rows.append(flow_diagnostics(scene, state))
+        now = _time.perf_counter()
+        if now - last_report > progress_seconds:
+            done = record + 1 - done_at_start
+            left = (n_records - record - 1) * (now - start) / done
+            say(
+                f"develop e = {restitution}: t = {state.particles.time:.3f} of "
+                f"{settings.duration} s, solids {rows[-1]['solids_velocity']:.3f} m/s, "
+                f"{left:.0f} s left"
+            )
+            last_report = now
+        if checkpoint is not None and (record + 1) % per_checkpoint == 0:
+            partial = _assemble(scene, state, times, rows, settings)
+            write_dataset(
+                partial.assign_attrs(run_identity_sha256=config_digest(identity)),
+                checkpoint,
+                title="checkpoint of a development run (incomplete)",
+                config=identity,
+            )
+
+    result = _assemble(scene, state, times, rows, settings)
+    result.attrs.update(
+        restitution=restitution,
+        seed=seed,
+        time_step=dt,
+        gas_time_step=scene.gas_time_step,
+        coupling_interval=scene.interval,
+        wall_seconds=_time.perf_counter() - start,
+        run_identity_sha256=config_digest(identity),
+    )
+    return result
+
+
+def _assemble(scene, state, times, rows, settings: DevelopmentSettings) -> xr.Dataset:
+    diagnostics = _diagnostics_dataset(times, rows)
+    ds = xr.merge(
+        [
+            diagnostics,
+            radial_profiles(scene, state, settings.radial_bins),
+            coupled_state_dataset(state, scene.gas.grid if scene.gas else None),
+        ]
+    )
+    ds.attrs.update(developed_verdict(diagnostics, settings))
+    return ds
