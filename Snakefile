@@ -12,6 +12,7 @@ include: "workflow/rules/model.smk"
 include: "workflow/rules/literature.smk"
 include: "workflow/rules/gas.smk"
 include: "workflow/rules/dem.smk"
+include: "workflow/rules/conveying.smk"
 
 
 rule all:
@@ -21,3 +22,4 @@ rule all:
         literature_targets,
         gas_targets,
         dem_targets,
+        conveying_targets,

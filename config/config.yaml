@@ -102,3 +102,15 @@ dem:
       dt_fractions: [0.05, 0.02, 0.01, 0.005]
       box_particles: 60
       box_contact_times: 400
+
+conveying:
+  restitutions: [0.06, 0.3, 0.4]
+  seeds: [20051030, 20051031, 20051032]
+  half_time_step: true
+  development:
+    duration: 5.0
+    record_interval: 0.01
+    checkpoint_interval: 0.5
+    developed_window: 0.5
+    developed_tolerance: 0.02
+    radial_bins: 8

@@ -4,7 +4,7 @@ description: >-
   is validated before any rule runs.
 type: object
 additionalProperties: false
-required: [model, literature, gas, dem]
+required: [model, literature, gas, dem, conveying]
 properties:
   model:
     description: The diffusion model of Eqs. 1-3, its exact evaluation and its verification.
@@ -508,3 +508,66 @@ properties:
                 description: Simulated time of each box run, in contact times.
                 type: number
                 exclusiveMinimum: 0
+  conveying:
+    description: >-
+      The paper's CFD-DEM of pneumatic conveying (the dem.scene particles in the gas of the gas
+      section): one periodic development run per restitution coefficient and seed, the start of
+      every bend experiment.
+    type: object
+    additionalProperties: false
+    required: [restitutions, seeds, half_time_step, development]
+    properties:
+      restitutions:
+        description: >-
+          Coefficients of restitution of the paper's Fig. 3 (0.06, 0.3, 0.4), each used for both
+          particle-particle and particle-wall contacts (the paper gives one value per case).
+        type: array
+        minItems: 1
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+      seeds:
+        description: >-
+          Seeds of the random insertion (positions and velocities); each gives one member of the
+          ensemble whose spread is the uncertainty from initial conditions (at least 3).
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 0}
+      half_time_step:
+        description: >-
+          Also run the first seed of each restitution at half the DEM time step (same gas step),
+          to measure the numerical error of the results.
+        type: boolean
+      development:
+        description: The periodic development run (attrition.conveying.develop).
+        type: object
+        additionalProperties: false
+        required: [duration, record_interval, checkpoint_interval, developed_window,
+                   developed_tolerance, radial_bins]
+        properties:
+          duration:
+            description: Simulated time of the development run, s (the paper runs 5 s).
+            type: number
+            exclusiveMinimum: 0
+          record_interval:
+            description: Simulated time between diagnostic records, s.
+            type: number
+            exclusiveMinimum: 0
+          checkpoint_interval:
+            description: >-
+              Simulated time between checkpoints, s; a killed run resumes from the last one.
+            type: number
+            exclusiveMinimum: 0
+          developed_window:
+            description: >-
+              Length of each of the last two windows compared by the developed-flow criterion, s.
+            type: number
+            exclusiveMinimum: 0
+          developed_tolerance:
+            description: >-
+              Largest relative change of the mean solids velocity and pressure gradient between
+              the two windows for the flow to count as developed.
+            type: number
+            exclusiveMinimum: 0
+          radial_bins:
+            description: Equal-area annuli of the radial profiles recorded at the end.
+            type: integer
+            minimum: 1

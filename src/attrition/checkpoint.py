@@ -35,6 +35,7 @@ _UNITS = {
     "inertia": ("kg m2", "particle moment of inertia"),
     "wall_history": ("m", "tangential spring against the pipe, bottom and top walls"),
     "wall_touch": ("1", "1 while touching the pipe, bottom, top wall"),
+    "ids": ("1", "identity of each particle (its index at insertion)"),
     "nl_offsets": ("1", "neighbour list: first pair of each particle"),
     "nl_index": ("1", "neighbour list: partner of each listed pair"),
     "nl_bookkeeping": ("1", "neighbour list bookkeeping (SI units, see attrition.dem.state)"),
@@ -61,6 +62,7 @@ _DIMS = {
     "inertia": ("particle",),
     "wall_history": ("particle", "wall", "xyz"),
     "wall_touch": ("particle", "wall"),
+    "ids": ("particle",),
     "nl_offsets": ("particle_boundary",),
     "nl_index": ("pair",),
     "nl_pair_history": ("pair", "xyz"),
@@ -74,6 +76,9 @@ def coupled_state_dataset(state: CoupledState, grid: PipeGrid | None) -> xr.Data
     flat = _to_flat(state.particles)
     flat["drag"] = np.asarray(state.drag, dtype=np.float64)
     variables = {}
+    unknown = sorted(set(flat) - set(_UNITS))
+    if unknown:
+        raise ValueError(f"particle state arrays without units here: {', '.join(unknown)}")
     for name, value in flat.items():
         units, long_name = _UNITS[name]
         variables[PREFIX + name] = xr.DataArray(

@@ -17,6 +17,7 @@ COMMAND_MODULES = (
     "attrition.commands.literature",
     "attrition.commands.gas",
     "attrition.commands.dem",
+    "attrition.commands.conveying",
 )
 
 

@@ -278,8 +278,8 @@ def develop(
     """Run the periodic conveying scene for ``settings.duration`` s; return the developed state.
 
     With ``checkpoint``, the run writes its state and diagnostics there every
-    ``checkpoint_interval`` s and, if that file already holds a run of the same parameters,
-    continues from it.
+    ``checkpoint_interval`` s and, if that file already holds a run of the same parameters
+    (any duration), continues from it; the result is bit for bit the uninterrupted run's.
     """
     say = progress or (lambda line: print(line, file=sys.stderr))
     scene = coupled_scene(config, restitution=restitution, time_step=time_step)
@@ -292,7 +292,7 @@ def develop(
         "restitution": restitution,
         "seed": seed,
         "time_step": dt,
-        "settings": settings.__dict__,
+        "settings": {k: v for k, v in settings.__dict__.items() if k != "duration"},
         "dem": config["dem"]["scene"],
         "gas": config["gas"],
     }

@@ -1,0 +1,72 @@
+"""Verb of the conveying stage: ``develop`` (the periodic CFD-DEM development run)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from attrition import conveying
+from attrition.config import load_config
+from attrition.netcdf import write_dataset
+
+
+def _develop(args: argparse.Namespace) -> int:
+    config = load_config(args.config) if args.config else json.loads(args.settings)
+    settings = conveying.DevelopmentSettings.from_config(config["conveying"]["development"])
+    print(
+        f"develop: e = {args.restitution}, seed = {args.seed}, {settings.duration} s, "
+        f"time step {args.time_step or config['dem']['scene']['time_step']} s",
+        file=sys.stderr,
+    )
+    ds = conveying.develop(
+        config,
+        restitution=args.restitution,
+        seed=args.seed,
+        settings=settings,
+        time_step=args.time_step,
+        checkpoint=args.checkpoint,
+    )
+    print(
+        f"develop: {ds.attrs['wall_seconds']:.1f} s wall; developed = {ds.attrs['developed']} "
+        f"(solids velocity change {ds.attrs['developed_change_solids_velocity']:.3g}, "
+        f"pressure gradient change {ds.attrs['developed_change_pressure_gradient']:.3g}); "
+        f"solids {float(ds.solids_velocity[-1]):.3f} m/s, slip {float(ds.slip_velocity[-1]):.3f}"
+        " m/s",
+        file=sys.stderr,
+    )
+    write_dataset(
+        ds,
+        args.out,
+        title=f"Developed periodic pneumatic conveying, e = {args.restitution}, seed {args.seed}",
+        config={
+            "restitution": args.restitution,
+            "seed": args.seed,
+            "time_step": ds.attrs["time_step"],
+            "dem": config["dem"]["scene"],
+            "gas": config["gas"],
+            "development": config["conveying"]["development"],
+        },
+        equations=conveying.DEVELOPMENT_EQUATIONS,
+    )
+    if args.checkpoint is not None:
+        Path(args.checkpoint).unlink(missing_ok=True)
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    develop = subparsers.add_parser(
+        "develop", help="run the periodic CFD-DEM conveying scene until it is developed"
+    )
+    source = develop.add_mutually_exclusive_group(required=True)
+    source.add_argument("--config", type=Path, help="config/config.yaml (validated)")
+    source.add_argument(
+        "--settings", help="the dem, gas and conveying sections as JSON (as the rules pass them)"
+    )
+    develop.add_argument("--restitution", type=float, required=True, help="e, both contacts")
+    develop.add_argument("--seed", type=int, required=True, help="seed of the insertion")
+    develop.add_argument("--time-step", type=float, default=None, help="DEM time step, s")
+    develop.add_argument("--checkpoint", type=Path, default=None, help="checkpoint file")
+    develop.add_argument("--out", type=Path, required=True, help="netCDF file to write")
+    develop.set_defaults(handler=_develop)

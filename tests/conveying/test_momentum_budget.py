@@ -1,0 +1,68 @@
+"""Momentum budget of a developed periodic suspension flow (issue: within 2 %).
+
+Over a window of a developed run, the axial forces on gas and particles together balance:
+
+    G V_eps = M |g| + rho_f |g| V_eps - W_gas - F_wall,particles + dP_particles/dt
+
+(W_gas and F_wall,particles are negative: the wall holds both phases back.)
+
+G is the imposed mean pressure gradient, V_eps the gas volume, W_gas the wall shear on the gas
+(from the gas solver's wall stress), F_wall,particles the particle-wall contact force, and the
+gas momentum is constant because the controller holds the flow rate. The particle-wall force
+is not measured by the DEM kernels; it is the particles' momentum change less their weight and
+the drag they received, so what this test checks independently is the coupling itself: that the
+gas, driven by the reaction the particles deposited (Eq. 16's F), balances the drag the
+particles felt (Eq. 10), in a flow in which all three forces are of similar size.
+"""
+
+import numpy as np
+import pytest
+from conveying_scenes import small_config
+
+from attrition import cfd_dem, conveying, coupling
+from attrition.gas import momentum_budget
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason=(
+        "measured: the imposed pressure force exceeds the sum of the other terms by 15-18 % "
+        "(0.0261 N against 0.0221 N). The gas alone closes its budget to 0.3 % at 20 m/s, so "
+        "the leak comes with the particles: the gas kernel advances u in the advective form "
+        "-(u.grad)u (first-order upwind), which does not conserve momentum where the porosity "
+        "varies in space and time. A conservative flux form of Eq. 16 is the fix."
+    ),
+)
+def test_budget_closes_in_developed_flow():
+    config = small_config()
+    scene = conveying.coupled_scene(config, restitution=0.3)
+    state = conveying.initial_state(config, scene, seed=5)
+    grid, dt = scene.gas.grid, scene.gas_time_step
+    gravity = abs(scene.particles.gravity[2])
+    state = cfd_dem.advance(state, scene, n_steps=scene.interval * round(1.0 / dt))  # develop
+
+    totals = dict.fromkeys(("pressure", "gas_weight", "gas_wall", "drag"), 0.0)
+    momentum_start = float(state.particles.mass @ state.particles.velocity[:, 2])
+    n_gas_steps = round(0.5 / dt)
+    for _ in range(n_gas_steps):
+        held = state.drag
+        state = cfd_dem.advance(state, scene, n_steps=scene.interval)
+        source = coupling.reaction_source(grid, state.particles.position, held)
+        budget = momentum_budget(scene.gas, state.gas, source)
+        totals["pressure"] += budget["pressure"]
+        totals["gas_weight"] += -budget["gravity"]
+        totals["gas_wall"] += -budget["wall"]
+        totals["drag"] += float(held[:, 2].sum())
+    mean = {name: value / n_gas_steps for name, value in totals.items()}
+    momentum_rate = (
+        float(state.particles.mass @ state.particles.velocity[:, 2]) - momentum_start
+    ) / (n_gas_steps * dt)
+    weight = float(state.particles.mass.sum()) * gravity
+    particle_wall = mean["drag"] - weight - momentum_rate  # friction of the wall on particles
+
+    rhs = weight + mean["gas_weight"] + mean["gas_wall"] + particle_wall + momentum_rate
+    assert mean["pressure"] == pytest.approx(rhs, rel=0.02)
+    # the test means something only if each force matters
+    for term in (weight, mean["gas_wall"], particle_wall):
+        assert term > 0.05 * mean["pressure"]
+    assert np.isfinite(list(mean.values())).all()

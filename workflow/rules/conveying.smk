@@ -1,0 +1,26 @@
+# The conveying stage (Eqs. 4-16): the periodic CFD-DEM development run per restitution
+# coefficient and seed; its final state starts every bend experiment.
+
+
+include: "conveying_inputs.smk"
+
+
+rule develop:
+    output:
+        "results/dem/developed_e{e}_s{seed}{variant}.nc",
+    log:
+        "results/logs/dem/develop_e{e}_s{seed}{variant}.log",
+    wildcard_constraints:
+        e=r"[0-9.]+",
+        seed=r"[0-9]+",
+        variant="|_halfdt",
+    conda:
+        "../envs/attrition.yaml"
+    params:
+        settings=develop_settings,
+        time_step=develop_time_step,
+    shell:
+        "attrition develop --settings '{params.settings}' --restitution {wildcards.e} "
+        "--seed {wildcards.seed} --time-step {params.time_step} "
+        "--checkpoint results/dem/.developed_e{wildcards.e}_s{wildcards.seed}"
+        "{wildcards.variant}.checkpoint.nc --out {output} > {log} 2>&1"
