@@ -32,7 +32,7 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
         for t in threads:
             r = benchmark.throughput(
                 scene, insertion, steps=steps if t == 1 else min(steps, bench["parallel_steps"]),
-                threads=t, split_steps=bench["split_steps"],
+                threads=t, split_steps=bench["split_steps"], sort_every=bench["sort_every"],
             )  # fmt: skip
             results[(n, t)] = r
             print(
@@ -70,6 +70,7 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
         "threads (numba.prange), pair pass and list builds serial"
     )
     ds.attrs["parallel_steps"] = bench["parallel_steps"]
+    ds.attrs["sort_every"] = bench["sort_every"]
     write_dataset(
         ds,
         args.out,

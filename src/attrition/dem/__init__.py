@@ -4,7 +4,9 @@ Modules: :mod:`~attrition.dem.contact` (force laws, damping from restitution, co
 :mod:`~attrition.dem.state` (the state and checkpoints), :mod:`~attrition.dem.scene` (geometry,
 parameters, insertion), :mod:`~attrition.dem.neighbours` (Verlet lists), :mod:`~attrition.dem.
 kernels` (the compiled loops), :mod:`~attrition.dem.engine` (running, safety, diagnostics),
-:mod:`~attrition.dem.output` (xarray datasets), :mod:`~attrition.dem.benchmark`.
+:mod:`~attrition.dem.output` (xarray datasets), :mod:`~attrition.dem.ordering` (memory
+locality), :mod:`~attrition.dem.verification` (collisions with known answers),
+:mod:`~attrition.dem.benchmark`.
 """
 
 from attrition.dem.engine import (
@@ -16,6 +18,7 @@ from attrition.dem.engine import (
     run,
     set_radius,
 )
+from attrition.dem.ordering import sort_particles
 from attrition.dem.scene import (
     Scene,
     check_time_step,
@@ -42,5 +45,6 @@ __all__ = [
     "run",
     "save_checkpoint",
     "set_radius",
+    "sort_particles",
     "time_step_limit",
 ]

@@ -18,6 +18,7 @@ import xarray as xr
 
 from attrition.dem import kernels
 from attrition.dem.engine import advance, diagnostics
+from attrition.dem.ordering import sort_particles
 from attrition.dem.scene import Scene, insert_particles
 
 __all__ = [
@@ -126,24 +127,34 @@ def split(scene: Scene, state, *, steps: int) -> dict[str, float]:
 
 def throughput(
     scene: Scene, insertion: dict, *, steps: int, threads: int, warmup_steps: int = 50,
-    split_steps: int = 2000,
+    split_steps: int = 2000, sort_every: int | None = None,
 ) -> dict[str, float]:  # fmt: skip
     """Particle-steps per second of one run: stepping loop after warm-up, and whole process
     (set-up, compilation or cache load, stepping), plus the split of a step (serial kernels).
-    With ``threads > 1`` the per-particle pass runs on that many Numba threads."""
+    With ``threads > 1`` the per-particle pass runs on that many Numba threads. With
+    ``sort_every``, the loop runs in chunks of that many steps with
+    :func:`~attrition.dem.ordering.sort_particles` between them (its time counted)."""
     process_start = time.perf_counter()
     numba.set_num_threads(threads)
     parallel = threads > 1
     state = insert_particles(scene, **insertion)
     advance(state, scene, n_steps=warmup_steps, parallel=parallel)
     rebuilds_before = state.neighbours.rebuilds
+    chunk = sort_every or steps
     t0 = time.perf_counter()
-    advance(state, scene, n_steps=steps, parallel=parallel)
+    done = 0
+    while done < steps:
+        if sort_every:
+            sort_particles(state, scene)
+        advance(state, scene, n_steps=min(chunk, steps - done), parallel=parallel)
+        done += chunk
     loop = time.perf_counter() - t0
     process = time.perf_counter() - process_start
     n = state.n_particles
     d = diagnostics(state, scene)
     rebuilds = state.neighbours.rebuilds - rebuilds_before
+    if sort_every:
+        sort_particles(state, scene)
     parts = split(scene, state, steps=split_steps)
     return {
         "loop_rate": n * steps / loop,

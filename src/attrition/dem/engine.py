@@ -418,6 +418,7 @@ def remove_particles(state: ParticleState, keep: np.ndarray) -> ParticleState:
         neighbours=new_nl,
         wall_history=None if state.wall_history is None else state.wall_history[keep].copy(),
         wall_touch=None if state.wall_touch is None else state.wall_touch[keep].copy(),
+        ids=state.ids[keep].copy(),
         time=state.time,
         step=state.step,
     )

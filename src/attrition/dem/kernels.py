@@ -452,12 +452,18 @@ def _particle_pass(
         rotating = False
         d2 = 0.0
         if full or b != 0 or touching:
-            fx = force[i, 0]
-            fy = force[i, 1]
-            fz = force[i, 2]
-            force[i, 0] = 0.0
-            force[i, 1] = 0.0
-            force[i, 2] = 0.0
+            # force and torque hold pair contributions only: untouched unless paired
+            paired = (b & 1) != 0
+            fx = 0.0
+            fy = 0.0
+            fz = 0.0
+            if paired:
+                fx = force[i, 0]
+                fy = force[i, 1]
+                fz = force[i, 2]
+                force[i, 0] = 0.0
+                force[i, 1] = 0.0
+                force[i, 2] = 0.0
             if external is not None:
                 fx += external[i, 0]
                 fy += external[i, 1]
@@ -481,12 +487,16 @@ def _particle_pass(
             if omega is not None:
                 rotating = True
                 ii = inv_inertia[i]
-                bx = (torque[i, 0] + wtx) * ii
-                by = (torque[i, 1] + wty) * ii
-                bz = (torque[i, 2] + wtz) * ii
-                torque[i, 0] = 0.0
-                torque[i, 1] = 0.0
-                torque[i, 2] = 0.0
+                if paired:
+                    wtx += torque[i, 0]
+                    wty += torque[i, 1]
+                    wtz += torque[i, 2]
+                    torque[i, 0] = 0.0
+                    torque[i, 1] = 0.0
+                    torque[i, 2] = 0.0
+                bx = wtx * ii
+                by = wty * ii
+                bz = wtz * ii
                 alpha_prev[i, 0] = alpha[i, 0]
                 alpha_prev[i, 1] = alpha[i, 1]
                 alpha_prev[i, 2] = alpha[i, 2]

@@ -62,6 +62,9 @@ class ParticleState:
             the bottom and the top wall (None without tangential forces).
         wall_touch: uint8 (N, 3), 1 while touching that wall (None if neither tangential forces
             nor impact records need it).
+        ids: int64 (N,), each particle's identity (its index at creation); indices change when
+            :func:`attrition.dem.ordering.sort_particles` reorders the arrays or particles are
+            removed, ids do not.
     """
 
     position: np.ndarray
@@ -77,9 +80,14 @@ class ParticleState:
     neighbours: NeighbourList
     wall_history: np.ndarray | None = None
     wall_touch: np.ndarray | None = None
+    ids: np.ndarray | None = None
     time: float = 0.0
     step: int = 0
     _work: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.ids is None:
+            self.ids = np.arange(self.radius.shape[0], dtype=np.int64)
 
     @property
     def n_particles(self) -> int:
@@ -102,7 +110,7 @@ _ARRAYS = (
     "mass",
     "inertia",
 )
-_OPTIONAL = ("wall_history", "wall_touch")
+_OPTIONAL = ("wall_history", "wall_touch", "ids")
 _NL_OPTIONAL = ("pair_history", "pair_touch")
 
 
