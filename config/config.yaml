@@ -97,6 +97,7 @@ dem:
     steps: 20000
     parallel_steps: 2000
     split_steps: 2000
+    sort_every: 2000
     accuracy:
       restitutions: [0.06, 0.3, 0.4, 0.9]
       dt_fractions: [0.05, 0.02, 0.01, 0.005]
@@ -114,3 +115,33 @@ conveying:
     developed_window: 0.5
     developed_tolerance: 0.02
     radial_bins: 8
+  benchmark:
+    seed: 1
+    cost_duration: 0.2
+    threads: [1, 2]
+    error_duration: 0.2
+    grids: [[12, 100], [8, 50], [6, 25]]
+    intervals: [25, 50]
+
+bend:
+  duration: 0.5
+  record_interval: 2.0e-3
+  chunk_interval: 1.0e-3
+  gas_time_step: 2.0e-4
+  overlap_limit: 0.9
+  impacts: walls
+  fragments: fines
+  ghadiri:
+    chipping_speed: 4.0
+    fragmentation_speed: 13.0
+    coefficient: 2.0e-4
+  near_wall_distance: 0.05
+  histogram:
+    speed_max: 20.0
+    bins: 40
+  fit:
+    models: [diffusion, gwyn]
+    confidence: 0.95
+    profile_threshold: 0.25
+  figures:
+    dpi: 150

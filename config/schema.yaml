@@ -4,7 +4,7 @@ description: >-
   is validated before any rule runs.
 type: object
 additionalProperties: false
-required: [model, literature, gas, dem, conveying]
+required: [model, literature, gas, dem, conveying, bend]
 properties:
   model:
     description: The diffusion model of Eqs. 1-3, its exact evaluation and its verification.
@@ -456,7 +456,7 @@ properties:
           against accuracy; written to results/benchmarks/dem_throughput.nc.
         type: object
         additionalProperties: false
-        required: [particles, threads, steps, parallel_steps, split_steps, accuracy]
+        required: [particles, threads, steps, parallel_steps, split_steps, sort_every, accuracy]
         properties:
           particles:
             description: Particle counts; the pipe is lengthened to keep the solid fraction.
@@ -482,6 +482,14 @@ properties:
             minimum: 1
           split_steps:
             description: Steps of the separately timed run that splits a step into its parts.
+            type: integer
+            minimum: 1
+          sort_every:
+            description: >-
+              Steps between reorderings of the particle arrays for memory locality
+              (attrition.dem.ordering; near-wall particles first, then by cell along z), their
+              cost counted in the loop time. Matters from 10^4 particles, whose arrays leave the
+              cache.
             type: integer
             minimum: 1
           accuracy:
@@ -515,7 +523,7 @@ properties:
       every bend experiment.
     type: object
     additionalProperties: false
-    required: [restitutions, seeds, half_time_step, development]
+    required: [restitutions, seeds, half_time_step, development, benchmark]
     properties:
       restitutions:
         description: >-
@@ -571,3 +579,172 @@ properties:
             description: Equal-area annuli of the radial profiles recorded at the end.
             type: integer
             minimum: 1
+      benchmark:
+        description: >-
+          Cost and error of the coupled step (attrition.conveying_benchmark), written to
+          results/benchmarks/coupled.nc; timings are measurements, never checks.
+        type: object
+        additionalProperties: false
+        required: [seed, cost_duration, threads, error_duration, grids, intervals]
+        properties:
+          seed:
+            description: Seed of the insertion every benchmark run starts from.
+            type: integer
+            minimum: 0
+          cost_duration:
+            description: Simulated time of each timed run, s.
+            type: number
+            exclusiveMinimum: 0
+          threads:
+            description: Numba thread counts at which the cost is measured.
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 1}
+          error_duration:
+            description: Simulated window over which slip and pressure gradient are averaged, s.
+            type: number
+            exclusiveMinimum: 0
+          grids:
+            description: >-
+              Gas grids [cells across, cells along] compared; the first (finest) is the
+              reference for the errors.
+            type: array
+            minItems: 1
+            items:
+              type: array
+              minItems: 2
+              maxItems: 2
+              items: {type: integer, minimum: 1}
+          intervals:
+            description: >-
+              Coupling intervals (DEM steps per gas step) compared on the configured grid; the
+              first is the reference's. Each must keep the gas step within its CFL limit.
+            type: array
+            minItems: 1
+            items: {type: integer, minimum: 1}
+  bend:
+    description: >-
+      The bend experiment (attrition.bend): from each developed state a solid wall is imposed at
+      the top of the pipe for the particles (the gas stays periodic), impacts chip or fragment
+      particles by Eqs. 19-20, and W'(t) is fitted with Eq. 3 (results/dem/bend_*.nc,
+      results/fits/dem.nc, Fig. 3).
+    type: object
+    additionalProperties: false
+    required: [duration, record_interval, chunk_interval, gas_time_step, overlap_limit, impacts,
+               fragments, ghadiri, near_wall_distance, histogram, fit, figures]
+    properties:
+      duration:
+        description: >-
+          Simulated time after the wall is imposed, s. Long enough for W'(t) to bend over: in
+          this pipeline's runs every particle has reached the pile at the wall by about 0.15 s.
+        type: number
+        exclusiveMinimum: 0
+      record_interval:
+        description: Simulated time between records of W'(t) and the near-wall diagnostics, s.
+        type: number
+        exclusiveMinimum: 0
+      chunk_interval:
+        description: >-
+          Simulated time between applications of the logged impacts (chipping shrinks, fragments
+          are removed), s; rounded to a whole number of gas steps, at most record_interval.
+        type: number
+        exclusiveMinimum: 0
+      gas_time_step:
+        description: >-
+          Gas step of the bend, s (rounded to whole DEM steps): shorter than in development
+          because the gas speeds up through the pile of particles at the wall (CFL limit).
+        type: number
+        exclusiveMinimum: 0
+      overlap_limit:
+        description: >-
+          Largest particle overlap, in radii, before the run stops. Head-on wall impacts at
+          10 m/s overlap about 0.5 radii with the paper's soft springs (k_n = 1000 N/m), far more
+          than the contacts of developed flow (dem.scene.overlap_limit).
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+      impacts:
+        description: >-
+          Which impacts attrite particles: walls (every particle-wall impact, the imposed wall
+          and the pipe, as in the paper's bend) or top_wall (the imposed wall only).
+          walls_and_particles is refused: the engine does not log particle-particle impacts.
+        enum: [walls, top_wall, walls_and_particles]
+      fragments:
+        description: >-
+          What becomes of chips and fragments: fines (tallied and removed from the flow).
+          particles (inserted as DEM particles) is refused: not implemented.
+        enum: [fines, particles]
+      ghadiri:
+        description: Ghadiri's model as simplified by the paper (Eqs. 19-20), SI units.
+        type: object
+        additionalProperties: false
+        required: [chipping_speed, fragmentation_speed, coefficient]
+        properties:
+          chipping_speed:
+            description: Normal impact speed at and above which a particle chips, m/s (paper 4).
+            type: number
+            exclusiveMinimum: 0
+          fragmentation_speed:
+            description: Normal impact speed at and above which it fragments, m/s (paper 13).
+            type: number
+            exclusiveMinimum: 0
+          coefficient:
+            description: >-
+              The constant of Eqs. 19-20 (2e-4 in the paper, its "arbitrary but reasonable"
+              choice), s^2/kg.
+            type: number
+            exclusiveMinimum: 0
+      near_wall_distance:
+        description: >-
+          Particles whose centre lies within this distance of the imposed wall make the near-wall
+          granular temperature, m.
+        type: number
+        exclusiveMinimum: 0
+      histogram:
+        description: Histogram of the normal impact speeds, per wall.
+        type: object
+        additionalProperties: false
+        required: [speed_max, bins]
+        properties:
+          speed_max:
+            description: Upper edge of the last regular bin, m/s (faster impacts in one more bin).
+            type: number
+            exclusiveMinimum: 0
+          bins:
+            description: Equal-width bins from 0 to speed_max.
+            type: integer
+            minimum: 1
+      fit:
+        description: >-
+          Fits of W'(t) of every bend run (attrition.fitting, as for the literature series).
+        type: object
+        additionalProperties: false
+        required: [models, confidence, profile_threshold]
+        properties:
+          models:
+            description: Models fitted (diffusion is Eq. 3, whose D is compared with the paper).
+            type: array
+            minItems: 1
+            items: {enum: [diffusion, gwyn, first-order]}
+            contains: {const: diffusion}
+          confidence:
+            description: Confidence level of the intervals.
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+          profile_threshold:
+            description: >-
+              Relative half-width of the covariance interval above which the profile-likelihood
+              interval is used instead.
+            type: number
+            exclusiveMinimum: 0
+      figures:
+        description: Figures of the bend stage (Fig. 3 and the collapse beside the literature).
+        type: object
+        additionalProperties: false
+        required: [dpi]
+        properties:
+          dpi:
+            description: Resolution of the PNG files.
+            type: integer
+            minimum: 10
