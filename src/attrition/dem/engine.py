@@ -291,11 +291,14 @@ class RunRecord:
 
 
 def _snapshot(state: ParticleState) -> dict[str, np.ndarray]:
+    """Per-particle arrays in order of particle id (indices change when arrays are sorted)."""
+    order = np.argsort(state.ids, kind="stable")
     return {
-        "position": state.position.copy(),
-        "velocity": state.velocity.copy(),
-        "angular_velocity": state.angular_velocity.copy(),
-        "radius": state.radius.copy(),
+        "id": state.ids[order],
+        "position": state.position[order],
+        "velocity": state.velocity[order],
+        "angular_velocity": state.angular_velocity[order],
+        "radius": state.radius[order],
     }
 
 

@@ -2,7 +2,8 @@
 
 * :func:`diagnostics_dataset`: whole-system quantities over ``time``.
 * :func:`snapshots_dataset`: particle positions, velocities, angular velocities and radii over
-  ``(time, particle)``, subsampled as :func:`attrition.dem.engine.run` recorded them.
+  ``(time, particle)``, subsampled as :func:`attrition.dem.engine.run` recorded them; the
+  particle axis is the particle id (``ParticleState.ids``), whatever the arrays' order.
 * :func:`impacts_dataset`: the particle-wall impacts of an :class:`~attrition.dem.ImpactLog`.
 """
 
@@ -49,9 +50,9 @@ def diagnostics_dataset(record: RunRecord) -> xr.Dataset:
 def snapshots_dataset(record: RunRecord) -> xr.Dataset:
     if not record.snapshots:
         raise ValueError("the run recorded no snapshots (snapshot_every was None)")
-    n = record.snapshots[0]["radius"].shape[0]
-    if any(s["radius"].shape[0] != n for s in record.snapshots):
-        raise ValueError("particles were added or removed during the run; snapshots differ in N")
+    ids = record.snapshots[0]["id"]
+    if any(not np.array_equal(s["id"], ids) for s in record.snapshots):
+        raise ValueError("particles were removed during the run; snapshots hold different ones")
     stack = {k: np.stack([s[k] for s in record.snapshots]) for k in record.snapshots[0]}
     vec = ("time", "particle", "component")
     return xr.Dataset(
@@ -71,7 +72,7 @@ def snapshots_dataset(record: RunRecord) -> xr.Dataset:
         },
         coords={
             "time": ("time", np.array(record.snapshot_times), _TIME),
-            "particle": ("particle", np.arange(n), {"units": "1", "long_name": "particle index"}),
+            "particle": ("particle", ids, {"units": "1", "long_name": "particle id"}),
             "component": ("component", ["x", "y", "z"]),
         },
     )
