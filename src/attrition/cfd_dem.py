@@ -12,6 +12,7 @@ A scene without gas (``gas=None``) runs the DEM alone and does no coupling work 
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -95,11 +96,16 @@ def advance(
     n_steps: int,
     impacts: engine.ImpactLog | None = None,
     failure_checkpoint=None,
+    timers: dict[str, float] | None = None,
+    parallel: bool = False,
 ) -> CoupledState:
     """Advance ``n_steps`` DEM steps (a multiple of ``scene.interval`` when there is gas).
 
     The particle state is advanced in place; the returned state holds the new gas and drag.
+    ``timers`` (benchmarks only) accumulates wall seconds under ``particles``, ``gas`` and
+    ``coupling``. ``parallel`` runs the DEM's per-particle pass on Numba's threads.
     """
+    clock = _Clock(timers)
     if scene.gas is None:
         engine.advance(
             state.particles,
@@ -107,6 +113,7 @@ def advance(
             n_steps=n_steps,
             impacts=impacts,
             failure_checkpoint=failure_checkpoint,
+            parallel=parallel,
         )
         return state
     if n_steps % scene.interval:
@@ -124,9 +131,29 @@ def advance(
             external_force=drag,
             impacts=impacts,
             failure_checkpoint=failure_checkpoint,
+            parallel=parallel,
         )
+        clock.lap("particles")
         porosity = coupling.porosity_field(grid, particles.position, particles.radius)
         source = coupling.reaction_source(grid, particles.position, drag)  # F of Eq. 16
+        clock.lap("coupling")
         gas, info = gas_step(scene.gas, gas, scene.gas_time_step, porosity=porosity, source=source)
+        clock.lap("gas")
         drag = _drag(scene, gas, particles)
+        clock.lap("coupling")
     return CoupledState(particles, gas, drag, info)
+
+
+class _Clock:
+    """Accumulates wall time per part into a dict; does nothing without one."""
+
+    def __init__(self, timers: dict[str, float] | None):
+        self.timers = timers
+        self.last = time.perf_counter() if timers is not None else 0.0
+
+    def lap(self, part: str) -> None:
+        if self.timers is None:
+            return
+        now = time.perf_counter()
+        self.timers[part] = self.timers.get(part, 0.0) + now - self.last
+        self.last = now

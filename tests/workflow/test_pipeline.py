@@ -27,6 +27,42 @@ TINY = {
         },
         "pde_verification": {"space_points": [21, 41, 81]},
     },
+    "gas": {
+        "grid": {"axial_cells": 10},
+        "benchmark": {
+            "poiseuille": {"cells_across": [6, 8, 10], "steady_tolerance": 1.0e-6},
+            "coupled": {"pipe_length": 0.2, "particles": 100, "steps": 5},
+        },
+    },
+    "dem": {
+        "scene": {"n_particles": 100, "pipe_length": 0.2},
+        "benchmark": {
+            "particles": [100],
+            "threads": [1],
+            "steps": 200,
+            "parallel_steps": 50,
+            "split_steps": 50,
+            "accuracy": {
+                "restitutions": [0.3],
+                "dt_fractions": [0.05, 0.02],
+                "box_particles": 60,
+                "box_contact_times": 20,
+            },
+        },
+    },
+    "conveying": {
+        "restitutions": [0.3],
+        "seeds": [1],
+        "half_time_step": False,
+        "development": {"duration": 0.02, "checkpoint_interval": 0.01},
+        "benchmark": {
+            "cost_duration": 0.005,
+            "threads": [1],
+            "error_duration": 0.005,
+            "grids": [[8, 10], [6, 5]],
+            "intervals": [25, 50],
+        },
+    },
 }
 
 
@@ -74,6 +110,15 @@ def test_model_stage_builds_its_targets(project):
     bench = read_dataset(project / "results/model/series_benchmark.nc")
     assert float(bench.max_relative_error.sel(evaluator="exact")) < 1e-14
     assert bench.attrs["config_sha256"]
+
+
+def test_conveying_stage_builds_a_developed_state(project):
+    developed = read_dataset(project / "results/dem/developed_e0.3_s1.nc")
+    assert developed.attrs["developed"] in ("true", "false")
+    assert developed.state_position.shape == (100, 3)
+    assert float(developed.time[-1]) == pytest.approx(0.02)
+    assert not list((project / "results/dem").glob(".*checkpoint*"))  # removed once complete
+    assert (project / "results/benchmarks/coupled.nc").is_file()
 
 
 def test_second_run_does_nothing(project):

@@ -20,7 +20,22 @@ rule develop:
         settings=develop_settings,
         time_step=develop_time_step,
     shell:
-        "attrition develop --settings '{params.settings}' --restitution {wildcards.e} "
+        "OMP_NUM_THREADS=1 attrition develop --settings '{params.settings}' --restitution {wildcards.e} "
         "--seed {wildcards.seed} --time-step {params.time_step} "
         "--checkpoint results/dem/.developed_e{wildcards.e}_s{wildcards.seed}"
         "{wildcards.variant}.checkpoint.nc --out {output} > {log} 2>&1"
+
+
+rule coupled_benchmark:
+    output:
+        "results/benchmarks/coupled.nc",
+    log:
+        "results/logs/dem/coupled_benchmark.log",
+    conda:
+        "../envs/attrition.yaml"
+    threads: 2
+    params:
+        settings=coupled_benchmark_settings,
+    shell:
+        "OMP_NUM_THREADS=1 attrition coupled-benchmark --settings '{params.settings}' "
+        "--out {output} > {log} 2>&1"

@@ -16,7 +16,7 @@ def conveying_targets(wildcards):
     return [
         f"results/dem/developed_e{e}_s{seed}{variant}.nc"
         for e, seed, variant in conveying_runs()
-    ]
+    ] + ["results/benchmarks/coupled.nc"]
 
 
 def develop_settings(wildcards):
@@ -35,3 +35,15 @@ def develop_time_step(wildcards):
     """Half the DEM time step for the _halfdt variant, else the configured one."""
     step = float(config["dem"]["scene"]["time_step"])
     return step / 2 if wildcards.variant == "_halfdt" else step
+
+
+def coupled_benchmark_settings(wildcards):
+    """The config sections the coupled benchmark depends on, as JSON."""
+    return json.dumps(
+        {
+            "dem": {"scene": config["dem"]["scene"]},
+            "gas": config["gas"],
+            "conveying": {"benchmark": config["conveying"]["benchmark"]},
+        },
+        sort_keys=True,
+    )

@@ -1,4 +1,5 @@
-"""Verb of the conveying stage: ``develop`` (the periodic CFD-DEM development run)."""
+"""Verbs of the conveying stage: ``develop`` (the periodic CFD-DEM development run) and
+``coupled-benchmark`` (its cost and error)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,7 @@ from attrition.netcdf import write_dataset
 
 
 def _develop(args: argparse.Namespace) -> int:
-    config = load_config(args.config) if args.config else json.loads(args.settings)
+    config = _config(args)
     settings = conveying.DevelopmentSettings.from_config(config["conveying"]["development"])
     print(
         f"develop: e = {args.restitution}, seed = {args.seed}, {settings.duration} s, "
@@ -55,18 +56,57 @@ def _develop(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers: argparse._SubParsersAction) -> None:
-    develop = subparsers.add_parser(
-        "develop", help="run the periodic CFD-DEM conveying scene until it is developed"
+def _config(args: argparse.Namespace) -> dict:
+    return load_config(args.config) if args.config else json.loads(args.settings)
+
+
+def _coupled_benchmark(args: argparse.Namespace) -> int:
+    from attrition.conveying_benchmark import coupled_benchmark
+
+    config = _config(args)
+    settings = config["conveying"]["benchmark"]
+    ds = coupled_benchmark(config, **settings)
+    for n in ds.threads.values:
+        row = ds.sel(threads=n)
+        print(
+            f"{n} thread(s): {float(row.cost_total):.2f} s per simulated s (particles "
+            f"{float(row.cost_particles):.2f}, gas {float(row.cost_gas):.2f}, coupling "
+            f"{float(row.cost_coupling):.2f})",
+            file=sys.stderr,
+        )
+    write_dataset(
+        ds,
+        args.out,
+        title="Cost and error of the coupled CFD-DEM step",
+        config={"benchmark": settings, "dem": config["dem"]["scene"], "gas": config["gas"]},
+        equations=conveying.DEVELOPMENT_EQUATIONS,
     )
-    source = develop.add_mutually_exclusive_group(required=True)
+    return 0
+
+
+def _add_config_source(parser: argparse.ArgumentParser) -> None:
+    source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--config", type=Path, help="config/config.yaml (validated)")
     source.add_argument(
         "--settings", help="the dem, gas and conveying sections as JSON (as the rules pass them)"
     )
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    develop = subparsers.add_parser(
+        "develop", help="run the periodic CFD-DEM conveying scene until it is developed"
+    )
+    _add_config_source(develop)
     develop.add_argument("--restitution", type=float, required=True, help="e, both contacts")
     develop.add_argument("--seed", type=int, required=True, help="seed of the insertion")
     develop.add_argument("--time-step", type=float, default=None, help="DEM time step, s")
     develop.add_argument("--checkpoint", type=Path, default=None, help="checkpoint file")
     develop.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     develop.set_defaults(handler=_develop)
+
+    bench = subparsers.add_parser(
+        "coupled-benchmark", help="cost and error of the coupled CFD-DEM step"
+    )
+    _add_config_source(bench)
+    bench.add_argument("--out", type=Path, required=True, help="netCDF file to write")
+    bench.set_defaults(handler=_coupled_benchmark)
