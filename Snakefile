@@ -13,6 +13,7 @@ include: "workflow/rules/literature.smk"
 include: "workflow/rules/gas.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/conveying.smk"
+include: "workflow/rules/bend.smk"
 
 
 rule all:
@@ -23,3 +24,4 @@ rule all:
         gas_targets,
         dem_targets,
         conveying_targets,
+        bend_targets,

@@ -124,8 +124,8 @@ conveying:
     intervals: [25, 50]
 
 bend:
-  duration: 0.5
-  record_interval: 2.0e-3
+  duration: 0.25
+  record_interval: 1.0e-3
   chunk_interval: 1.0e-3
   gas_time_step: 2.0e-4
   overlap_limit: 0.9
@@ -140,7 +140,7 @@ bend:
     speed_max: 20.0
     bins: 40
   fit:
-    models: [diffusion, gwyn]
+    models: [diffusion, gwyn, first-order]
     confidence: 0.95
     profile_threshold: 0.25
   figures:

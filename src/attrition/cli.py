@@ -18,6 +18,7 @@ COMMAND_MODULES = (
     "attrition.commands.gas",
     "attrition.commands.dem",
     "attrition.commands.conveying",
+    "attrition.commands.bend",
 )
 
 

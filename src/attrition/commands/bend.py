@@ -1,0 +1,170 @@
+"""Verbs of the bend stage (Eqs. 17-20, Fig. 3 of Lim & Wang 2005).
+
+``attrition bend --developed results/dem/developed_e0.3_s1.nc --settings '<json>' --out X.nc``
+    the bend experiment from one developed state (:func:`attrition.bend.run_bend`).
+``attrition fit-dem results/dem/bend_*.nc --out results/fits/dem.nc``
+    Eq. 3 (and Gwyn) fitted to every bend run; D per restitution beside the paper's.
+``attrition plot-dem fig3 results/fits/dem.nc --out fig3.png``
+``attrition plot-dem gwyn-comparison-all results/fits/dem.nc --literature
+results/fits/literature.nc --out gwyn_comparison_all.png``
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from attrition import bend
+from attrition.config import load_config
+from attrition.netcdf import read_dataset, write_dataset
+
+
+def _settings(args: argparse.Namespace) -> dict:
+    return load_config(args.config) if args.config else json.loads(args.settings)
+
+
+def _bend(args: argparse.Namespace) -> int:
+    config = _settings(args)
+    settings = bend.BendSettings.from_config(config["bend"])
+    developed = read_dataset(args.developed)
+    print(
+        f"bend: from {args.developed} (e = {developed.attrs['restitution']}, seed "
+        f"{developed.attrs.get('seed')}), {settings.duration} s, impacts: {settings.impacts}",
+        file=sys.stderr,
+    )
+    ds = bend.run_bend(developed, config, settings)
+    top = ds.sel(wall="top")
+    print(
+        f"bend: {ds.attrs['wall_seconds']:.1f} s wall; W'(end) = "
+        f"{float(ds.attrited_fraction[-1]):.4g}, {int(ds.pieces_formed[-1])} pieces "
+        f"({int(ds.chipping_events[-1])} chips, {int(ds.fragmentation_events[-1])} "
+        f"fragmentations); top wall: {int(top.impacts_logged)} impacts, "
+        f"{int(top.impacts_above_chipping_speed)} at >= {settings.chipping_speed} m/s, largest "
+        f"{float(top.largest_impact_speed):.3g} m/s; mass balance error "
+        f"{ds.attrs['dem_mass_balance_error']:.2g}",
+        file=sys.stderr,
+    )
+    write_dataset(
+        ds,
+        args.out,
+        title=(
+            f"Bend experiment: attrition at a wall imposed on developed conveying, e = "
+            f"{ds.attrs['restitution']}, seed {ds.attrs['seed']}{ds.attrs['variant']}"
+        ),
+        config={
+            "developed": str(args.developed),
+            "developed_config_sha256": developed.attrs.get("config_sha256", ""),
+            "dem": config["dem"]["scene"],
+            "gas": config["gas"],
+            "bend": config["bend"],
+        },
+        equations=bend.BEND_EQUATIONS,
+    )
+    return 0
+
+
+def fit_table(fits) -> str:
+    """A plain-text table: D per restitution beside the paper's, and each run's fit."""
+    lines = [
+        f"{'e':>5} {'D mean (1/s)':>13} {'seed std':>10} {'fitted':>7} {'half-dt change':>15} "
+        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11}"
+    ]
+    for k, e in enumerate(fits.restitution.values):
+        row = fits.isel(restitution=k)
+        lines.append(
+            f"{e:>5g} {float(row.D_mean):>13.4g} {float(row.D_seed_std):>10.3g} "
+            f"{int(row.seeds_fitted)}/{int(row.seeds):<5} "
+            f"{float(row.D_halfdt_relative_change):>15.3g} {float(row.paper_D):>9.3g} "
+            f"{float(row.D_mean_over_paper):>8.3g} {float(row.final_attrited_fraction_mean):>11.4g}"
+        )
+    lines.append("")
+    for i in range(fits.sizes["run"]):
+        run = fits.isel(run=i)
+        D = run.sel(parameter="D")
+        status = "ok" if int(run.converged.sel(model="diffusion")) else "FAILED"
+        lines.append(
+            f"e = {float(run.run_restitution):g} seed {int(run.run_seed)}{run.run_variant.values}: "
+            f"D = {float(D.value):.4g} ± {float(D.stderr):.2g} 1/s ({status}: "
+            f"{run.message.sel(model='diffusion').values}); W'(end) = "
+            f"{float(run.final_attrited_fraction):.4g}, {int(run.pieces)} pieces, top wall "
+            f"{int(run.top_wall_impacts_above_chipping)} of {int(run.top_wall_impacts)} impacts "
+            f">= chipping speed, largest {float(run.top_wall_largest_impact_speed):.3g} m/s"
+        )
+    return "\n".join(lines)
+
+
+def _fit_dem(args: argparse.Namespace) -> int:
+    runs = [read_dataset(p) for p in args.inputs]
+    options = {"confidence": args.confidence, "profile_threshold": args.profile_threshold}
+    fits = bend.fit_bend_runs(runs, models=tuple(args.model), **options)
+    print(fit_table(fits))
+    write_dataset(
+        fits,
+        args.out,
+        title="Attrition diffusivity D of the bend experiments (Eq. 3 fits) beside Fig. 3's",
+        config={"inputs": [str(p) for p in args.inputs], "models": list(args.model), **options},
+        equations=("Eq. 3 (attrited fraction W', exact)", "Gwyn (1969) W' = K t^m"),
+    )
+    return 0
+
+
+def _plot_dem(args: argparse.Namespace) -> int:
+    from attrition.figures import dem as figures
+
+    fits = read_dataset(args.input)
+    if args.figure == "fig3":
+        figure = figures.figure_3(fits)
+    else:
+        if args.literature is None:
+            raise ValueError("gwyn-comparison-all needs --literature results/fits/literature.nc")
+        figure = figures.gwyn_comparison_all(read_dataset(args.literature), fits)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(args.out, dpi=args.dpi)
+    return 0
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    from attrition import fitting
+
+    run = subparsers.add_parser(
+        "bend", help="the bend experiment: a wall imposed on a developed state, Eqs. 19-20"
+    )
+    run.add_argument("--developed", type=Path, required=True, help="a file of `attrition develop`")
+    source = run.add_mutually_exclusive_group(required=True)
+    source.add_argument("--config", type=Path, help="config/config.yaml (validated)")
+    source.add_argument(
+        "--settings", help="the dem, gas and bend sections as JSON (as the rules pass them)"
+    )
+    run.add_argument("--out", type=Path, required=True, help="netCDF file to write")
+    run.set_defaults(handler=_bend)
+
+    fit = subparsers.add_parser(
+        "fit-dem", help="fit Eq. 3 to every bend run; D per restitution beside the paper's"
+    )
+    fit.add_argument("inputs", type=Path, nargs="+", help="bend files of `attrition bend`")
+    fit.add_argument(
+        "--model",
+        nargs="+",
+        choices=fitting.MODEL_NAMES,
+        default=["diffusion", "gwyn"],
+        help="models to fit (diffusion is required)",
+    )
+    fit.add_argument("--confidence", type=float, default=0.95, help="confidence level")
+    fit.add_argument(
+        "--profile-threshold",
+        type=float,
+        default=0.25,
+        help="relative covariance half-width above which the profile interval is used",
+    )
+    fit.add_argument("--out", type=Path, required=True, help="netCDF file to write")
+    fit.set_defaults(handler=_fit_dem)
+
+    plot = subparsers.add_parser("plot-dem", help="draw Fig. 3 or the collapse beside literature")
+    plot.add_argument("figure", choices=["fig3", "gwyn-comparison-all"])
+    plot.add_argument("input", type=Path, help="results/fits/dem.nc")
+    plot.add_argument("--literature", type=Path, default=None, help="results/fits/literature.nc")
+    plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
+    plot.add_argument("--dpi", type=int, default=150)
+    plot.set_defaults(handler=_plot_dem)

@@ -1,0 +1,72 @@
+"""Small bend scenes for the tests: one or a few particles shot at the top wall, no gas."""
+
+import copy
+import math
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from attrition import bend, cfd_dem
+from attrition.dem.scene import Scene, new_state
+
+ROOT = Path(__file__).resolve().parents[2]
+DIAMETER = 2.8e-3
+DENSITY = 1000.0
+
+
+def settings(**overrides) -> bend.BendSettings:
+    values = {"duration": 0.004, "record_interval": 1e-3, "chunk_interval": 1e-3}
+    values.update(overrides)
+    return bend.BendSettings(**values)
+
+
+def wall_scene(length: float = 0.05) -> Scene:
+    """A short pipe with the bend's top wall, stiff enough that a 14 m/s head-on impact overlaps
+    a fraction of a radius (v sqrt(m/k) = 0.15 r), no gravity."""
+    return Scene(
+        length=length,
+        pipe_diameter=0.04,
+        periodic=False,
+        top_wall=True,
+        stiffness_normal=1.0e5,
+        stiffness_tangential=1.0e5 * 2 / 7,
+        restitution_pp=0.3,
+        restitution_pw=0.3,
+        time_step=1.0e-6,
+        gravity=(0.0, 0.0, 0.0),
+        overlap_limit=0.9,
+    )
+
+
+def shot(speeds, *, length: float = 0.05, seed: int = 0):
+    """Particles moving straight up at ``speeds`` (m/s), the first a millimetre below the wall,
+    the others spread across the pipe below it; returns (coupled state, coupled scene)."""
+    scene = wall_scene(length)
+    speeds = np.atleast_1d(np.asarray(speeds, dtype=float))
+    n = speeds.size
+    rng = np.random.default_rng(seed)
+    r = 0.5 * DIAMETER
+    # one per 4 mm square cell of the cross-section, so no two touch
+    cells = [(x, y) for x in np.arange(-0.014, 0.0141, 0.004) for y in np.arange(-0.014, 0.0141, 0.004)
+             if math.hypot(x, y) < 0.017]  # fmt: skip
+    picks = rng.choice(len(cells), size=n, replace=False)
+    pos = np.array([[*cells[k], length - r - 1e-3] for k in picks])
+    pos[1:, 2] -= rng.uniform(0.0, 0.02, size=n - 1)
+    vel = np.zeros((n, 3))
+    vel[:, 2] = speeds
+    state = new_state(scene, pos, vel, np.full(n, r), DENSITY, impacts=True)
+    return cfd_dem.CoupledState(state, None, np.zeros((n, 3))), cfd_dem.CoupledScene(scene, None)
+
+
+def small_config():
+    """The shipped config with a 0.2 m pipe of 100 particles and a short bend (as the conveying
+    tests' small scene)."""
+    config = copy.deepcopy(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()))
+    config["dem"]["scene"].update(n_particles=100, pipe_length=0.2)
+    config["gas"]["grid"]["axial_cells"] = 10
+    config["conveying"]["development"].update(
+        {"duration": 0.04, "record_interval": 0.01, "checkpoint_interval": 0.01}
+    )
+    config["bend"].update(duration=0.03, record_interval=0.005, chunk_interval=1e-3)
+    return config
