@@ -63,6 +63,7 @@ TINY = {
             "intervals": [25, 50],
         },
     },
+    "bend": {"duration": 0.01, "record_interval": 0.002},
 }
 
 
