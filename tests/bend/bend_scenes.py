@@ -48,8 +48,8 @@ def shot(speeds, *, length: float = 0.05, seed: int = 0):
     rng = np.random.default_rng(seed)
     r = 0.5 * DIAMETER
     # one per 4 mm square cell of the cross-section, so no two touch
-    cells = [(x, y) for x in np.arange(-0.014, 0.0141, 0.004) for y in np.arange(-0.014, 0.0141, 0.004)
-             if math.hypot(x, y) < 0.017]  # fmt: skip
+    axis = np.arange(-0.014, 0.0141, 0.004)
+    cells = [(x, y) for x in axis for y in axis if math.hypot(x, y) < 0.017]
     picks = rng.choice(len(cells), size=n, replace=False)
     pos = np.array([[*cells[k], length - r - 1e-3] for k in picks])
     pos[1:, 2] -= rng.uniform(0.0, 0.02, size=n - 1)

@@ -1,0 +1,54 @@
+"""A short, small bend through the verbs the rules call: develop -> bend -> fit-dem -> plot-dem,
+on the conveying tests' small scene (0.2 m pipe, 100 particles, with gas)."""
+
+import json
+
+import numpy as np
+import pytest
+from bend_scenes import small_config
+
+from attrition.cli import main
+from attrition.netcdf import read_dataset
+
+
+@pytest.fixture(scope="module")
+def outputs(tmp_path_factory):
+    where = tmp_path_factory.mktemp("bend")
+    config = small_config()
+    settings = json.dumps(config)
+    developed = where / "developed_e0.3_s1.nc"
+    assert main(["develop", "--settings", settings, "--restitution", "0.3", "--seed", "1",
+                 "--out", str(developed)]) == 0  # fmt: skip
+    bent = where / "bend_e0.3_s1.nc"
+    assert main(["bend", "--developed", str(developed), "--settings", settings,
+                 "--out", str(bent)]) == 0  # fmt: skip
+    fits = where / "dem.nc"
+    assert main(["fit-dem", str(bent), "--model", "diffusion", "gwyn", "--out", str(fits)]) == 0
+    figure = where / "fig3.png"
+    assert main(["plot-dem", "fig3", str(fits), "--out", str(figure), "--dpi", "40"]) == 0
+    return read_dataset(bent), read_dataset(fits), figure
+
+
+def test_bend_file_says_what_it_holds(outputs):
+    run, _, _ = outputs
+    assert run.attrs["impacts_counted"] == "walls"
+    assert run.attrs["fragments_mode"] == "fines"
+    assert "initial mass" in run.attrs["attrited_fraction_definition"]
+    assert run.time.values[0] == 0.0
+    assert run.time.values[-1] == pytest.approx(0.03, rel=1e-6)
+    w = run.attrited_fraction.values
+    assert np.all(np.diff(w) >= 0) and np.all(w <= 1)
+    assert run.attrs["dem_mass_balance_error"] <= 1e-12
+    assert int(run.sel(wall="top").impacts_logged) > 0  # the particles did reach the wall
+    assert {"near_wall_granular_temperature", "impact_speed_histogram", "pieces_formed"} <= set(
+        run.data_vars
+    )
+
+
+def test_fits_hold_D_or_say_they_failed(outputs):
+    _, fits, figure = outputs
+    D = float(fits.value.sel(parameter="D").values[0])
+    ok = int(fits.converged.sel(model="diffusion").values[0])
+    assert (ok == 1 and np.isfinite(D) and D > 0) or (ok == 0 and np.isnan(D))
+    assert float(fits.paper_D.sel(restitution=0.3)) == 1.22e-2
+    assert figure.stat().st_size > 0
