@@ -105,3 +105,12 @@ def test_shipped_benchmark_scene_is_valid_and_its_time_step_allowed():
     t_c, limit = time_step_limit(scene, mass)
     assert scene.time_step <= limit
     assert t_c / scene.time_step > 20  # the contact is resolved by > 20 steps
+
+
+def test_scene_from_config_takes_known_keys_and_overrides():
+    section = {"friction": 0.2, "gravity": [0.0, 0.0, -1.0], "seed": 3, "time_step": 2e-6}
+    scene = Scene.from_config(section, periodic=False, top_wall=True)
+    assert scene.friction == 0.2 and scene.gravity == (0.0, 0.0, -1.0)
+    assert scene.time_step == 2e-6 and scene.top_wall and not scene.periodic
+    with pytest.raises(ValueError, match="friction"):
+        Scene.from_config({"friction": -1.0})
