@@ -10,7 +10,12 @@ and the tangential spring increment) evaluated at the second-order Adams-Bashfor
 the step-point velocity ``v*_{n+1} = v_{n+1/2} + dt/2 (2 a_n - a_{n-1})``, and contact onset and
 separation resolved inside the step (:func:`attrition.dem.contact.window_overlap`). The scheme is
 second order in ``dt``, through contacts with damping included (``tests/dem/
-test_integrator_order.py``); for conservative forces it is plain velocity Verlet.
+test_integrator_order.py``); for conservative forces, away from the steps where a contact begins
+or ends, it is plain velocity Verlet.
+
+Numba's on-disk cache keys each function on its own source file only: after editing
+``contact.py`` or ``neighbours.py``, whose functions are compiled into these kernels, delete
+``src/attrition/dem/__pycache__`` (a fresh checkout, as in CI, has no cache).
 
 Layout: flat arrays, one per quantity (vectors as ``(N, 3)``). A step is two passes: the pair
 pass over the Verlet list, then one fused per-particle pass that adds the wall contacts, the
