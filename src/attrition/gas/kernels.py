@@ -1,16 +1,29 @@
 """Numba kernel of the gas momentum equation (Eq. 16 of Lim & Wang 2005) on the staggered grid.
 
-One kernel serves the three velocity components: it evaluates, at every fluid node of one
-component ``q`` of u,
+One kernel serves the three velocity components. Eq. 16 is advanced in its conservative
+(flux) form: for each node of one component ``q`` of u, over its control volume (the cell-sized
+box centred on the node),
 
-    dq/dt = -(u . grad) q + (1 / eps) div(nu eps grad q) + b - F_q / (rho_f eps)
+    (eps' q* - eps q) / dt = -div(eps u q) + div(nu eps grad q) + eps' b - F_q / rho_f
 
-(Eq. 16 divided by ``rho_f eps``, its advective form obtained with Eq. 15; ``b`` is gravity plus,
-for ``u_z``, the mean pressure gradient over rho_f; the periodic pressure is the projection's,
-see :mod:`attrition.gas.solver`). Advection: first-order upwind. Viscous term: second-order
-centred, with the Shortley-Weller unequal arms (``theta * h``) toward the circular wall, where
-q = 0. It also returns the explicit stability rates of the forward-Euler step at each node:
-``sum_d |a_d| / h_d`` (advection, the CFL rate) and the diagonal of the viscous operator.
+with ``eps`` and ``eps'`` the node's porosity at the start and the end of the step, ``b``
+gravity plus, for ``u_z``, the mean pressure gradient over rho_f (the periodic pressure is the
+projection's, see :mod:`attrition.gas.solver`). The kernel returns ``(q* - q) / dt``.
+
+Advection: the volume flux ``eps u`` through each face of the control volume is the mean of
+the two grid-face fluxes it overlaps (:mod:`attrition.gas.solver` builds them), so that these
+fluxes sum, over the control volume, to the mean of the continuity balances (Eq. 15) of the
+two cells it spans; the face value of ``q`` is the upwind node's (first order; a non-fluid
+node holds 0). Every interior face flux leaves one node and enters the next, and no volume
+flux crosses the wall of a ``u_z`` volume, so advection leaves the axial gas momentum ``sum eps
+u_z V`` unchanged to rounding (the advective form ``-(u . grad) q`` used before did not; see
+:mod:`attrition.gas.solver`). Viscous term: second-order centred, with the Shortley-Weller
+unequal arms (``theta * h``) toward the circular wall, where q = 0.
+
+It also returns the explicit stability rates of the forward-Euler step at each node: the
+volume outflow over ``eps h_d`` summed over the faces (advection, the CFL rate; ``sum_d |u_d|
+/ h_d`` in a uniform flow) and the diagonal of the viscous operator over ``eps``. Together they
+keep the coefficient of ``q`` in ``eps' q*`` non-negative when ``dt * (sum) <= 1``.
 """
 
 from __future__ import annotations
@@ -24,14 +37,16 @@ __all__ = ["momentum_rate"]
 @numba.njit(cache=True)
 def momentum_rate(
     q: np.ndarray,
-    ax: np.ndarray,
-    ay: np.ndarray,
-    az: np.ndarray,
+    gx: np.ndarray,
+    gy: np.ndarray,
+    gz: np.ndarray,
     eps: np.ndarray,
+    eps_new: np.ndarray,
     fluid: np.ndarray,
     theta: np.ndarray,
     h: float,
     hz: float,
+    dt: float,
     nu: float,
     body: float,
     force: np.ndarray,
@@ -39,17 +54,22 @@ def momentum_rate(
     out: np.ndarray,
     rates: np.ndarray,
 ) -> None:
-    """dq/dt of one component into ``out`` (zero at non-fluid nodes); rates into ``rates[3]``.
+    """(q* - q) / dt of one component into ``out`` (0 at non-fluid nodes); rates into ``rates``.
 
-    ``q, ax, ay, az, eps, force, out``: arrays of the component's node shape ``(mx, my, nz)``
-    (m/s, m/s, m/s, m/s, 1, N/m^3, m/s^2); ``fluid[mx, my]`` its node mask; ``theta[mx, my, 4]``
-    arm fractions toward -x, +x, -y, +y; ``h, hz`` cell sizes (m), ``nu`` kinematic viscosity
-    (m^2/s), ``body`` (m/s^2), ``rho`` gas density (kg/m^3). ``rates`` receives the largest CFL
-    rate, viscous rate and their sum over nodes (1/s).
+    ``q, eps, eps_new, force, out``: arrays of the component's node shape ``(mx, my, nz)``
+    (m/s, 1, 1, N/m^3, m/s^2): the velocity and porosity at the start of the step, the porosity
+    at its end. ``gx[mx + 1, my, nz]``, ``gy[mx, my + 1, nz]``, ``gz[mx, my, nz]``: the volume
+    fluxes ``eps u`` (m/s) through the low x, y and z faces of each node's control volume (the
+    high face of node ``i`` is the low face of node ``i + 1``; z is periodic). ``fluid[mx, my]``
+    the node mask; ``theta[mx, my, 4]`` arm fractions toward -x, +x, -y, +y; ``h, hz`` cell
+    sizes (m), ``dt`` the step (s; it only scales the porosity change), ``nu`` kinematic
+    viscosity (m^2/s), ``body`` (m/s^2), ``rho`` gas density (kg/m^3). ``rates`` receives the
+    largest CFL rate, viscous rate and their sum over nodes (1/s).
     """
     mx, my, nz = q.shape
     inv_h = 1.0 / h
     inv_hz = 1.0 / hz
+    inv_dt = 1.0 / dt
     adv_max = 0.0
     visc_max = 0.0
     both_max = 0.0
@@ -103,29 +123,29 @@ def momentum_rate(
                     + cy * (eyp / hyp + eym / hym)
                     + (ezp + ezm) * inv_hz * inv_hz
                 )
-                # advection, first-order upwind (non-fluid neighbours hold 0)
-                a = ax[i, j, k]
-                b = ay[i, j, k]
-                c = az[i, j, k]
-                if a > 0.0:
-                    dqx = (qp - q[i - 1, j, k]) * inv_h
-                else:
-                    dqx = (q[i + 1, j, k] - qp) * inv_h
-                if b > 0.0:
-                    dqy = (qp - q[i, j - 1, k]) * inv_h
-                else:
-                    dqy = (q[i, j + 1, k] - qp) * inv_h
-                if c > 0.0:
-                    dqz = (qp - q[i, j, km]) * inv_hz
-                else:
-                    dqz = (q[i, j, kp] - qp) * inv_hz
+                # advection, conservative: upwind face values of q times the face fluxes
+                fxl = gx[i, j, k]
+                fxh = gx[i + 1, j, k]
+                fyl = gy[i, j, k]
+                fyh = gy[i, j + 1, k]
+                fzl = gz[i, j, k]
+                fzh = gz[i, j, kp]
+                div = (
+                    (fxh * (qp if fxh > 0.0 else q[i + 1, j, k]))
+                    - (fxl * (q[i - 1, j, k] if fxl > 0.0 else qp))
+                    + (fyh * (qp if fyh > 0.0 else q[i, j + 1, k]))
+                    - (fyl * (q[i, j - 1, k] if fyl > 0.0 else qp))
+                ) * inv_h + (
+                    (fzh * (qp if fzh > 0.0 else q[i, j, kp]))
+                    - (fzl * (q[i, j, km] if fzl > 0.0 else qp))
+                ) * inv_hz
+                e_new = eps_new[i, j, k]
                 out[i, j, k] = (
-                    -(a * dqx + b * dqy + c * dqz)
-                    + nu * lap / e
-                    + body
-                    - force[i, j, k] / (rho * e)
-                )  # Eq. 16 / (rho_f eps)
-                adv = (abs(a) + abs(b)) * inv_h + abs(c) * inv_hz
+                    (e - e_new) * qp * inv_dt - div + nu * lap - force[i, j, k] / rho
+                ) / e_new + body  # Eq. 16 in flux form, over rho_f eps'
+                outflow = (max(fxh, 0.0) - min(fxl, 0.0) + max(fyh, 0.0) - min(fyl, 0.0)) * inv_h
+                outflow += (max(fzh, 0.0) - min(fzl, 0.0)) * inv_hz
+                adv = outflow / e
                 visc = nu * diag / e
                 adv_max = max(adv_max, adv)
                 visc_max = max(visc_max, visc)

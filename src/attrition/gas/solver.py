@@ -14,30 +14,45 @@ superficial gas velocity ``U_s = <eps u_z> = Q / (pi R^2)`` equals its configure
 the Eq. 10 drags in the cell over its volume; :mod:`attrition.coupling` builds it).
 
 Method: a first-order (Chorin) pressure projection. The predictor advances Eq. 16 in its
-advective form (Eq. 16 less u times Eq. 15, over rho_f eps) by one forward-Euler step, with the
-porosity of the start of the step; the projection then makes ``u`` satisfy Eq. 15 with the
-porosity of the end of the step,
+conservative form by one forward-Euler step, ``(eps' u* - eps u) / dt = -div(eps u u) +
+div(nu eps grad u) + eps' (g + G e_z / rho_f) - F / rho_f`` with ``eps`` and ``eps'`` the
+porosity at the start and the end of the step and the fluxes of the start
+(:mod:`attrition.gas.kernels`: upwind face values, face volume fluxes built from the grid-face
+fluxes ``eps u`` that Eq. 15 constrains); the projection then makes ``u`` satisfy Eq. 15 with
+the porosity of the end of the step,
 
     div(eps' u') = -(eps' - eps) / dt,  u' = u* - (dt / rho_f) grad p,
 
-so that ``div(eps' grad p) = (rho_f / dt) (div(eps' u*) + (eps' - eps) / dt)``. Porosity enters
-this pressure equation as face weights, so its matrix changes with the particles. It is solved
-by conjugate gradients (``scipy.sparse.linalg.cg``) preconditioned with an exact solver of the
-same matrix at eps = 1 (:class:`SpectralPoisson`: FFT along the periodic axis, a dense
-eigendecomposition of the small cross-section operator, built once): the preconditioned matrix
-has its spectrum within the range of the face porosities, so CG takes a few iterations; with a
-porosity uniform over the grid the preconditioner is exact and used alone. The controller adds
-the projected response to a uniform axial velocity, scaled to hit the flow rate, and books it
-as a change of ``G``.
+so that ``div(eps' grad p) = (rho_f / dt) (div(eps' u*) + (eps' - eps) / dt)``; the
+correction ``-(dt / rho_f) grad p`` is the ``-eps' grad p`` of Eq. 16 over ``rho_f eps'``.
+Porosity enters this pressure equation as face weights, so its matrix changes with the
+particles. It is solved by conjugate gradients (``scipy.sparse.linalg.cg``) preconditioned
+with an exact solver of the same matrix at eps = 1 (:class:`SpectralPoisson`: FFT along the
+periodic axis, a dense eigendecomposition of the small cross-section operator, built once): the
+preconditioned matrix has its spectrum within the range of the face porosities, so CG takes a
+few iterations; with a porosity uniform over the grid the preconditioner is exact and used
+alone. The controller adds the projected response to a uniform axial velocity, scaled to hit
+the flow rate, and books it as a change of ``G``.
+
+Discrete momentum: every interior face flux of the predictor leaves one node and enters the
+next and none crosses the wall, so advection moves the axial gas momentum ``sum eps u_z V``
+between nodes without changing it, and the step changes it by exactly ``dt`` times the mean
+pressure gradient, the gravity, the viscous and the particle forces and ``-sum eps' dp/dz V``
+(the periodic pressure's, zero where eps does not vary along z). The advective form
+``-(u . grad) u`` used before lost about 15 % of the axial pressure force in a developed
+suspension (the upwind stencil's losses where the transverse gas velocity and the porosity
+vary; ``tests/conveying/test_coupled_momentum_budget.py``).
 
 The gas stress is the molecular viscosity of Eq. 16 alone: the paper names no turbulence
 model, although its pipe flow (Re_D = 5e4 at 20 m/s) is turbulent; on the coarse grid the
 first-order upwind advection adds a numerical diffusion of order |u| h / 2.
 
 Steady states do not depend on dt (a property of the Chorin splitting with explicit terms).
-The explicit step is stable for ``dt (sum_d |u_d| / h_d + nu * diag) <= 1`` at every node
-(advection CFL plus viscous limit; :func:`stability_limits`); every step checks it, with the
-safety factor ``cfl`` of :class:`GasParameters`, before changing anything.
+The explicit step is stable for ``dt (outflow + nu * diag) / eps <= 1`` at every node: the
+volume outflow ``sum eps u . n / h_d`` over the control volume's faces (``sum_d |u_d| / h_d``
+in a uniform flow; the advection CFL) plus the viscous limit (:func:`stability_limits`). Every
+step checks it, with the safety factor ``cfl`` of :class:`GasParameters`, before changing
+anything.
 """
 
 from __future__ import annotations
@@ -274,22 +289,31 @@ def _face_porosity(eps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]
     return ex, ey, ez
 
 
-def _advecting_velocities(ux: np.ndarray, uy: np.ndarray, uz: np.ndarray):
-    """Velocities interpolated to the nodes of each component (zero outside the interior)."""
-    ux_c = 0.5 * (ux[:-1] + ux[1:])  # cell centres
-    uy_c = 0.5 * (uy[:, :-1] + uy[:, 1:])
-    uz_c = 0.5 * (uz + np.roll(uz, -1, axis=2))
-    ax_y = np.zeros_like(ux)
-    ax_z = np.zeros_like(ux)
-    ax_y[1:-1] = 0.5 * (uy_c[:-1] + uy_c[1:])
-    ax_z[1:-1] = 0.5 * (uz_c[:-1] + uz_c[1:])
-    ay_x = np.zeros_like(uy)
-    ay_z = np.zeros_like(uy)
-    ay_x[:, 1:-1] = 0.5 * (ux_c[:, :-1] + ux_c[:, 1:])
-    ay_z[:, 1:-1] = 0.5 * (uz_c[:, :-1] + uz_c[:, 1:])
-    az_x = 0.5 * (ux_c + np.roll(ux_c, 1, axis=2))
-    az_y = 0.5 * (uy_c + np.roll(uy_c, 1, axis=2))
-    return (ux, ax_y, ax_z), (ay_x, uy, ay_z), (az_x, az_y, uz)
+def _advecting_fluxes(ux, uy, uz, ex, ey, ez):
+    """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
+    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside)."""
+    fx, fy, fz = ex * ux, ey * uy, ez * uz  # on the grid faces
+    shape = uz.shape
+    nx, ny, nz = shape
+    # u_x nodes (x-faces): the volume spans cells i - 1 and i
+    xx = np.zeros((nx + 2, ny, nz))
+    xx[1:-1] = 0.5 * (fx[:-1] + fx[1:])
+    xy = np.zeros((nx + 1, ny + 1, nz))
+    xy[1:-1] = 0.5 * (fy[:-1] + fy[1:])
+    xz = np.zeros((nx + 1, ny, nz))
+    xz[1:-1] = 0.5 * (fz[:-1] + fz[1:])
+    # u_y nodes (y-faces): cells j - 1 and j
+    yx = np.zeros((nx + 1, ny + 1, nz))
+    yx[:, 1:-1] = 0.5 * (fx[:, :-1] + fx[:, 1:])
+    yy = np.zeros((nx, ny + 2, nz))
+    yy[:, 1:-1] = 0.5 * (fy[:, :-1] + fy[:, 1:])
+    yz = np.zeros((nx, ny + 1, nz))
+    yz[:, 1:-1] = 0.5 * (fz[:, :-1] + fz[:, 1:])
+    # u_z nodes (z-faces): cells k - 1 and k, periodic
+    zx = 0.5 * (fx + np.roll(fx, 1, axis=2))
+    zy = 0.5 * (fy + np.roll(fy, 1, axis=2))
+    zz = 0.5 * (fz + np.roll(fz, 1, axis=2))
+    return (xx, xy, xz), (yx, yy, yz), (zx, zy, zz)
 
 
 def _node_forces(source: np.ndarray):
@@ -441,29 +465,42 @@ def _validate_source(grid: PipeGrid, source: np.ndarray | None) -> np.ndarray | 
     return force
 
 
-def _rates(model: GasModel, state: GasState, force: np.ndarray | None):
-    """(dq/dt of u_x, u_y, u_z; CFL, viscous, combined rates) of the state, Eq. 16."""
+def _rates(
+    model: GasModel,
+    state: GasState,
+    force: np.ndarray | None,
+    faces_new: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
+    dt: float = 1.0,
+):
+    """((q* - q) / dt of u_x, u_y, u_z; CFL, viscous, combined rates) of the state, Eq. 16.
+
+    ``faces_new``: the face porosities at the end of the step (those of the state if omitted);
+    ``dt`` only scales the porosity change.
+    """
     grid, params = model.grid, model.params
     rho, nu = params.fluid_density, params.kinematic_viscosity
     gx, gy, gz = params.gravity
     ex, ey, ez = _face_porosity(state.porosity)
-    adv = _advecting_velocities(state.u_x, state.u_y, state.u_z)
+    nx_, ny_, nz_ = (ex, ey, ez) if faces_new is None else faces_new
+    fluxes = _advecting_fluxes(state.u_x, state.u_y, state.u_z, ex, ey, ez)
     if force is None:
         forces = (np.zeros_like(state.u_x), np.zeros_like(state.u_y), np.zeros_like(state.u_z))
     else:
         forces = _node_forces(force)
     components = (
-        (state.u_x, grid.xface_fluid, grid.theta_x, ex, gx),
-        (state.u_y, grid.yface_fluid, grid.theta_y, ey, gy),
-        (state.u_z, grid.cell_fluid, grid.theta_z, ez, gz + state.pressure_gradient / rho),
+        (state.u_x, grid.xface_fluid, grid.theta_x, ex, nx_, gx),
+        (state.u_y, grid.yface_fluid, grid.theta_y, ey, ny_, gy),
+        (state.u_z, grid.cell_fluid, grid.theta_z, ez, nz_, gz + state.pressure_gradient / rho),
     )
     out = []
     worst = np.zeros(3)
     rates = np.zeros(3)
-    for (q, fluid, theta, eps, body), (ax, ay, az), fq in zip(components, adv, forces, strict=True):
+    for (q, fluid, theta, eps, eps_new, body), (fa, fb, fc), fq in zip(
+        components, fluxes, forces, strict=True
+    ):
         dq = np.empty_like(q)
-        momentum_rate(q, ax, ay, az, eps, fluid, theta, grid.h, grid.hz, nu, body, fq, rho, dq,
-                      rates)  # fmt: skip
+        momentum_rate(q, fa, fb, fc, eps, eps_new, fluid, theta, grid.h, grid.hz, dt, nu, body,
+                      fq, rho, dq, rates)  # fmt: skip
         worst = np.maximum(worst, rates)
         out.append(dq)
     return out, worst
@@ -547,13 +584,13 @@ def gas_step(
     eps_new = state.porosity if porosity is None else _validate_porosity(grid, porosity, state)
     force = _validate_source(grid, source)
 
-    (dux, duy, duz), rates = _rates(model, state, force)
+    faces = _face_porosity(eps_new)
+    (dux, duy, duz), rates = _rates(model, state, force, faces, dt)
     _check_dt(model, dt, rates, state)
     ux = state.u_x + dt * dux
     uy = state.u_y + dt * duy
     uz = state.u_z + dt * duz
 
-    faces = _face_porosity(eps_new)
     change = None
     if porosity is not None:
         change = (eps_new - state.porosity) * grid.cell_weight / dt
