@@ -28,6 +28,9 @@ _EPS = 2.220446049250313e-16
 _PI = math.pi
 _SQRT_PI = math.sqrt(math.pi)
 _MAX_TERMS = 10_000  # a guard only: no form needs more than about ten terms
+_TAU_SATURATED = 40.0
+"""Beyond this D t, exp(-pi^2 D t) < 1e-171: the transients are below machine epsilon (and
+(n pi)^2 tau would overflow for tau near the largest float)."""
 
 
 @vectorize(["float64(float64)"], cache=True)
@@ -47,6 +50,8 @@ def attrited_fraction_tau(tau):
                 break
             sign = -sign
         return 2.0 * math.sqrt(tau) * total
+    if tau > _TAU_SATURATED:
+        return 0.5
     tail = 0.0
     for k in range(_MAX_TERMS):
         n = 2 * k + 1
@@ -73,9 +78,9 @@ def scaled_rate_tau(tau):
                 break
             sign = -sign
         return total / _SQRT_PI
+    if tau > _TAU_SATURATED:
+        return 0.0  # sqrt(tau) exp(-pi^2 tau) < 1e-160
     first = math.exp(-(_PI**2) * tau)
-    if first == 0.0:
-        return 0.0
     total = first
     for k in range(1, _MAX_TERMS):
         n = 2 * k + 1
@@ -100,6 +105,8 @@ def weight_fraction_tau(x, tau):
             if abs(term) < _EPS:
                 break
         return total
+    if tau > _TAU_SATURATED:
+        return x
     transient = 0.0
     sign = -1.0
     for n in range(1, _MAX_TERMS):

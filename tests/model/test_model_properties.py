@@ -62,6 +62,7 @@ def test_finite_and_warning_free_at_the_extremes():
             "D = 1e300, t = 1e300": (1e300, 1e300),
             "D = 0": (1.0, 0.0),
             "D = 0, t = inf": (np.inf, 0.0),
+            "D t = 1e306 (finite, near the largest float)": (1e6, 1e300),
         }
         for label, (t, D) in cases.items():
             w = model.attrited_fraction(t, D)
