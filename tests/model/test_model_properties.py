@@ -34,7 +34,7 @@ def test_depends_on_D_t_only(t, D):
     )
 
 
-@given(tau=st.floats(1e-12, 50.0))  # beyond, exp(-pi^2 tau) underflows and the rate is 0
+@given(tau=st.floats(1e-12, 40.0))  # beyond, the rate is below 1e-160 and returned as 0
 def test_rate_is_positive_and_d_dD_is_t_times_rate(tau):
     D = 0.37
     t = tau / D
