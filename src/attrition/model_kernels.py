@@ -28,6 +28,10 @@ _EPS = 2.220446049250313e-16
 _PI = math.pi
 _SQRT_PI = math.sqrt(math.pi)
 _MAX_TERMS = 10_000  # a guard only: no form needs more than about ten terms
+_TAU_SHORT = 1.0e-3
+"""Below this D t the image corrections are below exp(-1/(4 D t)) < 1e-108: W' equals its
+short-time limit 2 sqrt(D t / pi) to the last bit (and (j / s)^2 would overflow for D t near
+the smallest float)."""
 _TAU_SATURATED = 40.0
 """Beyond this D t, exp(-pi^2 D t) < 1e-171: the transients are below machine epsilon (and
 (n pi)^2 tau would overflow for tau near the largest float)."""
@@ -38,6 +42,8 @@ def attrited_fraction_tau(tau):
     """W'(tau), Eq. 3, to a few ulp."""
     if tau == 0.0:
         return 0.0
+    if tau < _TAU_SHORT:
+        return 2.0 * math.sqrt(tau) / _SQRT_PI
     if tau < TAU_SWITCH:
         inverse_s = 1.0 / (2.0 * math.sqrt(tau))
         total = 1.0 / _SQRT_PI
@@ -66,7 +72,7 @@ def attrited_fraction_tau(tau):
 def scaled_rate_tau(tau):
     """sqrt(tau) dW'/dtau: finite for every tau >= 0 (1/sqrt(pi) at 0, 0 at inf)."""
     if tau < TAU_SWITCH:
-        if tau == 0.0:
+        if tau < _TAU_SHORT:
             return 1.0 / _SQRT_PI
         inverse_4tau = 1.0 / (4.0 * tau)
         total = 1.0
