@@ -10,6 +10,8 @@ from scipy.integrate import quad
 
 from attrition import model
 
+pytestmark = pytest.mark.filterwarnings("error::RuntimeWarning")  # no overflow, no 0/0, anywhere
+
 positive_tau = st.floats(min_value=1e-300, max_value=1e300, allow_nan=False)
 diffusivity = st.floats(min_value=1e-300, max_value=1e300, allow_nan=False)
 time = st.floats(min_value=0, max_value=1e300, allow_nan=False)
