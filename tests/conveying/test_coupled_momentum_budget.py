@@ -13,6 +13,14 @@ is not measured by the DEM kernels; it is the particles' momentum change less th
 the drag they received, so what this test checks independently is the coupling itself: that the
 gas, driven by the reaction the particles deposited (Eq. 16's F), balances the drag the
 particles felt (Eq. 10), in a flow in which all three forces are of similar size.
+
+What closes it (measured, seed 5: the pressure force 0.02256 N against 0.02255 N, 0.04 %):
+the gas step advances Eq. 16 in conservative flux form, so advection moves axial momentum
+between nodes without changing it (the advective upwind form before lost 3.7 mN of the
+0.0261 N pressure force, 15-18 %), and W_gas is the viscous term integrated as the step
+applies it (its wall fluxes; the slope of the profile at the circle, used before, gives 9 %
+less in this under-resolved near-wall layer, a 2.1 % residual here). The periodic pressure's
+force -sum(eps dp/dz V), which the budget leaves out, is 1e-5 N.
 """
 
 import numpy as np
@@ -23,16 +31,6 @@ from attrition import cfd_dem, conveying, coupling
 from attrition.gas import momentum_budget
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "measured: the imposed pressure force exceeds the sum of the other terms by 15-18 % "
-        "(0.0261 N against 0.0221 N). The gas alone closes its budget to 0.3 % at 20 m/s, so "
-        "the leak comes with the particles: the gas kernel advances u in the advective form "
-        "-(u.grad)u (first-order upwind), which does not conserve momentum where the porosity "
-        "varies in space and time. A conservative flux form of Eq. 16 is the fix."
-    ),
-)
 def test_budget_closes_in_developed_flow():
     config = small_config()
     scene = conveying.coupled_scene(config, restitution=0.3)

@@ -639,32 +639,27 @@ def gas_step(
 def wall_shear_force(model: GasModel, state: GasState) -> float:
     """Axial force of the wall on the gas (N, negative when it holds the gas back).
 
-    ``sum mu_f eps du_z/dn A`` over the wall-cut arms of the ``u_z`` nodes, each with its
-    face area ``h hz``; du_z/dn at the circle from the quadratic through the wall (u = 0 at
-    ``theta h``), the node and the node opposite (the linear one if that is not fluid).
+    The viscous term of Eq. 16 for ``u_z`` integrated over the pipe as the step applies it,
+    ``sum div(mu_f eps grad u_z) V``. Its fluxes between nodes cancel in pairs (the
+    Shortley-Weller difference of a wall node is the difference of its interior flux and a wall
+    flux over h: the slope, at the staircase face, of the quadratic through the wall, the node
+    and the node opposite), so the sum is that of the wall fluxes alone: the wall shear the
+    scheme exerts, the counterpart of the axial momentum the step loses to the wall. A slope
+    taken at the circle instead gives the same force in laminar Poiseuille flow but, in the
+    under-resolved near-wall layer of the developed suspension of
+    ``tests/conveying/test_coupled_momentum_budget.py``, 9 % less than the scheme applies.
     """
     grid, params = model.grid, model.params
-    h = grid.h
-    fluid = grid.cell_fluid
-    total = 0.0
-    ez = 0.5 * (state.porosity + np.roll(state.porosity, 1, axis=2))
-    padded = np.pad(fluid, 1, constant_values=False)
-    neighbours = [padded[:-2, 1:-1], padded[2:, 1:-1], padded[1:-1, :-2], padded[1:-1, 2:]]
-    shifts = [(-1, 0), (1, 0), (0, -1), (0, 1)]
-    for d, (di, dj) in enumerate(shifts):
-        opposite = d ^ 1  # -x <-> +x, -y <-> +y
-        wall = fluid & ~neighbours[d]
-        ii, jj = np.nonzero(wall)
-        s = grid.theta_z[ii, jj, d] * h
-        qp = state.u_z[ii, jj, :]
-        oi, oj = ii - di, jj - dj
-        has_opposite = neighbours[opposite][ii, jj]
-        qw = state.u_z[oi, oj, :]
-        quad = (qw * s[:, None] / (h * (h + s[:, None]))) - qp * (s[:, None] + h) / (h * s[:, None])
-        linear = -qp / s[:, None]
-        slope = np.where(has_opposite[:, None], quad, linear)
-        total += float(np.sum(params.viscosity * ez[ii, jj, :] * slope) * h * grid.hz)
-    return total
+    ez = _face_porosity(state.porosity)[2]
+    q = state.u_z
+    zero = np.zeros_like(q)
+    fx = np.zeros((q.shape[0] + 1, *q.shape[1:]))
+    fy = np.zeros((q.shape[0], q.shape[1] + 1, q.shape[2]))
+    viscous = np.empty_like(q)
+    momentum_rate(q, fx, fy, zero, ez, ez, grid.cell_fluid, grid.theta_z, grid.h, grid.hz, 1.0,
+                  params.kinematic_viscosity, 0.0, zero, 1.0, viscous, np.zeros(3))  # fmt: skip
+    force = (ez * viscous).ravel()[grid.fluid_cells]  # nu div(eps grad u_z) per node
+    return float(np.sum(force)) * params.fluid_density * grid.cell_weight
 
 
 def momentum_budget(
@@ -675,7 +670,11 @@ def momentum_budget(
     ``pressure`` = G sum(eps V) (the imposed mean gradient on the gas), ``gravity`` =
     rho_f g_z sum(eps V), ``wall`` = :func:`wall_shear_force`, ``source`` = -sum(F_z V), and
     ``residual`` = their sum, zero in a developed steady flow (the periodic pressure adds
-    nothing when eps does not vary along z).
+    nothing when eps does not vary along z; where it does, its force ``-sum eps dp/dz V`` is
+    left out: 1e-5 N of the 0.02 N terms in the developed suspension of the conveying tests).
+    Each term is the step's own (the flux-form advection adds nothing; ``wall`` is the viscous
+    term as the step applies it), so the controller, holding the gas momentum, leaves in the
+    residual only that periodic-pressure force and the terms' change over one step.
     """
     grid, params = model.grid, model.params
     eps = state.porosity.ravel()[grid.fluid_cells]
