@@ -158,15 +158,27 @@ def _wall_force(
 
 
 @numba.njit(cache=True)
+def pair_rows(offsets, m):
+    """The row (particle ``i``) of each of the ``m`` entries of a compressed-row list."""
+    rows = np.empty(m, np.int64)
+    for i in range(offsets.size - 1):
+        for k in range(offsets[i], offsets[i + 1]):
+            rows[k] = i
+    return rows
+
+
+@numba.njit(cache=True)
 def _pair_pass(
     dt, pos, vel, acc, acc_prev, force, radius, mass,
     omega, alpha, alpha_prev, torque,
-    period, offsets, index, friction, pair_hist, pair_touch, params, margin, busy, info, ratio,
+    period, rows, index, friction, pair_hist, pair_touch, params, margin, busy, info, ratio,
 ):  # fmt: skip
     """Eqs. 6-9 for every listed pair, accumulated into ``force`` (and ``torque``); marks both
     particles of a touching pair in ``busy`` (bit 0). ``friction`` is None in a frictionless
-    scene (then ``pair_hist`` and ``pair_touch`` are not touched)."""
-    n = pos.shape[0]
+    scene (then ``pair_hist`` and ``pair_touch`` are not touched).
+
+    One flat loop over the list's entries (``rows[k]``, ``index[k]``), in row order: no branch
+    on empty rows, which with 10^5 particles the branch predictor could not learn."""
     kn = params[P_KN]
     beta = params[P_BETA_PP]
     limit = params[P_OVERLAP_LIMIT]
@@ -174,133 +186,129 @@ def _pair_pass(
     hx_ = 0.5 * period[0]
     hy_ = 0.5 * period[1]
     hz_ = 0.5 * period[2]
-    for i in range(n):
-        s0 = offsets[i]
-        s1 = offsets[i + 1]
-        if s0 == s1:
-            continue
+    for k in range(index.size):
+        i = rows[k]
         xi = pos[i, 0]
         yi = pos[i, 1]
         zi = pos[i, 2]
         ri = radius[i]
-        for k in range(s0, s1):
-            j = index[k]
-            dx = pos[j, 0] - xi
-            dy = pos[j, 1] - yi
-            dz = pos[j, 2] - zi
-            if dx > hx_:
-                dx -= period[0]
-            elif dx < -hx_:
-                dx += period[0]
-            if dy > hy_:
-                dy -= period[1]
-            elif dy < -hy_:
-                dy += period[1]
-            if dz > hz_:
-                dz -= period[2]
-            elif dz < -hz_:
-                dz += period[2]
-            r2 = dx * dx + dy * dy + dz * dz
-            rj = radius[j]
-            reach = ri + rj + margin
-            if r2 >= reach * reach:
-                if friction is not None:
-                    if pair_touch[k]:
-                        pair_touch[k] = 0
-                continue
-            dist = math.sqrt(r2)
-            nx = dx / dist
-            ny = dy / dist
-            nz = dz / dist
-            delta = ri + rj - dist
-            # predicted step-point velocities (AB2)
-            vix = vel[i, 0] + h * (2.0 * acc[i, 0] - acc_prev[i, 0])
-            viy = vel[i, 1] + h * (2.0 * acc[i, 1] - acc_prev[i, 1])
-            viz = vel[i, 2] + h * (2.0 * acc[i, 2] - acc_prev[i, 2])
-            vjx = vel[j, 0] + h * (2.0 * acc[j, 0] - acc_prev[j, 0])
-            vjy = vel[j, 1] + h * (2.0 * acc[j, 1] - acc_prev[j, 1])
-            vjz = vel[j, 2] + h * (2.0 * acc[j, 2] - acc_prev[j, 2])
-            rvx = vix - vjx
-            rvy = viy - vjy
-            rvz = viz - vjz
-            rate = rvx * nx + rvy * ny + rvz * nz
-            de, w = window_overlap(delta, rate, dt)
-            if w == 0.0:
-                if friction is not None:
-                    pair_touch[k] = 0
-                continue
-            rmin = min(ri, rj)
-            if delta > ratio[0] * rmin:
-                ratio[0] = delta / rmin
-            if delta > limit * rmin:
-                info[I_STATUS] = STATUS_OVERLAP
-                info[I_PARTICLE] = i
-            mi = mass[i]
-            mj = mass[j]
-            eta_n = damping_coefficient(beta, mi * mj / (mi + mj), kn)
-            fn = normal_force(de, w, rate, kn, eta_n)
-            fx = -fn * nx
-            fy = -fn * ny
-            fz = -fn * nz
+        j = index[k]
+        dx = pos[j, 0] - xi
+        dy = pos[j, 1] - yi
+        dz = pos[j, 2] - zi
+        if dx > hx_:
+            dx -= period[0]
+        elif dx < -hx_:
+            dx += period[0]
+        if dy > hy_:
+            dy -= period[1]
+        elif dy < -hy_:
+            dy += period[1]
+        if dz > hz_:
+            dz -= period[2]
+        elif dz < -hz_:
+            dz += period[2]
+        r2 = dx * dx + dy * dy + dz * dz
+        rj = radius[j]
+        reach = ri + rj + margin
+        if r2 >= reach * reach:
             if friction is not None:
-                if pair_touch[k] == 0:
-                    pair_touch[k] = 1
-                    pair_hist[k, 0] = 0.0
-                    pair_hist[k, 1] = 0.0
-                    pair_hist[k, 2] = 0.0
-                if omega is not None:
-                    oix = omega[i, 0] + h * (2.0 * alpha[i, 0] - alpha_prev[i, 0])
-                    oiy = omega[i, 1] + h * (2.0 * alpha[i, 1] - alpha_prev[i, 1])
-                    oiz = omega[i, 2] + h * (2.0 * alpha[i, 2] - alpha_prev[i, 2])
-                    ojx = omega[j, 0] + h * (2.0 * alpha[j, 0] - alpha_prev[j, 0])
-                    ojy = omega[j, 1] + h * (2.0 * alpha[j, 1] - alpha_prev[j, 1])
-                    ojz = omega[j, 2] + h * (2.0 * alpha[j, 2] - alpha_prev[j, 2])
-                    # v_c,i - v_c,j = v_i - v_j + (r_i w_i + r_j w_j) x n  (Eq. 9's rotation term)
-                    wx = ri * oix + rj * ojx
-                    wy = ri * oiy + rj * ojy
-                    wz = ri * oiz + rj * ojz
-                    rvx += wy * nz - wz * ny
-                    rvy += wz * nx - wx * nz
-                    rvz += wx * ny - wy * nx
-                cn = rvx * nx + rvy * ny + rvz * nz
-                vt = (rvx - cn * nx, rvy - cn * ny, rvz - cn * nz)
-                hx = pair_hist[k, 0]
-                hy = pair_hist[k, 1]
-                hz = pair_hist[k, 2]
-                hn = hx * nx + hy * ny + hz * nz
-                xi_t = (
-                    hx - hn * nx + vt[0] * dt * w,
-                    hy - hn * ny + vt[1] * dt * w,
-                    hz - hn * nz + vt[2] * dt * w,
-                )
-                ft, xi_new, _ = tangential_force(
-                    xi_t, vt, w, kn * de, params[P_KT], params[P_ETA_T_RATIO] * eta_n,
-                    params[P_TAN_PHI], params[P_COHESION],
-                )  # fmt: skip
-                pair_hist[k, 0] = xi_new[0]
-                pair_hist[k, 1] = xi_new[1]
-                pair_hist[k, 2] = xi_new[2]
-                fx += ft[0]
-                fy += ft[1]
-                fz += ft[2]
-                if omega is not None:
-                    cx = ny * ft[2] - nz * ft[1]
-                    cy = nz * ft[0] - nx * ft[2]
-                    cz = nx * ft[1] - ny * ft[0]
-                    torque[i, 0] += ri * cx
-                    torque[i, 1] += ri * cy
-                    torque[i, 2] += ri * cz
-                    torque[j, 0] += rj * cx
-                    torque[j, 1] += rj * cy
-                    torque[j, 2] += rj * cz
-            busy[i] |= 1
-            busy[j] |= 1
-            force[i, 0] += fx
-            force[i, 1] += fy
-            force[i, 2] += fz
-            force[j, 0] -= fx
-            force[j, 1] -= fy
-            force[j, 2] -= fz
+                if pair_touch[k]:
+                    pair_touch[k] = 0
+            continue
+        dist = math.sqrt(r2)
+        nx = dx / dist
+        ny = dy / dist
+        nz = dz / dist
+        delta = ri + rj - dist
+        # predicted step-point velocities (AB2)
+        vix = vel[i, 0] + h * (2.0 * acc[i, 0] - acc_prev[i, 0])
+        viy = vel[i, 1] + h * (2.0 * acc[i, 1] - acc_prev[i, 1])
+        viz = vel[i, 2] + h * (2.0 * acc[i, 2] - acc_prev[i, 2])
+        vjx = vel[j, 0] + h * (2.0 * acc[j, 0] - acc_prev[j, 0])
+        vjy = vel[j, 1] + h * (2.0 * acc[j, 1] - acc_prev[j, 1])
+        vjz = vel[j, 2] + h * (2.0 * acc[j, 2] - acc_prev[j, 2])
+        rvx = vix - vjx
+        rvy = viy - vjy
+        rvz = viz - vjz
+        rate = rvx * nx + rvy * ny + rvz * nz
+        de, w = window_overlap(delta, rate, dt)
+        if w == 0.0:
+            if friction is not None:
+                pair_touch[k] = 0
+            continue
+        rmin = min(ri, rj)
+        if delta > ratio[0] * rmin:
+            ratio[0] = delta / rmin
+        if delta > limit * rmin:
+            info[I_STATUS] = STATUS_OVERLAP
+            info[I_PARTICLE] = i
+        mi = mass[i]
+        mj = mass[j]
+        eta_n = damping_coefficient(beta, mi * mj / (mi + mj), kn)
+        fn = normal_force(de, w, rate, kn, eta_n)
+        fx = -fn * nx
+        fy = -fn * ny
+        fz = -fn * nz
+        if friction is not None:
+            if pair_touch[k] == 0:
+                pair_touch[k] = 1
+                pair_hist[k, 0] = 0.0
+                pair_hist[k, 1] = 0.0
+                pair_hist[k, 2] = 0.0
+            if omega is not None:
+                oix = omega[i, 0] + h * (2.0 * alpha[i, 0] - alpha_prev[i, 0])
+                oiy = omega[i, 1] + h * (2.0 * alpha[i, 1] - alpha_prev[i, 1])
+                oiz = omega[i, 2] + h * (2.0 * alpha[i, 2] - alpha_prev[i, 2])
+                ojx = omega[j, 0] + h * (2.0 * alpha[j, 0] - alpha_prev[j, 0])
+                ojy = omega[j, 1] + h * (2.0 * alpha[j, 1] - alpha_prev[j, 1])
+                ojz = omega[j, 2] + h * (2.0 * alpha[j, 2] - alpha_prev[j, 2])
+                # v_c,i - v_c,j = v_i - v_j + (r_i w_i + r_j w_j) x n  (Eq. 9's rotation term)
+                wx = ri * oix + rj * ojx
+                wy = ri * oiy + rj * ojy
+                wz = ri * oiz + rj * ojz
+                rvx += wy * nz - wz * ny
+                rvy += wz * nx - wx * nz
+                rvz += wx * ny - wy * nx
+            cn = rvx * nx + rvy * ny + rvz * nz
+            vt = (rvx - cn * nx, rvy - cn * ny, rvz - cn * nz)
+            hx = pair_hist[k, 0]
+            hy = pair_hist[k, 1]
+            hz = pair_hist[k, 2]
+            hn = hx * nx + hy * ny + hz * nz
+            xi_t = (
+                hx - hn * nx + vt[0] * dt * w,
+                hy - hn * ny + vt[1] * dt * w,
+                hz - hn * nz + vt[2] * dt * w,
+            )
+            ft, xi_new, _ = tangential_force(
+                xi_t, vt, w, kn * de, params[P_KT], params[P_ETA_T_RATIO] * eta_n,
+                params[P_TAN_PHI], params[P_COHESION],
+            )  # fmt: skip
+            pair_hist[k, 0] = xi_new[0]
+            pair_hist[k, 1] = xi_new[1]
+            pair_hist[k, 2] = xi_new[2]
+            fx += ft[0]
+            fy += ft[1]
+            fz += ft[2]
+            if omega is not None:
+                cx = ny * ft[2] - nz * ft[1]
+                cy = nz * ft[0] - nx * ft[2]
+                cz = nx * ft[1] - ny * ft[0]
+                torque[i, 0] += ri * cx
+                torque[i, 1] += ri * cy
+                torque[i, 2] += ri * cz
+                torque[j, 0] += rj * cx
+                torque[j, 1] += rj * cy
+                torque[j, 2] += rj * cz
+        busy[i] |= 1
+        busy[j] |= 1
+        force[i, 0] += fx
+        force[i, 1] += fy
+        force[i, 2] += fz
+        force[j, 0] -= fx
+        force[j, 1] -= fy
+        force[j, 2] -= fz
 
 
 @numba.njit(cache=True)
@@ -653,6 +661,7 @@ def run_chunk(
         return offsets, index, pair_hist, pair_touch
     busy = np.zeros(n, np.uint8)
     devbuf = np.empty(n)
+    rows = pair_rows(offsets, index.size)
     radius_max = 0.0
     for i in range(n):
         radius_max = max(radius_max, radius[i])
@@ -675,6 +684,7 @@ def run_chunk(
                 )
             offsets = new_offsets
             index = new_index
+            rows = pair_rows(offsets, index.size)
             dev = reference_velocity(vel, nl)
             vref_speed = math.sqrt(nl[NL_VREF_X] ** 2 + nl[NL_VREF_Y] ** 2 + nl[NL_VREF_Z] ** 2)
             margin_pair = 3.0 * dt * dev
@@ -684,7 +694,7 @@ def run_chunk(
             timers[T_NEIGHBOURS] += c1 - c0
         _pair_pass(
             dt, pos, vel, acc, acc_prev, force, radius, mass, omega, alpha, alpha_prev, torque,
-            period, offsets, index, wall_hist, pair_hist, pair_touch, params, margin_pair, busy,
+            period, rows, index, wall_hist, pair_hist, pair_touch, params, margin_pair, busy,
             info, ratio,
         )  # fmt: skip
         if timers is not None:
