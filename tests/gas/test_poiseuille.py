@@ -35,3 +35,6 @@ def test_momentum_budget_of_the_empty_pipe_closes(study):
     # G pi R^2 L + gas weight = wall shear: within 2 % on every grid, better as it refines
     assert float(abs(study.budget_error).max()) < 0.02
     assert abs(float(study.budget_error[-1])) < abs(float(study.budget_error[0]))
+    # the wall shear is the viscous force the step applies: the steady budget closes to the
+    # steadiness of the run and rounding
+    assert float(abs(study.budget_error).max()) < 1e-10
