@@ -97,7 +97,7 @@ dem:
     steps: 20000
     parallel_steps: 2000
     split_steps: 2000
-    sort_every: 2000
+    sort_every: 500
     accuracy:
       restitutions: [0.06, 0.3, 0.4, 0.9]
       dt_fractions: [0.05, 0.02, 0.01, 0.005]
