@@ -37,7 +37,8 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
             results[(n, t)] = r
             print(
                 f"dem benchmark: N = {n}, threads = {t}: {r['loop_rate']:.3g} particle-steps/s "
-                f"(loop), {r['process_rate']:.3g} (process); per step: neighbours "
+                f"(loop), {r['loop_rate_cpu']:.3g} per CPU second, {r['process_rate']:.3g} "
+                f"(process); per step: neighbours "
                 f"{r['split_neighbours'] * 1e6:.2f} us, pairs {r['split_pairs'] * 1e6:.2f} us, "
                 f"walls {r['split_walls'] * 1e6:.2f} us, integration "
                 f"{r['split_integration'] * 1e6:.2f} us",

@@ -2,7 +2,8 @@
 
 Throughput is counted in particle-steps per second: particles times steps over the seconds of
 the stepping loop (after a warm-up call has compiled the kernels), and over the whole process
-(import, compilation, set-up and stepping). The split times each part of a step alone, inside
+(import, compilation, set-up and stepping). The loop is also timed in CPU seconds of the
+process, which on a machine shared with other jobs excludes the time it waited for a core. The split times each part of a step alone, inside
 compiled loops so that no Python call overhead is counted: the pair pass, the per-particle pass
 without walls (integration) and with them (the difference is the walls), and list builds per
 step (a build's time over the steps between builds in the full run).
@@ -141,6 +142,7 @@ def throughput(
     advance(state, scene, n_steps=warmup_steps, parallel=parallel)
     rebuilds_before = state.neighbours.rebuilds
     chunk = sort_every or steps
+    cpu0 = time.process_time()
     t0 = time.perf_counter()
     done = 0
     while done < steps:
@@ -149,6 +151,7 @@ def throughput(
         advance(state, scene, n_steps=min(chunk, steps - done), parallel=parallel)
         done += chunk
     loop = time.perf_counter() - t0
+    loop_cpu = time.process_time() - cpu0
     process = time.perf_counter() - process_start
     n = state.n_particles
     d = diagnostics(state, scene)
@@ -158,6 +161,7 @@ def throughput(
     parts = split(scene, state, steps=split_steps)
     return {
         "loop_rate": n * steps / loop,
+        "loop_rate_cpu": n * steps / loop_cpu,
         "process_rate": n * (steps + warmup_steps) / process,
         "loop_seconds": loop,
         "cost_per_particle_step": loop / (n * steps),
@@ -175,6 +179,11 @@ def throughput_dataset(results: dict[tuple[int, int], dict[str, float]]) -> xr.D
     ts = sorted({k[1] for k in results})
     meta = {
         "loop_rate": ("1/s", "particle-steps per second, stepping loop after JIT warm-up"),
+        "loop_rate_cpu": (
+            "1/s",
+            "particle-steps per CPU second (process time; all threads), stepping loop: on a "
+            "shared machine, the time the loop actually ran",
+        ),
         "process_rate": ("1/s", "particle-steps per second, whole process"),
         "loop_seconds": ("s", "seconds of the stepping loop"),
         "rebuild_interval": ("1", "steps between neighbour-list builds"),
