@@ -3,10 +3,11 @@
 Throughput is counted in particle-steps per second: particles times steps over the seconds of
 the stepping loop (after a warm-up call has compiled the kernels), and over the whole process
 (import, compilation, set-up and stepping). The loop is also timed in CPU seconds of the
-process, which on a machine shared with other jobs excludes the time it waited for a core. The split times each part of a step alone, inside
-compiled loops so that no Python call overhead is counted: the pair pass, the per-particle pass
-without walls (integration) and with them (the difference is the walls), and list builds per
-step (a build's time over the steps between builds in the full run).
+process, which on a machine shared with other jobs leaves out the time it waited for a core.
+
+The split of a step comes from cycle counters compiled around its parts in a second, timed run
+(:func:`split`): list builds (neighbours), the pair pass (pairs), and the fused per-particle
+pass, divided into integration (the same pass timed alone in free flight) and walls (the rest).
 """
 
 from __future__ import annotations
