@@ -58,7 +58,8 @@ def figure_3(fits: xr.Dataset) -> Figure:
             if n == 0:
                 D_mean, D_std = float(row.D_mean), float(row.D_seed_std)
                 label = (
-                    f"e = {e:g}: {int(row.seeds)} seeds, Eq. 3 D = {D_mean:.3g} ± {D_std:.2g} 1/s"
+                    f"e = {e:g}: {int(row.seeds)} seeds, Eq. 3 D = {D_mean:.3g} ± {D_std:.2g} 1/s "
+                    "(mean ± seed std)"
                     if np.isfinite(D_mean)
                     else f"e = {e:g}: Eq. 3 fits failed"
                 )
@@ -125,7 +126,9 @@ def figure_3(fits: xr.Dataset) -> Figure:
     )
     fig.supxlabel(
         "W' = mass of chips and fragments formed / initial particle mass. Ghadiri's model "
-        "(Eqs. 19-20): chipping at 4-13 m/s, fragmentation above 13 m/s, normal impact speed.",
+        "(Eqs. 19-20): chipping at 4-13 m/s, fragmentation above 13 m/s, normal impact speed.\n"
+        "Eq. 3 rises as 2 sqrt(D t / pi) towards a plateau of 1/2; a curve that levels off at a "
+        "small W' cannot follow it, so its fitted D depends on the time window fitted.",
         fontsize=8,
     )
     return fig
