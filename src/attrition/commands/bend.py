@@ -12,21 +12,16 @@ results/fits/literature.nc --out gwyn_comparison_all.png``
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from attrition import bend
-from attrition.config import load_config
+from attrition.commands.common import add_config_source, add_fit_options, config_from_args
 from attrition.netcdf import read_dataset, write_dataset
 
 
-def _settings(args: argparse.Namespace) -> dict:
-    return load_config(args.config) if args.config else json.loads(args.settings)
-
-
 def _bend(args: argparse.Namespace) -> int:
-    config = _settings(args)
+    config = config_from_args(args)
     settings = bend.BendSettings.from_config(config["bend"])
     developed = read_dataset(args.developed)
     print(
@@ -132,11 +127,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "bend", help="the bend experiment: a wall imposed on a developed state, Eqs. 19-20"
     )
     run.add_argument("--developed", type=Path, required=True, help="a file of `attrition develop`")
-    source = run.add_mutually_exclusive_group(required=True)
-    source.add_argument("--config", type=Path, help="config/config.yaml (validated)")
-    source.add_argument(
-        "--settings", help="the dem, gas and bend sections as JSON (as the rules pass them)"
-    )
+    add_config_source(run, "dem, gas and bend")
     run.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     run.set_defaults(handler=_bend)
 
@@ -144,19 +135,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "fit-dem", help="fit Eq. 3 to every bend run; D per restitution beside the paper's"
     )
     fit.add_argument("inputs", type=Path, nargs="+", help="bend files of `attrition bend`")
-    fit.add_argument(
-        "--model",
-        nargs="+",
-        choices=fitting.MODEL_NAMES,
+    add_fit_options(
+        fit,
+        models=fitting.MODEL_NAMES,
         default=["diffusion", "gwyn"],
         help="models to fit (diffusion is required)",
-    )
-    fit.add_argument("--confidence", type=float, default=0.95, help="confidence level")
-    fit.add_argument(
-        "--profile-threshold",
-        type=float,
-        default=0.25,
-        help="relative covariance half-width above which the profile interval is used",
     )
     fit.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     fit.set_defaults(handler=_fit_dem)

@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import argparse
-from collections.abc import Callable, Mapping
+import json
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import xarray as xr
 from matplotlib.figure import Figure
 
+from attrition.config import load_config
 from attrition.netcdf import read_dataset
 
 FigureFunction = Callable[[xr.Dataset], Figure]
@@ -41,3 +44,34 @@ def add_plot_verb(
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
     plot.add_argument("--dpi", type=int, default=150)
     plot.set_defaults(handler=handler)
+
+
+def add_config_source(parser: argparse.ArgumentParser, sections: str) -> None:
+    """``--config FILE`` (validated) or ``--settings JSON`` (``sections`` of it, from a rule)."""
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--config", type=Path, help="config/config.yaml (validated)")
+    source.add_argument(
+        "--settings", help=f"the {sections} sections as JSON (as the rules pass them)"
+    )
+
+
+def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
+    """The configuration named by :func:`add_config_source`'s options."""
+    return load_config(args.config) if args.config else json.loads(args.settings)
+
+
+def add_fit_options(
+    parser: argparse.ArgumentParser, *, models: Sequence[str], default: Sequence[str], help: str
+) -> None:
+    """``--model``, ``--confidence`` and ``--profile-threshold`` of every fitting verb."""
+    parser.add_argument(
+        "--model", nargs="+", choices=list(models), default=list(default), help=help
+    )
+    parser.add_argument("--confidence", type=float, default=0.95, help="confidence level")
+    parser.add_argument(
+        "--profile-threshold",
+        type=float,
+        default=0.25,
+        help="relative half-width of the covariance interval above which lmfit's "
+        "profile-likelihood conf_interval is used instead",
+    )

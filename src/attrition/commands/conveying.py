@@ -4,17 +4,16 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 
 from attrition import conveying
-from attrition.config import load_config
+from attrition.commands.common import add_config_source, config_from_args
 from attrition.netcdf import write_dataset
 
 
 def _develop(args: argparse.Namespace) -> int:
-    config = _config(args)
+    config = config_from_args(args)
     settings = conveying.DevelopmentSettings.from_config(config["conveying"]["development"])
     print(
         f"develop: e = {args.restitution}, seed = {args.seed}, {settings.duration} s, "
@@ -56,14 +55,10 @@ def _develop(args: argparse.Namespace) -> int:
     return 0
 
 
-def _config(args: argparse.Namespace) -> dict:
-    return load_config(args.config) if args.config else json.loads(args.settings)
-
-
 def _coupled_benchmark(args: argparse.Namespace) -> int:
     from attrition.conveying_benchmark import coupled_benchmark
 
-    config = _config(args)
+    config = config_from_args(args)
     settings = config["conveying"]["benchmark"]
     ds = coupled_benchmark(config, **settings)
     for n in ds.threads.values:
@@ -84,19 +79,11 @@ def _coupled_benchmark(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_config_source(parser: argparse.ArgumentParser) -> None:
-    source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--config", type=Path, help="config/config.yaml (validated)")
-    source.add_argument(
-        "--settings", help="the dem, gas and conveying sections as JSON (as the rules pass them)"
-    )
-
-
 def register(subparsers: argparse._SubParsersAction) -> None:
     develop = subparsers.add_parser(
         "develop", help="run the periodic CFD-DEM conveying scene until it is developed"
     )
-    _add_config_source(develop)
+    add_config_source(develop, "dem, gas and conveying")
     develop.add_argument("--restitution", type=float, required=True, help="e, both contacts")
     develop.add_argument("--seed", type=int, required=True, help="seed of the insertion")
     develop.add_argument("--time-step", type=float, default=None, help="DEM time step, s")
@@ -107,6 +94,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench = subparsers.add_parser(
         "coupled-benchmark", help="cost and error of the coupled CFD-DEM step"
     )
-    _add_config_source(bench)
+    add_config_source(bench, "dem, gas and conveying")
     bench.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     bench.set_defaults(handler=_coupled_benchmark)

@@ -18,7 +18,7 @@ import numpy as np
 import xarray as xr
 
 from attrition import digitise, fitting, literature
-from attrition.commands.common import add_plot_verb
+from attrition.commands.common import add_fit_options, add_plot_verb
 from attrition.netcdf import read_dataset, write_dataset
 
 EQUATIONS = (
@@ -152,11 +152,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         nargs="+",
         help="series .nc files from `attrition digitise`, or CSVs time,attrited_fraction[,sigma]",
     )
-    fit.add_argument(
-        "--model",
-        nargs="+",
-        choices=fitting.MODEL_NAMES,
-        default=list(fitting.MODEL_NAMES),
+    add_fit_options(
+        fit,
+        models=fitting.MODEL_NAMES,
+        default=fitting.MODEL_NAMES,
         help="models to fit (default: all)",
     )
     fit.add_argument(
@@ -173,14 +172,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=sorted(literature.FRACTION_UNITS),
         default="1",
         help="units of the attrited fraction of a CSV input: 1 or %% (default 1)",
-    )
-    fit.add_argument("--confidence", type=float, default=0.95, help="confidence level")
-    fit.add_argument(
-        "--profile-threshold",
-        type=float,
-        default=0.25,
-        help="relative half-width of the covariance interval above which lmfit's "
-        "profile-likelihood conf_interval is used instead",
     )
     fit.set_defaults(handler=_fit)
 
