@@ -541,8 +541,9 @@ properties:
         items: {type: integer, minimum: 0}
       half_time_step:
         description: >-
-          Also run the first seed of each restitution at half the DEM time step (same gas step),
-          to measure the numerical error of the results.
+          Also bend the first seed's developed state of each restitution at half the DEM time
+          step (same gas step): the same initial condition, so the change of D is the bend's
+          numerical error.
         type: boolean
       development:
         description: The periodic development run (attrition.conveying.develop).

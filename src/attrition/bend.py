@@ -227,18 +227,22 @@ def run_bend(
     config: dict[str, Any],
     settings: BendSettings,
     *,
+    time_step: float | None = None,
     progress: Callable[[str], None] | None = None,
     progress_seconds: float = 10.0,
 ) -> xr.Dataset:
     """Impose the wall on a developed state (a file of :func:`attrition.conveying.develop`) and
     run the bend for ``settings.duration`` s; return the result Dataset (module docstring).
 
-    The restitution coefficient and the DEM time step are those of the developed run (its
-    attributes ``restitution`` and ``time_step``); the rest of the scene comes from ``config``.
+    The restitution coefficient is the developed run's (its attribute ``restitution``), and so
+    is the DEM time step unless ``time_step`` (s) is given: the bend of the same developed state
+    at another step measures the numerical error of the bend alone. The rest of the scene comes
+    from ``config``.
     """
     say = progress or (lambda line: print(line, file=sys.stderr))
     restitution = float(developed.attrs["restitution"])
-    time_step = float(developed.attrs["time_step"])
+    if time_step is None:
+        time_step = float(developed.attrs["time_step"])
     scene = bend_scene(config, restitution=restitution, time_step=time_step, settings=settings)
     state = coupled_state_from_dataset(developed)
     return run_bend_state(

@@ -7,7 +7,7 @@ include: "bend_inputs.smk"
 
 rule bend:
     input:
-        "results/dem/developed_e{e}_s{seed}{variant}.nc",
+        bend_developed,
     output:
         "results/dem/bend_e{e}_s{seed}{variant}.nc",
     log:
@@ -20,9 +20,10 @@ rule bend:
         "../envs/attrition.yaml"
     params:
         settings=bend_settings,
+        time_step=bend_time_step,
     shell:
-        "attrition bend --developed {input} --settings '{params.settings}' --out {output} "
-        "> {log} 2>&1"
+        "attrition bend --developed {input} --settings '{params.settings}' "
+        "--time-step {params.time_step} --out {output} > {log} 2>&1"
 
 
 rule fit_dem:

@@ -1,14 +1,30 @@
-# Named input functions of the bend stage (functions only; rules in bend.smk). The runs are those
-# of the conveying stage (conveying_runs in conveying_inputs.smk): one bend per developed state.
+# Named input functions of the bend stage (functions only; rules in bend.smk). One bend per
+# developed state of the conveying stage (conveying_runs in conveying_inputs.smk), and, with
+# conveying.half_time_step, the first seed's developed state bent again at half the DEM step.
 import json
 
 
 def bend_files(wildcards):
-    """Every bend run: results/dem/bend_e{e}_s{seed}{variant}.nc, one per developed state."""
-    return [
-        f"results/dem/bend_e{e}_s{seed}{variant}.nc"
-        for e, seed, variant in conveying_runs()
-    ]
+    """Every bend run: results/dem/bend_e{e}_s{seed}{variant}.nc (variant '' or '_halfdt')."""
+    files = [f"results/dem/bend_e{e}_s{seed}.nc" for e, seed in conveying_runs()]
+    if config["conveying"]["half_time_step"]:
+        first = config["conveying"]["seeds"][0]
+        files += [
+            f"results/dem/bend_e{e}_s{first}_halfdt.nc"
+            for e in config["conveying"]["restitutions"]
+        ]
+    return files
+
+
+def bend_developed(wildcards):
+    """The developed state a bend starts from (the same one for both time steps)."""
+    return f"results/dem/developed_e{wildcards.e}_s{wildcards.seed}.nc"
+
+
+def bend_time_step(wildcards):
+    """The bend's DEM time step: the configured one, or half of it for the _halfdt variant."""
+    step = float(config["dem"]["scene"]["time_step"])
+    return step / 2 if wildcards.variant == "_halfdt" else step
 
 
 def bend_settings(wildcards):

@@ -7,23 +7,21 @@ include: "conveying_inputs.smk"
 
 rule develop:
     output:
-        "results/dem/developed_e{e}_s{seed}{variant}.nc",
+        "results/dem/developed_e{e}_s{seed}.nc",
     log:
-        "results/logs/dem/develop_e{e}_s{seed}{variant}.log",
+        "results/logs/dem/develop_e{e}_s{seed}.log",
     wildcard_constraints:
         e=r"[0-9.]+",
         seed=r"[0-9]+",
-        variant="|_halfdt",
     conda:
         "../envs/attrition.yaml"
     params:
         settings=develop_settings,
-        time_step=develop_time_step,
     shell:
-        "OMP_NUM_THREADS=1 attrition develop --settings '{params.settings}' --restitution {wildcards.e} "
-        "--seed {wildcards.seed} --time-step {params.time_step} "
-        "--checkpoint results/dem/.developed_e{wildcards.e}_s{wildcards.seed}"
-        "{wildcards.variant}.checkpoint.nc --out {output} > {log} 2>&1"
+        "OMP_NUM_THREADS=1 attrition develop --settings '{params.settings}' "
+        "--restitution {wildcards.e} --seed {wildcards.seed} "
+        "--checkpoint results/dem/.developed_e{wildcards.e}_s{wildcards.seed}.checkpoint.nc "
+        "--out {output} > {log} 2>&1"
 
 
 rule coupled_benchmark:

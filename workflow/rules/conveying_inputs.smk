@@ -3,19 +3,15 @@ import json
 
 
 def conveying_runs():
-    """(restitution, seed, variant) of every development run the config asks for."""
+    """(restitution, seed) of every development run the config asks for."""
     section = config["conveying"]
-    runs = [(e, seed, "") for e in section["restitutions"] for seed in section["seeds"]]
-    if section["half_time_step"]:
-        runs += [(e, section["seeds"][0], "_halfdt") for e in section["restitutions"]]
-    return runs
+    return [(e, seed) for e in section["restitutions"] for seed in section["seeds"]]
 
 
 def conveying_targets(wildcards):
-    """Every developed state: results/dem/developed_e{e}_s{seed}{variant}.nc."""
+    """Every developed state results/dem/developed_e{e}_s{seed}.nc, and the coupled benchmark."""
     return [
-        f"results/dem/developed_e{e}_s{seed}{variant}.nc"
-        for e, seed, variant in conveying_runs()
+        f"results/dem/developed_e{e}_s{seed}.nc" for e, seed in conveying_runs()
     ] + ["results/benchmarks/coupled.nc"]
 
 
@@ -29,12 +25,6 @@ def develop_settings(wildcards):
         },
         sort_keys=True,
     )
-
-
-def develop_time_step(wildcards):
-    """Half the DEM time step for the _halfdt variant, else the configured one."""
-    step = float(config["dem"]["scene"]["time_step"])
-    return step / 2 if wildcards.variant == "_halfdt" else step
 
 
 def coupled_benchmark_settings(wildcards):

@@ -29,7 +29,7 @@ def _bend(args: argparse.Namespace) -> int:
         f"{developed.attrs.get('seed')}), {settings.duration} s, impacts: {settings.impacts}",
         file=sys.stderr,
     )
-    ds = bend.run_bend(developed, config, settings)
+    ds = bend.run_bend(developed, config, settings, time_step=args.time_step)
     top = ds.sel(wall="top")
     print(
         f"bend: {ds.attrs['wall_seconds']:.1f} s wall; W'(end) = "
@@ -128,6 +128,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     run.add_argument("--developed", type=Path, required=True, help="a file of `attrition develop`")
     add_config_source(run, "dem, gas and bend")
+    run.add_argument(
+        "--time-step",
+        type=float,
+        default=None,
+        help="DEM time step of the bend, s (default: the developed run's)",
+    )
     run.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     run.set_defaults(handler=_bend)
 
