@@ -14,7 +14,7 @@ import numpy as np
 import xarray as xr
 
 from attrition.cfd_dem import CoupledState
-from attrition.dem.state import _from_flat, _to_flat
+from attrition.dem.state import state_arrays, state_from_arrays
 from attrition.gas.grid import PipeGrid
 from attrition.gas.io import gas_state_dataset, gas_state_from_dataset
 
@@ -73,7 +73,7 @@ _DIMS = {
 
 def coupled_state_dataset(state: CoupledState, grid: PipeGrid | None) -> xr.Dataset:
     """The coupled state as a Dataset (``state_*`` particle variables, ``gas_*`` gas ones)."""
-    flat = _to_flat(state.particles)
+    flat = state_arrays(state.particles)
     flat["drag"] = np.asarray(state.drag, dtype=np.float64)
     variables = {}
     unknown = sorted(set(flat) - set(_UNITS))
@@ -97,6 +97,6 @@ def coupled_state_from_dataset(ds: xr.Dataset) -> CoupledState:
         raise ValueError("dataset holds no coupled state (no state_* variables)")
     flat = {name[len(PREFIX) :]: np.asarray(ds[name].values) for name in names}
     drag = np.array(flat.pop("drag"), dtype=np.float64)
-    particles = _from_flat(flat)
+    particles = state_from_arrays(flat)
     gas = gas_state_from_dataset(ds) if "gas_u_z" in ds else None
     return CoupledState(particles, gas, drag)

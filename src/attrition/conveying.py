@@ -33,7 +33,7 @@ from attrition.checkpoint import coupled_state_dataset, coupled_state_from_datas
 from attrition.dem import engine
 from attrition.dem.scene import Scene, insert_particles
 from attrition.gas import GasParameters, make_gas_model, make_grid, superficial_velocity
-from attrition.netcdf import config_digest, write_dataset
+from attrition.netcdf import config_digest, read_dataset, write_dataset
 
 __all__ = [
     "DEVELOPMENT_EQUATIONS",
@@ -301,8 +301,7 @@ def develop(
     rows: list[dict[str, float]] = []
     state = None
     if checkpoint is not None and Path(checkpoint).is_file():
-        with xr.open_dataset(checkpoint) as saved:
-            saved = saved.load()
+        saved = read_dataset(checkpoint)
         if saved.attrs.get("run_identity_sha256") == config_digest(identity):
             state = coupled_state_from_dataset(saved)
             times = [float(t) for t in saved.time.values]

@@ -21,7 +21,7 @@ def data_only(ds):
     return ds.drop_attrs()
 
 
-def test_same_seed_same_contents(config, tmp_path):
+def test_same_seed_same_contents(config):
     runs = [
         conveying.develop(
             config, restitution=0.3, seed=7, settings=settings(config), progress=quiet

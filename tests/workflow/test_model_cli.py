@@ -36,7 +36,7 @@ def test_plot_writes_a_png(tmp_path):
     assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_bad_input_is_a_clean_error_not_a_traceback(tmp_path):
+def test_bad_input_is_a_clean_error_not_a_traceback():
     result = subprocess.run(
         [sys.executable, "-m", "attrition.cli", "evaluate", "1", "--D", "-1"],
         capture_output=True,
@@ -48,7 +48,7 @@ def test_bad_input_is_a_clean_error_not_a_traceback(tmp_path):
 
 
 @pytest.mark.parametrize("verb", ["series-benchmark", "pde-verification", "model-limits"])
-def test_every_verb_has_help(verb, capsys):
+def test_every_verb_has_help(verb):
     with pytest.raises(SystemExit) as exit_:
         cli.main([verb, "--help"])
     assert exit_.value.code == 0

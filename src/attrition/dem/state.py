@@ -14,7 +14,14 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["NeighbourList", "ParticleState", "load_checkpoint", "save_checkpoint"]
+__all__ = [
+    "NeighbourList",
+    "ParticleState",
+    "load_checkpoint",
+    "save_checkpoint",
+    "state_arrays",
+    "state_from_arrays",
+]
 
 CHECKPOINT_VERSION = 1
 
@@ -95,7 +102,7 @@ class ParticleState:
 
     def copy(self) -> ParticleState:
         """A deep copy (work arrays not shared)."""
-        return _from_flat(_to_flat(self))
+        return state_from_arrays(state_arrays(self))
 
 
 _ARRAYS = (
@@ -114,7 +121,8 @@ _OPTIONAL = ("wall_history", "wall_touch", "ids")
 _NL_OPTIONAL = ("pair_history", "pair_touch")
 
 
-def _to_flat(state: ParticleState) -> dict[str, np.ndarray]:
+def state_arrays(state: ParticleState) -> dict[str, np.ndarray]:
+    """Every array (and scalar) a state holds, by name: what a checkpoint stores."""
     flat = {name: np.array(getattr(state, name)) for name in _ARRAYS}
     for name in _OPTIONAL:
         value = getattr(state, name)
@@ -135,7 +143,8 @@ def _to_flat(state: ParticleState) -> dict[str, np.ndarray]:
     return flat
 
 
-def _from_flat(flat) -> ParticleState:
+def state_from_arrays(flat) -> ParticleState:
+    """The state held by a mapping of :func:`state_arrays`."""
     nl = NeighbourList(
         offsets=np.array(flat["nl_offsets"]),
         index=np.array(flat["nl_index"]),
@@ -155,7 +164,7 @@ def save_checkpoint(state: ParticleState, path: str | os.PathLike[str]) -> Path:
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     temporary = target.with_name(f".{target.name}.tmp.npz")
-    np.savez(temporary, **_to_flat(state))
+    np.savez(temporary, **state_arrays(state))
     os.replace(temporary, target)
     return target
 
@@ -170,7 +179,7 @@ def load_checkpoint(path: str | os.PathLike[str]) -> ParticleState:
     version = int(flat.get("checkpoint_version", -1))
     if version != CHECKPOINT_VERSION:
         raise ValueError(f"{source}: checkpoint version {version}, expected {CHECKPOINT_VERSION}")
-    return _from_flat(flat)
+    return state_from_arrays(flat)
 
 
 def replace(state: ParticleState, **changes) -> ParticleState:
