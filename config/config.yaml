@@ -124,13 +124,17 @@ conveying:
     intervals: [25, 50]
 
 bend:
-  duration: 0.25
+  duration: 0.5
   record_interval: 1.0e-3
   chunk_interval: 1.0e-3
   gas_time_step: 2.0e-4
   overlap_limit: 0.9
   impacts: walls
+  pair_comparison: true
   fragments: fines
+  pieces:
+    min_diameter: 5.0e-4
+    growth_time: 5.0e-3
   ghadiri:
     chipping_speed: 4.0
     fragmentation_speed: 13.0

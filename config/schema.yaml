@@ -632,12 +632,14 @@ properties:
     type: object
     additionalProperties: false
     required: [duration, record_interval, chunk_interval, gas_time_step, overlap_limit, impacts,
-               fragments, ghadiri, near_wall_distance, histogram, fit, figures]
+               pair_comparison, fragments, pieces, ghadiri, near_wall_distance, histogram, fit,
+               figures]
     properties:
       duration:
         description: >-
           Simulated time after the wall is imposed, s. Long enough for W'(t) to bend over: in
-          this pipeline's runs every particle has reached the pile at the wall by about 0.15 s.
+          this pipeline's runs every particle has reached the pile at the wall by about 0.15 s,
+          and W'(t) counting wall impacts levels off within about 0.02 s.
         type: number
         exclusiveMinimum: 0
       record_interval:
@@ -667,14 +669,40 @@ properties:
       impacts:
         description: >-
           Which impacts attrite particles: walls (every particle-wall impact, the imposed wall
-          and the pipe, as in the paper's bend) or top_wall (the imposed wall only).
-          walls_and_particles is refused: the engine does not log particle-particle impacts.
+          and the pipe, as in the paper's bend), top_wall (the imposed wall only) or
+          walls_and_particles (particle-particle impacts too, each striking both particles at
+          their relative normal approach speed).
         enum: [walls, top_wall, walls_and_particles]
+      pair_comparison:
+        description: >-
+          Bend the first seed of each restitution coefficient once more counting
+          particle-particle impacts too (impacts = walls_and_particles; files
+          results/dem/bend_e{e}_s{seed}_pairs.nc), to show what the choice of impacts does to D.
+        type: boolean
       fragments:
         description: >-
-          What becomes of chips and fragments: fines (tallied and removed from the flow).
-          particles (inserted as DEM particles) is refused: not implemented.
+          What becomes of chips and fragments: fines (tallied and removed from the flow) or
+          particles (pieces at least pieces.min_diameter across enter the flow as DEM particles;
+          the DEM time step then follows the lightest piece).
         enum: [fines, particles]
+      pieces:
+        description: Pieces entering the flow as DEM particles (fragments = particles only).
+        type: object
+        additionalProperties: false
+        required: [min_diameter, growth_time]
+        properties:
+          min_diameter:
+            description: >-
+              Smallest piece inserted as a DEM particle, m; smaller pieces stay fines (a sieve
+              cut). It sets the smallest mass and so the DEM time step (t_c ~ sqrt(m)).
+            type: number
+            exclusiveMinimum: 0
+          growth_time:
+            description: >-
+              Time over which an inserted piece grows from the room it found to its size, s
+              (radius expansion; its mass is final from the start).
+            type: number
+            exclusiveMinimum: 0
       ghadiri:
         description: Ghadiri's model as simplified by the paper (Eqs. 19-20), SI units.
         type: object

@@ -11,27 +11,35 @@ simulated by the imposition of a wall at the upper end of the vertical pipe". He
   more than one diameter below it has left the bend section and is taken out (counted, its mass
   kept as intact). **The gas stays periodic**: the wall stops particles only, not the gas (the
   paper's "imposition of a wall" for particles), so the gas keeps driving the particles into it.
-* **Impacts** (Eqs. 19-20, :mod:`attrition.breakage`). Every particle-wall contact is logged by the
-  engine at its first step with its normal approach speed; which contacts count is
-  ``BendSettings.impacts``: ``"walls"`` (every particle-wall impact: the imposed top wall and the
-  pipe's cylinder, the default) or ``"top_wall"`` (the imposed wall only). Particle-particle
-  impacts are not logged by the engine, so ``"walls_and_particles"`` is refused (not supported).
-  Nothing happens below ``chipping_speed`` (4 m/s), one chip of the Eq. 19 size leaves the particle
-  up to ``fragmentation_speed`` (13 m/s), above it the particle fragments into pieces of the Eq. 20
-  size (:class:`attrition.fragments.FinesTally`).
-* **Fragments** are fines: tallied and removed from the flow (``fragments = "fines"``). A chipped
-  particle shrinks in place (:func:`attrition.dem.engine.set_radius`, mass conserved with its
-  chip), a fragmented one is removed (:func:`attrition.dem.engine.remove_particles`, the held
-  drag sliced with it). Inserting the pieces as DEM particles (``"particles"``) is not
-  implemented and is refused.
+* **Impacts** (Eqs. 19-20, :mod:`attrition.breakage`). The engine logs every contact at its first
+  step with its normal approach speed (:class:`attrition.dem.engine.ImpactLog`); which contacts
+  count is ``BendSettings.impacts``: ``"walls"`` (every particle-wall impact: the imposed top wall
+  and the pipe's cylinder, the default, as in the paper's "collision and attrition at the wall"),
+  ``"top_wall"`` (the imposed wall only) or ``"walls_and_particles"`` (particle-particle impacts
+  too: each strikes both particles at their relative normal approach speed,
+  :data:`PAIR_IMPACT_SPEED`). Nothing happens below ``chipping_speed`` (4 m/s), one chip of the
+  Eq. 19 size leaves the particle up to ``fragmentation_speed`` (13 m/s), above it the particle
+  fragments into pieces of the Eq. 20 size (:class:`attrition.fragments.FinesTally`).
+* **Fragments.** A chipped particle shrinks in place (:func:`attrition.dem.engine.set_radius`,
+  mass conserved with its chip), a fragmented one is removed
+  (:func:`attrition.dem.engine.remove_particles`, the held drag sliced with it). The pieces are
+  either fines, tallied and removed from the flow (``fragments = "fines"``, the default), or
+  (``"particles"``) those at least ``min_piece_diameter`` across enter the flow as DEM particles
+  of their own size and mass (:mod:`attrition.pieces`: they start small where they overlap
+  nothing and grow to their size over ``growth_time``; smaller pieces stay fines). The DEM time
+  step then follows the lightest piece (:func:`attrition.pieces.time_step_for_mass`: the ratio
+  of contact time to time step of the developed run is kept), and the gas drag is renewed for
+  every particle when pieces enter. Pieces collide but do not break again: W' counts mass lost
+  by the original particles only.
 * **Chunks.** The run advances ``chunk_interval`` s at a time (a whole number of gas steps) and
   applies the impacts of each chunk at its end: an impact changes the particle from the next
   chunk on, and the drag held on a chipped particle is renewed at the next gas step.
 
 The result records W'(t) (:data:`attrition.fragments.ATTRITED_FRACTION_DEFINITION`), the number of
-pieces and of chipping and fragmentation events, histograms of the impact speeds per wall, the
-impact rate above the chipping speed, and the granular temperature of the particles within
-``near_wall_distance`` of the wall, on a time grid starting at the imposition of the wall (t = 0).
+pieces and of chipping and fragmentation events, histograms of the impact speeds per target
+(pipe, bottom and top walls, particles), the impact rate above the chipping speed, and the
+granular temperature of the particles within ``near_wall_distance`` of the wall, on a time grid
+starting at the imposition of the wall (t = 0), and each particle's size and speed at the end.
 """
 
 from __future__ import annotations
@@ -46,8 +54,9 @@ from typing import Any, Final
 
 import numpy as np
 import xarray as xr
+from scipy.spatial import cKDTree
 
-from attrition import breakage, cfd_dem, conveying
+from attrition import breakage, cfd_dem, conveying, pieces
 from attrition.checkpoint import coupled_state_from_dataset
 from attrition.dem import engine
 from attrition.dem.scene import rebuild_neighbours
@@ -68,9 +77,14 @@ __all__ = [
 #: Attrition diffusivities of Fig. 3 of Lim & Wang (2005), 1/s, by coefficient of restitution.
 PAPER_D: Final = {0.06: 8.74e-3, 0.3: 1.22e-2, 0.4: 0.128}
 
+#: labels of bend runs: the seed ensemble (''), the first seed at half the DEM time step, and
+#: the first seed counting particle-particle impacts too (impacts = walls_and_particles)
+VARIANTS: Final = ("", "_halfdt", "_pairs")
+
 IMPACT_CHOICES: Final = ("walls", "top_wall", "walls_and_particles")
 FRAGMENT_MODES: Final = ("fines", "particles")
-WALL_NAMES: Final = ("pipe", "bottom", "top")
+#: what an impact struck, by the code of :class:`attrition.dem.engine.ImpactLog`
+TARGET_NAMES: Final = ("pipe", "bottom", "top", "particle")
 
 BEND_EQUATIONS = (
     *conveying.DEVELOPMENT_EQUATIONS,
@@ -104,23 +118,14 @@ class BendSettings:
     speed_bins: int = 40
     overlap_limit: float = 0.9
     gas_time_step: float = 2.0e-4
+    min_piece_diameter: float = 5.0e-4
+    growth_time: float = 5.0e-3
 
     def __post_init__(self) -> None:
         if self.impacts not in IMPACT_CHOICES:
             raise ValueError(f"impacts must be one of {IMPACT_CHOICES}, got {self.impacts!r}")
-        if self.impacts == "walls_and_particles":
-            raise ValueError(
-                "impacts = 'walls_and_particles' is not supported: the DEM engine logs "
-                "particle-wall impacts only (attrition.dem.engine.ImpactLog), so particle-particle "
-                "impacts cannot be counted; use 'walls' or 'top_wall'"
-            )
         if self.fragments not in FRAGMENT_MODES:
             raise ValueError(f"fragments must be one of {FRAGMENT_MODES}, got {self.fragments!r}")
-        if self.fragments == "particles":
-            raise ValueError(
-                "fragments = 'particles' (pieces inserted as DEM particles) is not implemented; "
-                "use 'fines' (pieces tallied and removed from the flow)"
-            )
         for name in (
             "duration",
             "record_interval",
@@ -129,6 +134,8 @@ class BendSettings:
             "speed_max",
             "overlap_limit",
             "gas_time_step",
+            "min_piece_diameter",
+            "growth_time",
         ):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -154,6 +161,8 @@ class BendSettings:
             speed_bins=int(section["histogram"]["bins"]),
             overlap_limit=float(section["overlap_limit"]),
             gas_time_step=float(section["gas_time_step"]),
+            min_piece_diameter=float(section["pieces"]["min_diameter"]),
+            growth_time=float(section["pieces"]["growth_time"]),
         )
 
     def ghadiri(self) -> breakage.GhadiriParameters:
@@ -163,9 +172,11 @@ class BendSettings:
             coefficient=self.coefficient,
         )
 
-    def walls(self) -> tuple[int, ...]:
-        """Engine wall codes whose impacts count (0 pipe, 2 top)."""
-        return (0, 1, 2) if self.impacts == "walls" else (2,)
+    def targets(self) -> tuple[int, ...]:
+        """Codes of what an impact strikes (:data:`TARGET_NAMES`) whose impacts count."""
+        return {"walls": (0, 1, 2), "top_wall": (2,), "walls_and_particles": (0, 1, 2, 3)}[
+            self.impacts
+        ]
 
 
 def impose_wall(state: cfd_dem.CoupledState, scene: cfd_dem.CoupledScene) -> int:
@@ -228,6 +239,7 @@ def run_bend(
     settings: BendSettings,
     *,
     time_step: float | None = None,
+    variant: str | None = None,
     progress: Callable[[str], None] | None = None,
     progress_seconds: float = 10.0,
 ) -> xr.Dataset:
@@ -236,8 +248,9 @@ def run_bend(
 
     The restitution coefficient is the developed run's (its attribute ``restitution``), and so
     is the DEM time step unless ``time_step`` (s) is given: the bend of the same developed state
-    at another step measures the numerical error of the bend alone. The rest of the scene comes
-    from ``config``.
+    at another step measures the numerical error of the bend alone. ``variant`` labels the run
+    for the fits (:data:`VARIANTS`; default from the time step). The rest of the scene comes from
+    ``config``.
     """
     say = progress or (lambda line: print(line, file=sys.stderr))
     restitution = float(developed.attrs["restitution"])
@@ -255,7 +268,9 @@ def run_bend(
         attrs={
             "restitution": restitution,
             "seed": int(developed.attrs.get("seed", -1)),
-            "variant": time_step_variant(time_step, float(config["dem"]["scene"]["time_step"])),
+            "variant": time_step_variant(time_step, float(config["dem"]["scene"]["time_step"]))
+            if variant is None
+            else variant,
             "developed_time": float(state.particles.time),
         },
     )
@@ -285,30 +300,34 @@ def run_bend_state(
     dt = dem_scene.time_step
     unit = scene.interval if scene.gas is not None else 1
     chunk = unit * max(1, round(settings.chunk_interval / (unit * dt)))
-    per_record = max(1, round(settings.record_interval / (chunk * dt)))
-    n_records = max(1, round(settings.duration / (per_record * chunk * dt)))
+    chunk_seconds = chunk * dt
+    per_record = max(1, round(settings.record_interval / chunk_seconds))
+    n_records = max(1, round(settings.duration / (per_record * chunk_seconds)))
     length = dem_scene.length
 
     moved = impose_wall(state, scene)
     t0 = float(state.particles.time)
-    # the tally numbers particles 0..N-1 in order of identity; ``ids`` maps current index -> that
-    identity = _identities(state.particles, None)
-    order = np.argsort(identity, kind="stable")
+    # the tally numbers the original particles 0..N-1 in order of identity (``ids``)
+    order = np.argsort(state.particles.ids, kind="stable")
+    sorted_identity = state.particles.ids[order]
     tally = FinesTally(2.0 * state.particles.radius[order], density, settings.ghadiri())
-    sorted_identity = identity[order]
-    own = np.arange(state.particles.n_particles)
+    reference_mass = float(state.particles.mass.min())
 
-    def tally_index() -> np.ndarray:
-        return np.searchsorted(sorted_identity, _identities(state.particles, own))
+    def tally_index() -> tuple[np.ndarray, np.ndarray]:
+        """Each current particle's row in the tally, and whether it is an original particle."""
+        ids = state.particles.ids
+        row = np.minimum(np.searchsorted(sorted_identity, ids), sorted_identity.size - 1)
+        return row, sorted_identity[row] == ids
 
-    walls = settings.walls()
-    edges = np.linspace(0.0, settings.speed_max, settings.speed_bins + 1)
-    histogram = np.zeros((3, settings.speed_bins + 1), np.int64)  # last bin: above speed_max
-    speed_max_seen = np.zeros(3)
-    speed_sum = np.zeros(3)
-    above = np.zeros(3, np.int64)
+    counted_targets = settings.targets()
+    impacts = _ImpactRecord(settings)
+    growing = _GrowingPieces(settings.growth_time)
     left_inlet = 0
     left_inlet_mass = 0.0
+    inserted_mass = 0.0
+    inserted = 0
+    smallest_inserted = math.inf
+    time_steps = [dt]
 
     rows: dict[str, list[float]] = {k: [] for k in _SERIES}
     record_hot = [0, 0]  # counted impacts at or above the chipping speed, all counted impacts
@@ -332,47 +351,72 @@ def run_bend_state(
         record_hot[0] = record_hot[1] = 0
 
     record(t0)
-    log = engine.ImpactLog()
+    log = engine.ImpactLog(pairs=settings.impacts == "walls_and_particles")
+
+    def advance(n_steps: int) -> cfd_dem.CoupledState:
+        try:
+            return cfd_dem.advance(state, scene, n_steps=n_steps, impacts=log)
+        except engine.SimulationError as err:
+            if not inserted:
+                raise
+            hint = _overrun_hint(dem_scene, reference_mass, smallest_inserted, density)
+            raise engine.SimulationError(f"{err}; {hint}", err.state, None) from err
+
     start = _time.perf_counter()
     last = start
     for r in range(n_records):
         for _ in range(per_record):
-            state = cfd_dem.advance(state, scene, n_steps=chunk, impacts=log)
+            if growing.active:
+                # pieces grow in GROWTH_STEPS increments (whole gas steps), not once a chunk
+                unit = scene.interval if scene.gas is not None else 1
+                increment = settings.growth_time / GROWTH_STEPS
+                every = unit * max(1, round(increment / (unit * dem_scene.time_step)))
+                done = 0
+                while done < chunk:
+                    n = min(every, chunk - done)
+                    state = advance(n)
+                    done += n
+                    if growing.active:
+                        growing.grow(state.particles, dem_scene, float(state.particles.time))
+            else:
+                state = advance(chunk)
             got = log.arrays()
             log.clear()
-            for w in range(3):
-                speeds = got["speed"][got["wall"] == w]
-                if speeds.size:
-                    histogram[w] += np.bincount(
-                        np.minimum(
-                            np.searchsorted(edges, speeds, side="right") - 1, settings.speed_bins
-                        ),
-                        minlength=settings.speed_bins + 1,
-                    )
-                    speed_max_seen[w] = max(speed_max_seen[w], float(speeds.max()))
-                    speed_sum[w] += float(speeds.sum())
-                    above[w] += int(np.count_nonzero(speeds >= settings.chipping_speed))
-            counted = np.isin(got["wall"], walls)
+            impacts.add(got)
+            counted = np.isin(got["wall"], counted_targets)
             hot = counted & (got["speed"] >= settings.chipping_speed)
             record_hot[0] += int(np.count_nonzero(hot))
             record_hot[1] += int(np.count_nonzero(counted))
             keep = None
+            new_pieces = None
             if hot.any():
-                ids = tally_index()
-                current = got["particle"][hot]
-                destroyed = tally.apply(got["time"][hot] - t0, ids[current], got["speed"][hot])
-                hit = np.unique(current)
-                alive = tally.alive[ids[hit]]
+                # a pair impact strikes both particles at their relative approach speed
+                struck, other, when, speed, target = _struck(got, hot)
+                row, original = tally_index()
+                applies = original[struck]
+                impacts.ignored_on_pieces += int(np.count_nonzero(~applies))
+                struck, other, when, speed, target = (
+                    a[applies] for a in (struck, other, when, speed, target)
+                )
+                before = len(tally.time)
+                destroyed = tally.apply(when - t0, row[struck], speed)
+                hit = np.unique(struck)
+                alive = original[hit] & tally.alive[row[hit]]
                 if alive.any():
                     engine.set_radius(
                         state.particles,
                         dem_scene,
                         hit[alive],
-                        0.5 * tally.diameter[ids[hit[alive]]],
+                        0.5 * tally.diameter[row[hit[alive]]],
                         density,
                     )
+                if settings.fragments == "particles" and len(tally.time) > before:
+                    new_pieces = _place_pieces(
+                        tally, before, state.particles, struck, other, target, row, settings,
+                        dem_scene, density,
+                    )  # fmt: skip
                 if destroyed.size:
-                    keep = tally.alive[ids]
+                    keep = ~original | tally.alive[row]
             below = state.particles.position[:, 2] < -2.0 * state.particles.radius
             if below.any():
                 keep = (~below) if keep is None else (keep & ~below)
@@ -380,17 +424,45 @@ def run_bend_state(
                 left_inlet_mass += float(state.particles.mass[below].sum())
             if keep is not None and not keep.all():
                 particles = engine.remove_particles(state.particles, keep)
+                growing.keep(state.particles.ids[keep])
                 state = cfd_dem.CoupledState(particles, state.gas, state.drag[keep], state.gas_info)
-                own = own[keep]
-                if particles.n_particles == 0:
-                    break
+            if new_pieces is not None and new_pieces.count:
+                particles = engine.add_particles(
+                    state.particles,
+                    dem_scene,
+                    position=new_pieces.position,
+                    velocity=new_pieces.velocity,
+                    radius=new_pieces.start_radius,
+                    mass=new_pieces.mass,
+                )
+                growing.add(
+                    particles.ids[-new_pieces.count :],
+                    new_pieces.start_radius,
+                    new_pieces.final_radius,
+                    float(particles.time),
+                )
+                inserted += new_pieces.count
+                inserted_mass += float(new_pieces.mass.sum())
+                smallest = float(new_pieces.mass.min())
+                drag = cfd_dem.fresh_drag(scene, state.gas, particles)
+                state = cfd_dem.CoupledState(particles, state.gas, drag, state.gas_info)
+                if smallest < smallest_inserted:
+                    smallest_inserted = smallest
+                    scene, chunk = _rescaled_scene(
+                        scene, settings, reference_mass, smallest, time_steps[0], chunk_seconds
+                    )
+                    dem_scene = scene.particles
+                    if dem_scene.time_step != time_steps[-1]:
+                        time_steps.append(dem_scene.time_step)
+            if state.particles.n_particles == 0:
+                break
         record(float(state.particles.time))
         now = _time.perf_counter()
         if now - last > progress_seconds:
             w_now = tally.fines_mass / tally.initial_mass
             say(
                 f"bend: t = {rows['time'][-1]:.3f} of {settings.duration} s, W' = {w_now:.4g}, "
-                f"{state.particles.n_particles} particles, "
+                f"{state.particles.n_particles} particles, dt = {dem_scene.time_step:.3g} s, "
                 f"{(n_records - r - 1) * (now - start) / (r + 1):.0f} s left"
             )
             last = now
@@ -399,50 +471,59 @@ def run_bend_state(
     wall_seconds = _time.perf_counter() - start
 
     times = np.array(rows["time"])
-    pieces = _pieces(tally)
+    pieces_ds = _pieces(tally)
     w = attrited_fraction_series(
-        pieces["piece_time"].values, pieces["piece_mass"].values, tally.initial_mass, times
+        pieces_ds["piece_time"].values, pieces_ds["piece_mass"].values, tally.initial_mass, times
     )
-    remaining = float(state.particles.mass.sum()) + left_inlet_mass
-    dem_balance = abs(remaining + tally.fines_mass - tally.initial_mass) / tally.initial_mass
-    ds = _dataset(rows, w, tally, pieces, times, edges, histogram)
-    logged = histogram.sum(axis=1)
-    ds["impacts_logged"] = ("wall", logged, {"units": "1", "long_name": "impacts logged"})
-    ds["mean_impact_speed"] = (
-        "wall",
-        np.where(logged > 0, speed_sum / np.maximum(logged, 1), np.nan),
-        {"units": "m s-1", "long_name": "mean normal impact speed"},
+    # mass now in the flow (originals and inserted pieces), left through the inlet, and fines
+    # (pieces not inserted) against the initial mass
+    fines_removed = tally.fines_mass - inserted_mass
+    remaining = float(state.particles.mass.sum()) + left_inlet_mass + fines_removed
+    dem_balance = abs(remaining - tally.initial_mass) / tally.initial_mass
+    ds = _dataset(rows, w, tally, pieces_ds, times, impacts)
+    final = state.particles
+    ds = ds.assign_coords(
+        particle=("particle", final.ids, {"units": "1", "long_name": "particle id at the end"})
     )
-    ds["largest_impact_speed"] = (
-        "wall",
-        np.where(logged > 0, speed_max_seen, np.nan),
-        {"units": "m s-1", "long_name": "largest normal impact speed"},
+    ds["final_diameter"] = (
+        "particle",
+        2.0 * final.radius,
+        {"units": "m", "long_name": "diameter of each particle in the flow at the end"},
     )
-    ds["impacts_above_chipping_speed"] = (
-        "wall",
-        above,
-        {"units": "1", "long_name": "impacts at or above the chipping speed (counted or not)"},
+    ds["final_speed"] = (
+        "particle",
+        np.linalg.norm(final.velocity, axis=1),
+        {"units": "m s-1", "long_name": "speed of each particle in the flow at the end"},
     )
     ds.attrs.update(
         attrited_fraction_definition=ATTRITED_FRACTION_DEFINITION,
         impacts_counted=settings.impacts,
-        impacts_counted_walls=", ".join(WALL_NAMES[w] for w in walls),
+        impacts_counted_targets=", ".join(TARGET_NAMES[c] for c in counted_targets),
+        pair_impact_speed=PAIR_IMPACT_SPEED,
         fragments_mode=settings.fragments,
-        fragments_treatment="chips and fragments are fines: tallied and removed from the flow",
+        fragments_treatment=_FRAGMENT_TREATMENT[settings.fragments].format(
+            d=settings.min_piece_diameter, g=settings.growth_time
+        ),
         gas_at_the_wall="the gas stays periodic: the wall stops particles only",
         chipping_speed=settings.chipping_speed,
         fragmentation_speed=settings.fragmentation_speed,
         ghadiri_coefficient=settings.coefficient,
-        time_step=dt,
+        time_step=time_steps[0],
+        time_steps=np.array(time_steps),
+        smallest_time_step=time_steps[-1],
         coupling_interval=scene.interval,
         chunk_steps=chunk,
-        chunk_seconds=chunk * dt,
+        chunk_seconds=chunk_seconds,
         particles_moved_from_seam=moved,
         particles_left_through_inlet=left_inlet,
         mass_left_through_inlet=left_inlet_mass,
         initial_particles=int(tally.diameter.size),
         initial_mass=tally.initial_mass,
         impacts_applied=tally.impacts,
+        impacts_on_pieces_ignored=impacts.ignored_on_pieces,
+        pieces_inserted=inserted,
+        pieces_inserted_mass=inserted_mass,
+        final_particles=state.particles.n_particles,
         tally_mass_balance_error=tally.mass_balance_error(),
         dem_mass_balance_error=dem_balance,
         wall_seconds=wall_seconds,
@@ -452,13 +533,257 @@ def run_bend_state(
     return ds
 
 
-def _identities(particles, own: np.ndarray | None) -> np.ndarray:
-    """Each current particle's identity: the engine's ``ids`` where the state carries them
-    (they follow any reordering), else this run's own record (``own``, or 0..N-1 at the start)."""
-    ids = getattr(particles, "ids", None)
-    if ids is not None:
-        return np.asarray(ids)
-    return np.arange(particles.n_particles) if own is None else own
+#: increments in which an inserted piece grows to its size over ``growth_time``
+GROWTH_STEPS: Final = 25
+
+PAIR_IMPACT_SPEED: Final = (
+    "a particle-particle impact strikes both particles at their relative normal approach speed "
+    "(for equal spheres, twice the speed at which each would strike a wall with the same "
+    "momentum change)"
+)
+
+_FRAGMENT_TREATMENT: Final = {
+    "fines": "chips and fragments are fines: tallied and removed from the flow",
+    "particles": (
+        "chips and fragments of at least {d:g} m enter the flow as DEM particles (start small "
+        "where they overlap nothing, grow to their size over {g:g} s, mass final from the start; "
+        "they do not break again); smaller ones are fines, tallied and removed"
+    ),
+}
+
+
+class _ImpactRecord:
+    """Histograms of the logged impact speeds per target (pipe, bottom, top, particle)."""
+
+    def __init__(self, settings: BendSettings):
+        self.edges = np.linspace(0.0, settings.speed_max, settings.speed_bins + 1)
+        self.bins = settings.speed_bins
+        self.chipping_speed = settings.chipping_speed
+        n = len(TARGET_NAMES)
+        self.histogram = np.zeros((n, self.bins + 1), np.int64)  # last bin: above speed_max
+        self.speed_max = np.zeros(n)
+        self.speed_sum = np.zeros(n)
+        self.above = np.zeros(n, np.int64)
+        self.ignored_on_pieces = 0
+
+    def add(self, got: dict[str, np.ndarray]) -> None:
+        for target in range(len(TARGET_NAMES)):
+            speeds = got["speed"][got["wall"] == target]
+            if not speeds.size:
+                continue
+            index = np.minimum(np.searchsorted(self.edges, speeds, side="right") - 1, self.bins)
+            self.histogram[target] += np.bincount(index, minlength=self.bins + 1)
+            self.speed_max[target] = max(self.speed_max[target], float(speeds.max()))
+            self.speed_sum[target] += float(speeds.sum())
+            self.above[target] += int(np.count_nonzero(speeds >= self.chipping_speed))
+
+    def variables(self) -> dict[str, tuple]:
+        logged = self.histogram.sum(axis=1)
+        above = "impacts at or above the chipping speed (counted or not)"
+        return {
+            "impact_speed_histogram": (
+                ("target", "speed_bin"),
+                self.histogram,
+                {
+                    "units": "1",
+                    "long_name": "logged impacts per normal-speed bin (last: above max)",
+                },
+            ),
+            "impacts_logged": ("target", logged, {"units": "1", "long_name": "impacts logged"}),
+            "mean_impact_speed": (
+                "target",
+                np.where(logged > 0, self.speed_sum / np.maximum(logged, 1), np.nan),
+                {"units": "m s-1", "long_name": "mean normal impact speed"},
+            ),
+            "largest_impact_speed": (
+                "target",
+                np.where(logged > 0, self.speed_max, np.nan),
+                {"units": "m s-1", "long_name": "largest normal impact speed"},
+            ),
+            "impacts_above_chipping_speed": (
+                "target",
+                self.above,
+                {"units": "1", "long_name": above},
+            ),
+        }
+
+
+def _struck(got: dict[str, np.ndarray], hot: np.ndarray):
+    """The impacts of the ``hot`` log entries, one per particle struck, in time order: particle,
+    what it struck (the partner's index, or -1), time, speed and target code. A pair entry gives
+    two impacts, one on each particle."""
+    pair = hot & (got["wall"] == engine.PARTICLE)
+    struck = np.concatenate([got["particle"][hot], got["partner"][pair]])
+    other = np.concatenate([got["partner"][hot], got["particle"][pair]])
+    when = np.concatenate([got["time"][hot], got["time"][pair]])
+    speed = np.concatenate([got["speed"][hot], got["speed"][pair]])
+    target = np.concatenate([got["wall"][hot], got["wall"][pair]]).astype(np.int64)
+    order = np.argsort(when, kind="stable")
+    return struck[order], other[order], when[order], speed[order], target[order]
+
+
+@dataclass
+class _NewPieces:
+    """Pieces to insert: start position (m), velocity (m/s), start and final radius (m), mass."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    start_radius: np.ndarray
+    final_radius: np.ndarray
+    mass: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return int(self.mass.size)
+
+
+def _away_direction(particles, index: int, other: int, target: int) -> np.ndarray:
+    """Unit vector from what particle ``index`` struck towards it (the side a chip leaves by)."""
+    x = particles.position[index]
+    if target == engine.PARTICLE:
+        return x - particles.position[other]
+    if target == 0:  # the pipe's cylinder: inwards
+        return np.array([-x[0], -x[1], 0.0])
+    return np.array([0.0, 0.0, -1.0 if target == 2 else 1.0])
+
+
+def _place_pieces(
+    tally, first_row, particles, struck, other, target, row, settings, dem_scene, density
+) -> _NewPieces:
+    """Start positions and radii of the tally's pieces from row ``first_row`` on that are at
+    least ``settings.min_piece_diameter`` across (:mod:`attrition.pieces`)."""
+    tree = cKDTree(particles.position)
+    index_of_row = {int(row[i]): int(i) for i in np.unique(struck)}
+    impact_of = {int(row[s]): k for k, s in enumerate(struck)}
+    placed_x: list[np.ndarray] = []
+    placed_r: list[float] = []
+    out: dict[str, list] = {k: [] for k in ("position", "velocity", "start", "final", "mass")}
+    pipe_radius = 0.5 * dem_scene.pipe_diameter
+    top = dem_scene.length
+
+    def room_at(points: np.ndarray, mother: int) -> np.ndarray:
+        room = pieces.free_room(
+            points, particles.position, particles.radius, pipe_radius=pipe_radius, top=top,
+            tree=tree, exclude=mother,
+        )  # fmt: skip
+        for x, r in zip(placed_x, placed_r, strict=True):
+            room = np.minimum(room, np.linalg.norm(points - x, axis=1) - r)
+        return room
+
+    for parent, rows_here in _rows_by_impact(tally, first_row):
+        sizes = [
+            (tally.piece_diameter[j], tally.count[j])
+            for j in rows_here
+            if tally.piece_diameter[j] >= settings.min_piece_diameter
+        ]
+        if not sizes:
+            continue
+        mother = index_of_row[parent]
+        x = particles.position[mother].copy()
+        if tally.mode[rows_here[0]] == breakage.CHIP:
+            chip = 0.5 * sizes[0][0]
+            j = impact_of[parent]
+            away = _away_direction(particles, mother, int(other[j]), int(target[j]))
+            centre, start = pieces.chip_position(
+                x, float(particles.radius[mother]), chip, away,
+                lambda p, m=mother: room_at(p, m),
+            )  # fmt: skip
+            centres, starts, finals = centre[None, :], np.array([start]), np.array([chip])
+        else:
+            finals = np.concatenate([np.full(n, 0.5 * d) for d, n in sizes])
+            centres, start = pieces.fragment_layout(x, float(particles.radius[mother]), finals.size)
+            room = room_at(centres, mother)
+            starts = np.minimum(np.clip(np.minimum(start, 0.95 * room), 0.1 * finals, None), finals)
+        for c, s0, f in zip(centres, starts, finals, strict=True):
+            out["position"].append(c)
+            out["velocity"].append(particles.velocity[mother])
+            out["start"].append(s0)
+            out["final"].append(f)
+            out["mass"].append(float(breakage.sphere_mass(2.0 * f, density)))
+            placed_x.append(c)
+            placed_r.append(s0)
+    return _NewPieces(
+        np.array(out["position"]).reshape(-1, 3),
+        np.array(out["velocity"]).reshape(-1, 3),
+        np.array(out["start"]),
+        np.array(out["final"]),
+        np.array(out["mass"]),
+    )
+
+
+def _rows_by_impact(tally: FinesTally, first_row: int):
+    """(parent, rows) of each impact among the tally's rows from ``first_row`` on (the rows of
+    one impact are consecutive and share parent and time)."""
+    k = first_row
+    while k < len(tally.time):
+        end = k + 1
+        while end < len(tally.time) and (
+            tally.parent[end] == tally.parent[k] and tally.time[end] == tally.time[k]
+        ):
+            end += 1
+        yield tally.parent[k], list(range(k, end))
+        k = end
+
+
+class _GrowingPieces:
+    """Inserted pieces still growing to their size, by particle identity."""
+
+    def __init__(self, growth_time: float):
+        self.growth_time = growth_time
+        self.ids = np.zeros(0, np.int64)
+        self.start = np.zeros(0)
+        self.final = np.zeros(0)
+        self.born = np.zeros(0)
+
+    @property
+    def active(self) -> bool:
+        return self.ids.size > 0
+
+    def add(self, ids, start, final, time: float) -> None:
+        grow = start < final
+        self.ids = np.concatenate([self.ids, np.asarray(ids)[grow]])
+        self.start = np.concatenate([self.start, start[grow]])
+        self.final = np.concatenate([self.final, final[grow]])
+        self.born = np.concatenate([self.born, np.full(int(grow.sum()), time)])
+
+    def keep(self, ids_left: np.ndarray) -> None:
+        stay = np.isin(self.ids, ids_left)
+        self.ids, self.start, self.final, self.born = (
+            a[stay] for a in (self.ids, self.start, self.final, self.born)
+        )
+
+    def grow(self, particles, dem_scene, time: float) -> None:
+        """Set the radii (mass kept) of the growing pieces at ``time``; drop the grown ones."""
+        order = np.argsort(particles.ids, kind="stable")
+        index = order[np.searchsorted(particles.ids[order], self.ids)]
+        radius = pieces.grown_radius(self.start, self.final, time - self.born, self.growth_time)
+        engine.set_radius(particles, dem_scene, index, radius, mass=particles.mass[index])
+        self.keep(self.ids[radius < self.final])
+
+
+def _overrun_hint(dem_scene, mother_mass: float, piece_mass: float, density: float) -> str:
+    """Why a run with inserted pieces may stop on an overlap: soft linear springs let a mother
+    arriving at 10 m/s overlap v sqrt(m/k_n), which can exceed a piece's radius."""
+    overlap = 10.0 * math.sqrt(mother_mass / dem_scene.stiffness_normal)
+    piece_radius = (3.0 * piece_mass / (4.0 * math.pi * density)) ** (1.0 / 3.0)
+    return (
+        f"pieces are in the flow (smallest radius {piece_radius:.3g} m): a linear spring of "
+        f"k_n = {dem_scene.stiffness_normal:g} N/m lets a particle of {mother_mass:.3g} kg at "
+        f"10 m/s overlap v sqrt(m/k_n) = {overlap:.3g} m, so a piece between it and a wall or "
+        "another particle is overrun; stiffen the springs (dem.scene.stiffness_normal) or keep "
+        "the pieces as fines (bend.fragments = fines)"
+    )
+
+
+def _rescaled_scene(scene, settings, reference_mass, smallest_mass, time_step, chunk_seconds):
+    """The bend scene at the DEM time step for the lightest piece (``pieces.time_step_for_mass``)
+    and the chunk's number of steps at that step."""
+    gas_dt = scene.gas_time_step if scene.gas is not None else None
+    dt = pieces.time_step_for_mass(time_step, reference_mass, smallest_mass, gas_dt)
+    dem_scene = dataclasses.replace(scene.particles, time_step=dt)
+    interval = round(gas_dt / dt) if gas_dt is not None else 1
+    chunk = interval * max(1, round(chunk_seconds / (interval * dt)))
+    return cfd_dem.CoupledScene(dem_scene, scene.gas, interval), chunk
 
 
 _SERIES: Final = {
@@ -508,7 +833,7 @@ def _pieces(tally: FinesTally) -> xr.Dataset:
     )
 
 
-def _dataset(rows, w, tally, pieces, times, edges, histogram) -> xr.Dataset:
+def _dataset(rows, w, tally, pieces_ds, times, impacts: _ImpactRecord) -> xr.Dataset:
     time_attrs = {"units": "s", "long_name": "time since the wall was imposed", "axis": "T"}
     data = {
         name: ("time", np.asarray(rows[name], dtype=float), {"units": u, "long_name": ln})
@@ -546,16 +871,13 @@ def _dataset(rows, w, tally, pieces, times, edges, histogram) -> xr.Dataset:
             cumulative((modes == breakage.FRAGMENT) & _first_rows(tally, order)),
             {"units": "1", "long_name": "fragmentation events so far"},
         ),
-        impact_speed_histogram=(
-            ("wall", "speed_bin"),
-            histogram,
-            {"units": "1", "long_name": "logged impacts per normal-speed bin (last: above max)"},
-        ),
+        **impacts.variables(),
     )
+    edges = impacts.edges
     centres = np.concatenate([0.5 * (edges[1:] + edges[:-1]), [np.inf]])
     coords = {
         "time": ("time", times, time_attrs),
-        "wall": ("wall", list(WALL_NAMES), {"long_name": "wall struck"}),
+        "target": ("target", list(TARGET_NAMES), {"long_name": "what the particle struck"}),
         "speed_bin": (
             "speed_bin",
             centres,
@@ -567,7 +889,7 @@ def _dataset(rows, w, tally, pieces, times, edges, histogram) -> xr.Dataset:
             {"units": "m s-1", "long_name": "lower edge of the speed bin"},
         ),
     }
-    return xr.merge([xr.Dataset(data, coords=coords), pieces])
+    return xr.merge([xr.Dataset(data, coords=coords), pieces_ds])
 
 
 def _first_rows(tally: FinesTally, order: np.ndarray) -> np.ndarray:
@@ -594,6 +916,12 @@ _RUN_SCALARS: Final = {
     "top_wall_mean_impact_speed": ("m s-1", "mean normal impact speed on the imposed wall"),
     "top_wall_largest_impact_speed": ("m s-1", "largest normal impact speed on the imposed wall"),
     "pipe_largest_impact_speed": ("m s-1", "largest normal impact speed on the pipe wall"),
+    "particle_impacts": ("1", "particle-particle impacts logged (walls_and_particles only)"),
+    "particle_impacts_above_chipping": (
+        "1",
+        "particle-particle impacts at >= chipping speed (relative normal approach speed)",
+    ),
+    "pieces_inserted": ("1", "pieces inserted as DEM particles (fragments = particles only)"),
     "mean_near_wall_granular_temperature": (
         "m2 s-2",
         "time mean of the near-wall granular temperature",
@@ -604,8 +932,9 @@ _RUN_SCALARS: Final = {
 
 
 def _run_scalars(run: xr.Dataset) -> dict[str, float]:
-    top = run.sel(wall="top")
-    pipe = run.sel(wall="pipe")
+    top = run.sel(target="top")
+    pipe = run.sel(target="pipe")
+    pair = run.sel(target="particle")
     return {
         "final_attrited_fraction": float(run.attrited_fraction[-1]),
         "pieces": float(run.pieces_formed[-1]),
@@ -616,6 +945,9 @@ def _run_scalars(run: xr.Dataset) -> dict[str, float]:
         "top_wall_mean_impact_speed": float(top.mean_impact_speed),
         "top_wall_largest_impact_speed": float(top.largest_impact_speed),
         "pipe_largest_impact_speed": float(pipe.largest_impact_speed),
+        "particle_impacts": float(pair.impacts_logged),
+        "particle_impacts_above_chipping": float(pair.impacts_above_chipping_speed),
+        "pieces_inserted": float(run.attrs.get("pieces_inserted", 0)),
         "mean_near_wall_granular_temperature": float(
             np.nanmean(run.near_wall_granular_temperature.values)
         ),
@@ -691,7 +1023,7 @@ def fit_bend_runs(
     D = value[:, d_index]
     summary = {k: np.full(restitutions.size, np.nan) for k in _SUMMARY}
     for k, r in enumerate(restitutions):
-        normal = (e == r) & (variant == "")
+        normal = (e == r) & (variant == "")  # the seed ensemble
         ok = normal & np.isfinite(D)
         summary["D_mean"][k] = np.mean(D[ok]) if ok.any() else math.nan
         summary["D_seed_std"][k] = np.std(D[ok], ddof=1) if ok.sum() > 1 else math.nan
@@ -709,6 +1041,13 @@ def fit_bend_runs(
             if first.size:
                 summary["D_first_seed"][k] = D[first[0]]
                 summary["D_halfdt_relative_change"][k] = D[half[0]] / D[first[0]] - 1.0
+        pairs = np.flatnonzero((e == r) & (variant == "_pairs"))
+        if pairs.size:
+            summary["D_pairs"][k] = D[pairs[0]]
+            summary["D_pairs_over_paper"][k] = D[pairs[0]] / summary["paper_D"][k]
+            summary["final_attrited_fraction_pairs"][k] = scalars["final_attrited_fraction"][
+                pairs[0]
+            ]
     mixed = "see parameter_units"
     data = {
         "value": (("run", "parameter"), value, {"units": mixed, "long_name": "best-fit value"}),
@@ -756,7 +1095,10 @@ def fit_bend_runs(
         "run_variant": (
             "run",
             variant,
-            {"long_name": "'' at the configured time step, '_halfdt' at half of it"},
+            {
+                "long_name": "'' seed ensemble, '_halfdt' half the DEM time step, '_pairs' "
+                "particle-particle impacts counted too"
+            },
         ),
         "restitution": (
             "restitution",
@@ -796,4 +1138,7 @@ _SUMMARY: Final = {
     "D_halfdt": ("s-1", "D of the first seed at half the DEM time step"),
     "D_first_seed": ("s-1", "D of the same seed at the configured time step"),
     "D_halfdt_relative_change": ("1", "D_halfdt / D_first_seed - 1 (numerical error of D)"),
+    "D_pairs": ("s-1", "D of the first seed with particle-particle impacts counted too"),
+    "D_pairs_over_paper": ("1", "D_pairs divided by the paper's D"),
+    "final_attrited_fraction_pairs": ("1", "W' at the end with particle-particle impacts too"),
 }

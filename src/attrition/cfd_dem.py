@@ -72,7 +72,11 @@ class CoupledState:
     gas_info: GasStepInfo | None = field(default=None)
 
 
-def _drag(scene: CoupledScene, gas: GasState, particles: ParticleState) -> np.ndarray:
+def fresh_drag(scene: CoupledScene, gas: GasState | None, particles: ParticleState) -> np.ndarray:
+    """Drag (N, (N, 3)) of the gas on every particle now; zero without gas (after particles were
+    added or changed between chunks)."""
+    if gas is None or scene.gas is None:
+        return np.zeros_like(particles.position)
     drag, _ = coupling.particle_drag(
         scene.gas, gas, particles.position, particles.velocity, particles.radius
     )
@@ -86,7 +90,7 @@ def start(scene: CoupledScene, particles: ParticleState) -> CoupledState:
     grid = scene.gas.grid
     porosity = coupling.porosity_field(grid, particles.position, particles.radius)
     gas = init_gas(scene.gas, porosity)
-    return CoupledState(particles, gas, _drag(scene, gas, particles))
+    return CoupledState(particles, gas, fresh_drag(scene, gas, particles))
 
 
 def advance(
@@ -118,8 +122,7 @@ def advance(
         return state
     if n_steps % scene.interval:
         raise ValueError(
-            f"n_steps = {n_steps!r} must be a multiple of the coupling interval "
-            f"{scene.interval!r}"
+            f"n_steps = {n_steps!r} must be a multiple of the coupling interval {scene.interval!r}"
         )
     particles, gas, drag, info = state.particles, state.gas, state.drag, state.gas_info
     grid = scene.gas.grid
@@ -139,7 +142,7 @@ def advance(
         clock.lap("coupling")
         gas, info = gas_step(scene.gas, gas, scene.gas_time_step, porosity=porosity, source=source)
         clock.lap("gas")
-        drag = _drag(scene, gas, particles)
+        drag = fresh_drag(scene, gas, particles)
         clock.lap("coupling")
     return CoupledState(particles, gas, drag, info)
 

@@ -71,8 +71,7 @@ def coupled_benchmark(
     """
     available = numba.config.NUMBA_NUM_THREADS
     cost = [
-        _run(config, seed=seed, duration=cost_duration, threads=min(n, available))
-        for n in threads
+        _run(config, seed=seed, duration=cost_duration, threads=min(n, available)) for n in threads
     ]
     numba.set_num_threads(1)
 

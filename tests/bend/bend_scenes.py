@@ -70,3 +70,15 @@ def small_config():
     )
     config["bend"].update(duration=0.03, record_interval=0.005, chunk_interval=1e-3)
     return config
+
+
+def head_on_pair(relative_speed: float, *, length: float = 0.05):
+    """Two particles on the pipe's axis, 1 mm apart mid-pipe, closing at ``relative_speed``
+    (m/s) along z, far from every wall; returns (coupled state, coupled scene)."""
+    scene = wall_scene(length)
+    r = 0.5 * DIAMETER
+    z = 0.5 * length
+    pos = np.array([[0.0, 0.0, z - r - 5e-4], [0.0, 0.0, z + r + 5e-4]])
+    vel = np.array([[0.0, 0.0, 0.5 * relative_speed], [0.0, 0.0, -0.5 * relative_speed]])
+    state = new_state(scene, pos, vel, np.full(2, r), DENSITY, impacts=True)
+    return cfd_dem.CoupledState(state, None, np.zeros((2, 3))), cfd_dem.CoupledScene(scene, None)

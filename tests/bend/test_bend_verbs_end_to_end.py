@@ -39,7 +39,7 @@ def test_bend_file_says_what_it_holds(outputs):
     w = run.attrited_fraction.values
     assert np.all(np.diff(w) >= 0) and np.all(w <= 1)
     assert run.attrs["dem_mass_balance_error"] <= 1e-12
-    assert int(run.sel(wall="top").impacts_logged) > 0  # the particles did reach the wall
+    assert int(run.sel(target="top").impacts_logged) > 0  # the particles did reach the wall
     assert {"near_wall_granular_temperature", "impact_speed_histogram", "pieces_formed"} <= set(
         run.data_vars
     )

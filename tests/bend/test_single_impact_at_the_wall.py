@@ -25,7 +25,7 @@ def mass_balance(ds) -> float:
 
 def test_three_metres_per_second_does_nothing():
     ds, _ = run(3.0)
-    top = ds.sel(wall="top")
+    top = ds.sel(target="top")
     assert int(top.impacts_logged) == 1  # it did strike the wall
     assert float(top.largest_impact_speed) == pytest.approx(3.0, rel=1e-3)
     assert ds.sizes["piece"] == 0
@@ -36,7 +36,7 @@ def test_three_metres_per_second_does_nothing():
 
 def test_five_metres_per_second_makes_one_chip_of_the_eq19_size():
     ds, _ = run(5.0)
-    assert int(ds.sel(wall="top").impacts_logged) == 1
+    assert int(ds.sel(target="top").impacts_logged) == 1
     assert ds.sizes["piece"] == 1
     speed = float(ds.piece_impact_speed[0])
     assert speed == pytest.approx(5.0, rel=1e-3)  # the normal approach speed at first contact

@@ -31,6 +31,39 @@ def test_top_wall_records_each_impact_once_with_its_approach_speed():
     assert state.velocity[0, 2] < 0  # bounced back
 
 
+def test_pair_impacts_are_logged_once_per_contact_with_the_relative_approach_speed():
+    scene = frictional_pipe(periodic=False, top_wall=True, bottom_wall=True,
+                            gravity=(0.0, 0.0, 0.0))  # fmt: skip
+    r = 0.5 * D
+    gap = 1e-4
+    pos = np.array([[0.0, 0.0, 0.03], [0.0, 0.0, 0.03 + 2 * r + gap], [0.005, 0.0, 0.08]])
+    vel = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -0.5], [0.0, 0.0, 0.0]])
+    state = new_state(scene, pos, vel, np.full(3, r), RHO, impacts=True)
+    log = ImpactLog(pairs=True)
+    advance(state, scene, n_steps=400, impacts=log)
+    events = log.arrays()
+    assert events["wall"].tolist() == [3]
+    assert sorted([int(events["particle"][0]), int(events["partner"][0])]) == [0, 1]
+    assert events["speed"][0] == pytest.approx(1.5, rel=1e-3)
+    assert events["time"][0] == pytest.approx(gap / 1.5, abs=0.51 * scene.time_step)
+    assert state.velocity[0, 2] < state.velocity[1, 2]  # they have bounced apart
+
+
+def test_wall_only_log_records_no_pair_impacts_and_pairs_need_friction():
+    scene = frictional_pipe(periodic=False, gravity=(0.0, 0.0, 0.0))
+    r = 0.5 * D
+    pos = np.array([[0.0, 0.0, 0.03], [0.0, 0.0, 0.03 + 2 * r + 1e-4]])
+    vel = np.array([[0.0, 0.0, 1.0], [0.0, 0.0, -0.5]])
+    state = new_state(scene, pos, vel, np.full(2, r), RHO, impacts=True)
+    log = ImpactLog()
+    advance(state, scene, n_steps=400, impacts=log)
+    assert log.arrays()["time"].size == 0
+    frictionless = frictional_pipe(periodic=False, gravity=(0.0, 0.0, 0.0), friction=0.0)
+    state = new_state(frictionless, pos, vel, np.full(2, r), RHO, impacts=True)
+    with pytest.raises(ValueError, match="needs a scene with friction"):
+        advance(state, frictionless, n_steps=10, impacts=ImpactLog(pairs=True))
+
+
 def test_constant_external_force_accelerates_a_free_particle_exactly():
     scene = frictional_pipe(gravity=(0.0, 0.0, 0.0))
     state = new_state(scene, np.array([[0.0, 0.0, 0.05]]), np.zeros((1, 3)),

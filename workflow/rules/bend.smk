@@ -15,7 +15,7 @@ rule bend:
     wildcard_constraints:
         e=r"[0-9.]+",
         seed=r"[0-9]+",
-        variant="|_halfdt",
+        variant="|_halfdt|_pairs",
     conda:
         "../envs/attrition.yaml"
     params:
@@ -23,7 +23,8 @@ rule bend:
         time_step=bend_time_step,
     shell:
         "attrition bend --developed {input} --settings '{params.settings}' "
-        "--time-step {params.time_step} --out {output} > {log} 2>&1"
+        "--time-step {params.time_step} --variant '{wildcards.variant}' --out {output} "
+        "> {log} 2>&1"
 
 
 rule fit_dem:

@@ -1,16 +1,24 @@
 # Named input functions of the bend stage (functions only; rules in bend.smk). One bend per
 # developed state of the conveying stage (conveying_runs in conveying_inputs.smk), and, with
-# conveying.half_time_step, the first seed's developed state bent again at half the DEM step.
+# conveying.half_time_step, the first seed's developed state bent again at half the DEM step;
+# with bend.pair_comparison, bent again counting particle-particle impacts too.
 import json
 
 
 def bend_files(wildcards):
-    """Every bend run: results/dem/bend_e{e}_s{seed}{variant}.nc (variant '' or '_halfdt')."""
+    """Every bend run: results/dem/bend_e{e}_s{seed}{variant}.nc (variant '', '_halfdt', or
+    '_pairs': the first seed with particle-particle impacts counted too)."""
     files = [f"results/dem/bend_e{e}_s{seed}.nc" for e, seed in conveying_runs()]
     if config["conveying"]["half_time_step"]:
         first = config["conveying"]["seeds"][0]
         files += [
             f"results/dem/bend_e{e}_s{first}_halfdt.nc"
+            for e in config["conveying"]["restitutions"]
+        ]
+    if config["bend"]["pair_comparison"]:
+        first = config["conveying"]["seeds"][0]
+        files += [
+            f"results/dem/bend_e{e}_s{first}_pairs.nc"
             for e in config["conveying"]["restitutions"]
         ]
     return files
@@ -32,7 +40,13 @@ def bend_settings(wildcards):
     scene and gas it continues, and the bend section less its fit and figure keys (so that
     changing a bend parameter reruns the bends and what follows, never the development).
     """
-    section = {k: v for k, v in config["bend"].items() if k not in ("fit", "figures")}
+    section = {
+        k: v
+        for k, v in config["bend"].items()
+        if k not in ("fit", "figures", "pair_comparison")
+    }
+    if wildcards.variant == "_pairs":
+        section["impacts"] = "walls_and_particles"
     return json.dumps(
         {
             "dem": {"scene": config["dem"]["scene"]},

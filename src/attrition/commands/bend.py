@@ -26,11 +26,12 @@ def _bend(args: argparse.Namespace) -> int:
     developed = read_dataset(args.developed)
     print(
         f"bend: from {args.developed} (e = {developed.attrs['restitution']}, seed "
-        f"{developed.attrs.get('seed')}), {settings.duration} s, impacts: {settings.impacts}",
+        f"{developed.attrs.get('seed')}), {settings.duration} s, impacts: {settings.impacts}, "
+        f"pieces as {settings.fragments}",
         file=sys.stderr,
     )
-    ds = bend.run_bend(developed, config, settings, time_step=args.time_step)
-    top = ds.sel(wall="top")
+    ds = bend.run_bend(developed, config, settings, time_step=args.time_step, variant=args.variant)
+    top = ds.sel(target="top")
     print(
         f"bend: {ds.attrs['wall_seconds']:.1f} s wall; W'(end) = "
         f"{float(ds.attrited_fraction[-1]):.4g}, {int(ds.pieces_formed[-1])} pieces "
@@ -64,7 +65,7 @@ def fit_table(fits) -> str:
     """A plain-text table: D per restitution beside the paper's, and each run's fit."""
     lines = [
         f"{'e':>5} {'D mean (1/s)':>13} {'seed std':>10} {'fitted':>7} {'half-dt change':>15} "
-        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11}"
+        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11} {'D pairs too':>12} {'W_end pairs':>12}"
     ]
     for k, e in enumerate(fits.restitution.values):
         row = fits.isel(restitution=k)
@@ -72,7 +73,9 @@ def fit_table(fits) -> str:
             f"{e:>5g} {float(row.D_mean):>13.4g} {float(row.D_seed_std):>10.3g} "
             f"{int(row.seeds_fitted)}/{int(row.seeds):<5} "
             f"{float(row.D_halfdt_relative_change):>15.3g} {float(row.paper_D):>9.3g} "
-            f"{float(row.D_mean_over_paper):>8.3g} {float(row.final_attrited_fraction_mean):>11.4g}"
+            f"{float(row.D_mean_over_paper):>8.3g} "
+            f"{float(row.final_attrited_fraction_mean):>11.4g} "
+            f"{float(row.D_pairs):>12.4g} {float(row.final_attrited_fraction_pairs):>12.4g}"
         )
     lines.append("")
     for i in range(fits.sizes["run"]):
@@ -133,6 +136,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=float,
         default=None,
         help="DEM time step of the bend, s (default: the developed run's)",
+    )
+    run.add_argument(
+        "--variant",
+        choices=bend.VARIANTS,
+        default=None,
+        help="label of the run for the fits (default: from the time step)",
     )
     run.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     run.set_defaults(handler=_bend)

@@ -26,12 +26,14 @@ import numpy as np
 
 from attrition.dem import kernels
 from attrition.dem.contact import restitution_damping_factor
-from attrition.dem.scene import Scene, check_time_step
-from attrition.dem.state import ParticleState, save_checkpoint
+from attrition.dem.scene import Scene, check_time_step, rebuild_neighbours
+from attrition.dem.state import NeighbourList, ParticleState, save_checkpoint
 
 __all__ = [
+    "PARTICLE",
     "ImpactLog",
     "SimulationError",
+    "add_particles",
     "advance",
     "diagnostics",
     "remove_particles",
@@ -56,53 +58,81 @@ class SimulationError(RuntimeError):
 
 @dataclass
 class ImpactLog:
-    """Record of particle-wall impacts: one entry per contact, at its first step.
+    """Record of impacts: one entry per contact, at its first step.
 
-    ``speed`` is the normal approach speed (m/s) at first contact, ``wall`` 0 for the pipe's
-    cylinder, 1 for the bottom wall, 2 for the top wall. Passing a log to :func:`advance`
-    compiles the recording in; without one the kernels do no such work.
+    ``speed`` is the normal approach speed (m/s) at first contact; ``wall`` is 0 for the pipe's
+    cylinder, 1 for the bottom wall, 2 for the top wall and 3 (:data:`PARTICLE`) for another
+    particle, whose index is ``partner`` (-1 for a wall). Particle-particle contacts are logged
+    only with ``pairs = True`` (once per pair, ``particle`` < or > ``partner`` as listed), which
+    needs a scene with friction (its contact flags say when a pair contact is new). Passing a log
+    to :func:`advance` compiles the recording in; without one the kernels do no such work.
     """
 
     capacity: int = 1 << 16
+    pairs: bool = False
     time: list[np.ndarray] = field(default_factory=list)
     particle: list[np.ndarray] = field(default_factory=list)
     wall: list[np.ndarray] = field(default_factory=list)
     speed: list[np.ndarray] = field(default_factory=list)
+    partner: list[np.ndarray] = field(default_factory=list)
 
-    def buffers(self, n_particles: int):
+    @staticmethod
+    def _buffer(size: int, code):
+        return (np.empty(size), np.empty(size, np.int64), code(size), np.empty(size))
+
+    def buffers(self, n_particles: int, n_listed: int = 0):
+        """Wall buffers (time, particle, wall, speed, count), then pair buffers (time, i, j,
+        speed, count), None where not logged."""
         size = max(self.capacity, 3 * n_particles + 1024)
-        return (
-            np.empty(size),
-            np.empty(size, np.int64),
-            np.empty(size, np.int8),
-            np.empty(size),
-            np.zeros(1, np.int64),
-        )
+        walls = (*self._buffer(size, lambda k: np.empty(k, np.int8)), np.zeros(1, np.int64))
+        if not self.pairs:
+            return (*walls, *(None,) * 5)
+        size = max(self.capacity, 2 * (n_listed + n_particles) + 1024)
+        pairs = (*self._buffer(size, lambda k: np.empty(k, np.int64)), np.zeros(1, np.int64))
+        return (*walls, *pairs)
 
     def drain(self, buffers) -> None:
-        t, i, w, v, count = buffers
+        t, i, w, v, count = buffers[:5]
         c = int(count[0])
         self.time.append(t[:c].copy())
         self.particle.append(i[:c].copy())
         self.wall.append(w[:c].copy())
         self.speed.append(v[:c].copy())
+        self.partner.append(np.full(c, -1, np.int64))
+        count[0] = 0
+        if buffers[5] is None:
+            return
+        t, i, j, v, count = buffers[5:]
+        c = int(count[0])
+        if c > t.size:
+            raise RuntimeError(f"pair impact buffer overflow ({c} > {t.size}): raise capacity")
+        self.time.append(t[:c].copy())
+        self.particle.append(i[:c].copy())
+        self.wall.append(np.full(c, PARTICLE, np.int8))
+        self.speed.append(v[:c].copy())
+        self.partner.append(j[:c].copy())
         count[0] = 0
 
     def arrays(self) -> dict[str, np.ndarray]:
+        """The entries so far, ordered by time (stable: walls before pairs within a step)."""
         cat = np.concatenate
-        return {
+        got = {
             "time": cat(self.time) if self.time else np.zeros(0),
             "particle": cat(self.particle) if self.particle else np.zeros(0, np.int64),
             "wall": cat(self.wall) if self.wall else np.zeros(0, np.int8),
             "speed": cat(self.speed) if self.speed else np.zeros(0),
+            "partner": cat(self.partner) if self.partner else np.zeros(0, np.int64),
         }
+        order = np.argsort(got["time"], kind="stable")
+        return {k: v[order] for k, v in got.items()}
 
     def clear(self) -> None:
-        self.time.clear()
-        self.particle.clear()
-        self.wall.clear()
-        self.speed.clear()
+        for entries in (self.time, self.particle, self.wall, self.speed, self.partner):
+            entries.clear()
 
+
+#: ``ImpactLog.wall`` code of a particle-particle impact.
+PARTICLE = 3
 
 _EMPTY_HIST = np.zeros((0, 3))
 _EMPTY_TOUCH = np.zeros(0, np.uint8)
@@ -164,6 +194,11 @@ def advance(
         raise ValueError("parallel = True cannot record impacts (the event buffer is serial)")
     if impacts is not None and state.wall_touch is None:
         state.wall_touch = np.zeros((n, 3), np.uint8)
+    if impacts is not None and impacts.pairs and not scene.has_friction:
+        raise ValueError(
+            "logging particle-particle impacts (ImpactLog(pairs=True)) needs a scene with "
+            "friction: its pair contact flags say when a contact is new"
+        )
     rotation = scene.has_friction
     force = _work(state, "force", (n, 3))
     torque = _work(state, "torque", (n, 3)) if rotation else None
@@ -184,7 +219,7 @@ def advance(
     nl = state.neighbours
     info = np.zeros(kernels.N_INFO, np.int64)
     ratio = np.zeros(1)
-    buffers = impacts.buffers(n) if impacts is not None else (None,) * 5
+    buffers = impacts.buffers(n, nl.index.size) if impacts is not None else (None,) * 10
     wall_touch = state.wall_touch if (rotation or impacts is not None) else None
     done = 0
     while done < n_steps:
@@ -212,6 +247,8 @@ def advance(
         state.time += steps * scene.time_step
         if impacts is not None:
             impacts.drain(buffers)
+            if impacts.pairs and buffers[5].size < 2 * (index.size + n):
+                buffers = impacts.buffers(n, index.size)
         status = int(info[kernels.I_STATUS])
         if status == kernels.STATUS_OVERLAP:
             i = int(info[kernels.I_PARTICLE])
@@ -399,8 +436,6 @@ def remove_particles(state: ParticleState, keep: np.ndarray) -> ParticleState:
     entry = keep[rows] & keep[nl.index]
     n_new = int(keep.sum())
     counts = np.bincount(new_id[rows[entry]], minlength=n_new)
-    from attrition.dem.state import NeighbourList
-
     new_nl = NeighbourList(
         offsets=np.concatenate([[0], np.cumsum(counts)]).astype(np.int64),
         index=new_id[nl.index[entry]].astype(np.int64),
@@ -427,23 +462,97 @@ def remove_particles(state: ParticleState, keep: np.ndarray) -> ParticleState:
     )
 
 
-def set_radius(
-    state: ParticleState, scene: Scene, index: np.ndarray, radius: np.ndarray, density: float
-) -> None:
-    """Give particles ``index`` new radii (m), with mass and inertia of solid spheres of
-    ``density`` (kg/m^3): attrition shrinking a particle between chunks. A particle that grows
-    triggers a neighbour-list rebuild; shrinking keeps the list (and contact histories) valid."""
-    from attrition.dem.scene import rebuild_neighbours
+def add_particles(
+    state: ParticleState,
+    scene: Scene,
+    *,
+    position: np.ndarray,
+    velocity: np.ndarray,
+    radius: np.ndarray,
+    mass: np.ndarray,
+) -> ParticleState:
+    """A new state with particles appended (between chunks of a run): pieces of a broken
+    particle entering the flow. They start without rotation or contact history, with gravity as
+    their acceleration and ids following the largest one so far; ``mass`` (kg) is given apart
+    from ``radius`` (m), so a piece may start smaller than its final size (radius expansion).
+    The neighbour list is rebuilt, carrying the histories of the existing pairs over."""
+    position = np.ascontiguousarray(position, dtype=np.float64).reshape(-1, 3)
+    k = position.shape[0]
+    velocity = np.ascontiguousarray(velocity, dtype=np.float64).reshape(k, 3)
+    radius = np.ascontiguousarray(radius, dtype=np.float64).reshape(k)
+    mass = np.ascontiguousarray(mass, dtype=np.float64).reshape(k)
+    if not (np.all(radius > 0) and np.all(mass > 0)):
+        raise ValueError("added particles need a positive radius and mass")
+    if not (np.isfinite(position).all() and np.isfinite(velocity).all()):
+        raise ValueError("added particles need finite positions and velocities")
+    if k == 0:
+        return state
+    zeros = np.zeros((k, 3))
+    gravity = np.tile(np.asarray(scene.gravity, dtype=np.float64), (k, 1))
+    new = {
+        "position": position, "velocity": velocity, "angular_velocity": zeros,
+        "acceleration": gravity, "acceleration_prev": gravity,
+        "angular_acceleration": zeros, "angular_acceleration_prev": zeros,
+        "radius": radius, "mass": mass, "inertia": 0.4 * mass * radius**2,
+    }  # fmt: skip
+    joined = {name: np.concatenate([getattr(state, name), values]) for name, values in new.items()}
+    nl = state.neighbours
+    grown = NeighbourList(
+        offsets=np.concatenate([nl.offsets, np.full(k, nl.offsets[-1])]).astype(np.int64),
+        index=nl.index.copy(),
+        pair_history=None if nl.pair_history is None else nl.pair_history.copy(),
+        pair_touch=None if nl.pair_touch is None else nl.pair_touch.copy(),
+        bookkeeping=nl.bookkeeping.copy(),
+        rebuilds=nl.rebuilds,
+    )
+    first_id = int(state.ids.max(initial=-1)) + 1
+    result = ParticleState(
+        **joined,
+        neighbours=grown,
+        wall_history=None
+        if state.wall_history is None
+        else np.concatenate([state.wall_history, np.zeros((k, 3, 3))]),
+        wall_touch=None
+        if state.wall_touch is None
+        else np.concatenate([state.wall_touch, np.zeros((k, 3), np.uint8)]),
+        ids=np.concatenate([state.ids, np.arange(first_id, first_id + k, dtype=np.int64)]),
+        time=state.time,
+        step=state.step,
+    )
+    rebuild_neighbours(scene, result)
+    return result
 
+
+def set_radius(
+    state: ParticleState,
+    scene: Scene,
+    index: np.ndarray,
+    radius: np.ndarray,
+    density: float | None = None,
+    *,
+    mass: np.ndarray | None = None,
+) -> None:
+    """Give particles ``index`` new radii (m): attrition shrinking a particle, or a piece growing
+    to its size, between chunks. Their mass is that of solid spheres of ``density`` (kg/m^3), or
+    ``mass`` (kg) where given (a growing piece keeps its final mass); the inertia is 2/5 m r^2.
+    A particle that grows triggers a neighbour-list rebuild; shrinking keeps the list (and contact
+    histories) valid."""
     index = np.atleast_1d(np.asarray(index))
     radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), index.shape)
     if not np.all(radius > 0):
         raise ValueError(f"radius must be positive, got {radius[radius <= 0][:3]!r}")
-    if not density > 0:
-        raise ValueError(f"density must be positive, got {density!r}")
+    if (density is None) == (mass is None):
+        raise ValueError("give exactly one of density and mass")
+    if mass is None:
+        if not density > 0:
+            raise ValueError(f"density must be positive, got {density!r}")
+        mass = density * 4.0 / 3.0 * math.pi * radius**3
+    mass = np.broadcast_to(np.asarray(mass, dtype=np.float64), index.shape)
+    if not np.all(mass > 0):
+        raise ValueError("mass must be positive")
     grew = bool(np.any(radius > state.radius[index]))
     state.radius[index] = radius
-    state.mass[index] = density * 4.0 / 3.0 * math.pi * radius**3
+    state.mass[index] = mass
     state.inertia[index] = 0.4 * state.mass[index] * radius**2
     state._work.clear()
     if grew:

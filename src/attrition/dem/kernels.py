@@ -172,10 +172,15 @@ def _pair_pass(
     dt, pos, vel, acc, acc_prev, force, radius, mass,
     omega, alpha, alpha_prev, torque,
     period, rows, index, friction, pair_hist, pair_touch, params, margin, busy, info, ratio,
+    time, pev_time, pev_i, pev_j, pev_speed, pev_count,
 ):  # fmt: skip
     """Eqs. 6-9 for every listed pair, accumulated into ``force`` (and ``torque``); marks both
     particles of a touching pair in ``busy`` (bit 0). ``friction`` is None in a frictionless
     scene (then ``pair_hist`` and ``pair_touch`` are not touched).
+
+    ``pev_*`` (None unless pair impacts are logged, which needs ``friction``: the contact flag
+    ``pair_touch`` says when a contact is new) receive one entry per new pair contact at its first
+    step: time ``time`` (s), the two particles, and the normal approach speed (m/s).
 
     One flat loop over the list's entries (``rows[k]``, ``index[k]``), in row order: no branch
     on empty rows, which with 10^5 particles the branch predictor could not learn."""
@@ -256,6 +261,16 @@ def _pair_pass(
                 pair_hist[k, 0] = 0.0
                 pair_hist[k, 1] = 0.0
                 pair_hist[k, 2] = 0.0
+                if pev_time is not None:
+                    c = pev_count[0]
+                    if c < pev_time.size:
+                        pev_time[c] = time
+                        pev_i[c] = i
+                        pev_j[c] = j
+                        # a contact first seen already opening (say, across a list rebuild)
+                        # is logged with approach speed 0
+                        pev_speed[c] = max(rate, 0.0)
+                    pev_count[0] = c + 1
             if omega is not None:
                 oix = omega[i, 0] + h * (2.0 * alpha[i, 0] - alpha_prev[i, 0])
                 oiy = omega[i, 1] + h * (2.0 * alpha[i, 1] - alpha_prev[i, 1])
@@ -453,7 +468,7 @@ def _particle_pass(
                         ev_time[c] = time
                         ev_index[c] = i
                         ev_wall[c] = wall
-                        ev_speed[c] = wf[10]
+                        ev_speed[c] = max(wf[10], 0.0)  # 0: a contact first seen opening
                     ev_count[0] = c + 1
             wfx += wf[0]
             wfy += wf[1]
@@ -640,6 +655,7 @@ def run_chunk(
     gravity, external, lo, hi, period, grid_lo, grid_hi, pipe, end_walls,
     offsets, index, pair_hist, pair_touch, wall_hist, wall_touch,
     ev_time, ev_index, ev_wall, ev_speed, ev_count,
+    pev_time, pev_i, pev_j, pev_speed, pev_count,
     params, nl, wall_eta, info, ratio, timers, parallel,
 ):  # fmt: skip
     """Advance ``n_steps`` steps from a whole-step state; return the (possibly rebuilt) list.
@@ -695,7 +711,7 @@ def run_chunk(
         _pair_pass(
             dt, pos, vel, acc, acc_prev, force, radius, mass, omega, alpha, alpha_prev, torque,
             period, rows, index, wall_hist, pair_hist, pair_touch, params, margin_pair, busy,
-            info, ratio,
+            info, ratio, t, pev_time, pev_i, pev_j, pev_speed, pev_count,
         )  # fmt: skip
         if timers is not None:
             c2 = cycle_counter()
@@ -703,6 +719,10 @@ def run_chunk(
         last = s == n_steps - 1 or info[I_STATUS] != STATUS_OK
         if ev_time is not None:
             if ev_count[0] + 3 * n > ev_time.size:
+                last = True
+        if pev_time is not None:
+            # the next step's list may be rebuilt longer, up to the build's capacity hint
+            if pev_count[0] + index.size + n // 4 + 16 > pev_time.size:
                 last = True
         wall_margin = 1.5 * dt * (vref_speed + dev) + 1e-12
         if parallel is not None:

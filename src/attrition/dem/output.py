@@ -4,7 +4,7 @@
 * :func:`snapshots_dataset`: particle positions, velocities, angular velocities and radii over
   ``(time, particle)``, subsampled as :func:`attrition.dem.engine.run` recorded them; the
   particle axis is the particle id (``ParticleState.ids``), whatever the arrays' order.
-* :func:`impacts_dataset`: the particle-wall impacts of an :class:`~attrition.dem.ImpactLog`.
+* :func:`impacts_dataset`: the impacts of an :class:`~attrition.dem.ImpactLog`.
 """
 
 from __future__ import annotations
@@ -87,7 +87,12 @@ def impacts_dataset(log: ImpactLog) -> xr.Dataset:
             "wall": (
                 "impact",
                 a["wall"].astype(np.int32),
-                {"units": "1", "long_name": "wall: 0 pipe, 1 bottom, 2 top"},
+                {"units": "1", "long_name": "struck: 0 pipe, 1 bottom, 2 top, 3 a particle"},
+            ),
+            "partner": (
+                "impact",
+                a["partner"],
+                {"units": "1", "long_name": "index of the particle struck (-1: a wall)"},
             ),
             "speed": (
                 "impact",

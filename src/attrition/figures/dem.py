@@ -81,6 +81,17 @@ def figure_3(fits: xr.Dataset) -> Figure:
                     alpha=0.6,
                     label=label,
                 )
+        for i in _runs(fits, float(e), "_pairs"):
+            t, y = _curve(fits, i)
+            D = _D(fits, i)
+            label = f"e = {e:g}, seed {int(fits.run_seed[i])}, particle-particle impacts too: " + (
+                f"D = {D:.3g} 1/s" if np.isfinite(D) else "Eq. 3 fit failed"
+            )
+            ax.plot(t, y, color=colour, lw=0, marker=marker, ms=3, alpha=0.8, label=label)
+            if np.isfinite(D):
+                ax.plot(dense, attrited_fraction(dense, D), color=colour, lw=1.0, ls="--")
+                keep = t > 0
+                bx.plot(D * t[keep], y[keep], color=colour, lw=0, marker=marker, ms=3, label=label)
         paper = float(row.paper_D)
         if np.isfinite(paper):
             ax.plot(
@@ -94,7 +105,8 @@ def figure_3(fits: xr.Dataset) -> Figure:
     ax.set(
         xlabel="time since the wall was imposed, t (s)",
         ylabel="attrited weight fraction W'",
-        title="(a) W'(t) of every run (markers), Eq. 3 fits (lines), paper's D (dotted)",
+        title="(a) W'(t) of every run (open: wall impacts; filled: particle-particle too), "
+        "Eq. 3 fits (lines), paper's D (dotted)",
         xlim=(0, t_end),
     )
     top = np.nanmax(fits.observed.values)
