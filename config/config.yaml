@@ -130,7 +130,7 @@ bend:
   gas_time_step: 2.0e-4
   overlap_limit: 0.9
   impacts: walls
-  pair_comparison: true
+  pair_comparison: first_seed
   fragments: fines
   pieces:
     min_diameter: 5.0e-4

@@ -675,10 +675,11 @@ properties:
         enum: [walls, top_wall, walls_and_particles]
       pair_comparison:
         description: >-
-          Bend the first seed of each restitution coefficient once more counting
-          particle-particle impacts too (impacts = walls_and_particles; files
-          results/dem/bend_e{e}_s{seed}_pairs.nc), to show what the choice of impacts does to D.
-        type: boolean
+          Bend developed states once more counting particle-particle impacts too (impacts =
+          walls_and_particles; files results/dem/bend_e{e}_s{seed}_pairs.nc), to show what the
+          choice of impacts does to D: none, first_seed (of each restitution coefficient; the
+          default, keeping the pipeline under 15 minutes) or all_seeds (adds about 90 s).
+        enum: [none, first_seed, all_seeds]
       fragments:
         description: >-
           What becomes of chips and fragments: fines (tallied and removed from the flow) or

@@ -1041,13 +1041,19 @@ def fit_bend_runs(
             if first.size:
                 summary["D_first_seed"][k] = D[first[0]]
                 summary["D_halfdt_relative_change"][k] = D[half[0]] / D[first[0]] - 1.0
-        pairs = np.flatnonzero((e == r) & (variant == "_pairs"))
-        if pairs.size:
-            summary["D_pairs"][k] = D[pairs[0]]
-            summary["D_pairs_over_paper"][k] = D[pairs[0]] / summary["paper_D"][k]
-            summary["final_attrited_fraction_pairs"][k] = scalars["final_attrited_fraction"][
-                pairs[0]
-            ]
+        pairs = (e == r) & (variant == "_pairs")
+        fitted = pairs & np.isfinite(D)
+        if fitted.any():
+            summary["D_pairs"][k] = np.mean(D[fitted])
+            summary["D_pairs_seed_std"][k] = (
+                np.std(D[fitted], ddof=1) if fitted.sum() > 1 else np.nan
+            )
+            summary["D_pairs_over_paper"][k] = summary["D_pairs"][k] / summary["paper_D"][k]
+        if pairs.any():
+            summary["pair_seeds"][k] = pairs.sum()
+            summary["final_attrited_fraction_pairs"][k] = np.mean(
+                scalars["final_attrited_fraction"][pairs]
+            )
     mixed = "see parameter_units"
     data = {
         "value": (("run", "parameter"), value, {"units": mixed, "long_name": "best-fit value"}),
@@ -1138,7 +1144,12 @@ _SUMMARY: Final = {
     "D_halfdt": ("s-1", "D of the first seed at half the DEM time step"),
     "D_first_seed": ("s-1", "D of the same seed at the configured time step"),
     "D_halfdt_relative_change": ("1", "D_halfdt / D_first_seed - 1 (numerical error of D)"),
-    "D_pairs": ("s-1", "D of the first seed with particle-particle impacts counted too"),
+    "D_pairs": ("s-1", "mean D over the seeds run with particle-particle impacts counted too"),
+    "D_pairs_seed_std": ("s-1", "standard deviation of D_pairs over its seeds"),
+    "pair_seeds": ("1", "seeds run with particle-particle impacts counted too"),
     "D_pairs_over_paper": ("1", "D_pairs divided by the paper's D"),
-    "final_attrited_fraction_pairs": ("1", "W' at the end with particle-particle impacts too"),
+    "final_attrited_fraction_pairs": (
+        "1",
+        "mean W' at the end with particle-particle impacts counted too",
+    ),
 }

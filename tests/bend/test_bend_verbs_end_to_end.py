@@ -22,15 +22,20 @@ def outputs(tmp_path_factory):
     bent = where / "bend_e0.3_s1.nc"
     assert main(["bend", "--developed", str(developed), "--settings", settings,
                  "--out", str(bent)]) == 0  # fmt: skip
+    paired = where / "bend_e0.3_s1_pairs.nc"
+    config["bend"]["impacts"] = "walls_and_particles"
+    assert main(["bend", "--developed", str(developed), "--settings", json.dumps(config),
+                 "--variant", "_pairs", "--out", str(paired)]) == 0  # fmt: skip
     fits = where / "dem.nc"
-    assert main(["fit-dem", str(bent), "--model", "diffusion", "gwyn", "--out", str(fits)]) == 0
+    assert main(["fit-dem", str(bent), str(paired), "--model", "diffusion", "gwyn",
+                 "--out", str(fits)]) == 0  # fmt: skip
     figure = where / "fig3.png"
     assert main(["plot-dem", "fig3", str(fits), "--out", str(figure), "--dpi", "40"]) == 0
-    return read_dataset(bent), read_dataset(fits), figure
+    return read_dataset(bent), read_dataset(fits), figure, read_dataset(paired)
 
 
 def test_bend_file_says_what_it_holds(outputs):
-    run, _, _ = outputs
+    run, _, _, _ = outputs
     assert run.attrs["impacts_counted"] == "walls"
     assert run.attrs["fragments_mode"] == "fines"
     assert "initial mass" in run.attrs["attrited_fraction_definition"]
@@ -46,9 +51,24 @@ def test_bend_file_says_what_it_holds(outputs):
 
 
 def test_fits_hold_D_or_say_they_failed(outputs):
-    _, fits, figure = outputs
+    _, fits, figure, _ = outputs
     D = float(fits.value.sel(parameter="D").values[0])
     ok = int(fits.converged.sel(model="diffusion").values[0])
     assert (ok == 1 and np.isfinite(D) and D > 0) or (ok == 0 and np.isnan(D))
     assert float(fits.paper_D.sel(restitution=0.3)) == 1.22e-2
     assert figure.stat().st_size > 0
+
+
+def test_pair_run_counts_particle_impacts_and_the_fits_keep_it_apart(outputs):
+    run, fits, _, paired = outputs
+    assert paired.attrs["impacts_counted"] == "walls_and_particles"
+    assert paired.attrs["variant"] == "_pairs"
+    assert int(paired.sel(target="particle").impacts_logged) > 0
+    assert int(run.sel(target="particle").impacts_logged) == 0  # not logged when not counted
+    w = paired.attrited_fraction.values
+    assert np.all(np.diff(w) >= 0) and np.all(w <= 1)
+    assert list(fits.run_variant.values) == ["", "_pairs"]
+    row = fits.sel(restitution=0.3)
+    assert int(row.seeds) == 1 and int(row.pair_seeds) == 1
+    D_pair = float(fits.value.sel(parameter="D").values[1])
+    assert float(row.D_pairs) == D_pair or (np.isnan(D_pair) and np.isnan(float(row.D_pairs)))

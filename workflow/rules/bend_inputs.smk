@@ -1,13 +1,13 @@
 # Named input functions of the bend stage (functions only; rules in bend.smk). One bend per
 # developed state of the conveying stage (conveying_runs in conveying_inputs.smk), and, with
 # conveying.half_time_step, the first seed's developed state bent again at half the DEM step;
-# with bend.pair_comparison, bent again counting particle-particle impacts too.
+# with bend.pair_comparison, bent again counting particle-particle impacts too (first seed or all).
 import json
 
 
 def bend_files(wildcards):
     """Every bend run: results/dem/bend_e{e}_s{seed}{variant}.nc (variant '', '_halfdt', or
-    '_pairs': the first seed with particle-particle impacts counted too)."""
+    '_pairs': with particle-particle impacts counted too, per bend.pair_comparison)."""
     files = [f"results/dem/bend_e{e}_s{seed}.nc" for e, seed in conveying_runs()]
     if config["conveying"]["half_time_step"]:
         first = config["conveying"]["seeds"][0]
@@ -15,11 +15,13 @@ def bend_files(wildcards):
             f"results/dem/bend_e{e}_s{first}_halfdt.nc"
             for e in config["conveying"]["restitutions"]
         ]
-    if config["bend"]["pair_comparison"]:
-        first = config["conveying"]["seeds"][0]
+    pairs = config["bend"]["pair_comparison"]
+    if pairs != "none":
+        seeds = config["conveying"]["seeds"]
         files += [
-            f"results/dem/bend_e{e}_s{first}_pairs.nc"
+            f"results/dem/bend_e{e}_s{seed}_pairs.nc"
             for e in config["conveying"]["restitutions"]
+            for seed in (seeds if pairs == "all_seeds" else seeds[:1])
         ]
     return files
 

@@ -65,7 +65,7 @@ def fit_table(fits) -> str:
     """A plain-text table: D per restitution beside the paper's, and each run's fit."""
     lines = [
         f"{'e':>5} {'D mean (1/s)':>13} {'seed std':>10} {'fitted':>7} {'half-dt change':>15} "
-        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11} {'D pairs too':>12} {'W_end pairs':>12}"
+        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11} {'D pairs too':>12} {'pairs std':>10} {'W_end pairs':>12}"
     ]
     for k, e in enumerate(fits.restitution.values):
         row = fits.isel(restitution=k)
@@ -75,7 +75,8 @@ def fit_table(fits) -> str:
             f"{float(row.D_halfdt_relative_change):>15.3g} {float(row.paper_D):>9.3g} "
             f"{float(row.D_mean_over_paper):>8.3g} "
             f"{float(row.final_attrited_fraction_mean):>11.4g} "
-            f"{float(row.D_pairs):>12.4g} {float(row.final_attrited_fraction_pairs):>12.4g}"
+            f"{float(row.D_pairs):>12.4g} {float(row.D_pairs_seed_std):>10.3g} "
+            f"{float(row.final_attrited_fraction_pairs):>12.4g}"
         )
     lines.append("")
     for i in range(fits.sizes["run"]):

@@ -42,76 +42,74 @@ def _D(fits: xr.Dataset, i: int) -> float:
 
 
 def figure_3(fits: xr.Dataset) -> Figure:
-    """(a) W'(t) of every run, per restitution coefficient, with the Eq. 3 fits and the curve at
-    the paper's D; (b) the same against D t (each run's own D) on the Eq. 3 master curve."""
-    fig = Figure(figsize=(13, 5.4), layout="constrained")
-    ax, bx = fig.subplots(1, 2)
+    """(a) W'(t) of the seed ensembles (wall impacts), per restitution coefficient, with their
+    Eq. 3 fits and Eq. 3 at the paper's D; (b) the runs that count particle-particle impacts too
+    (``_pairs``), likewise; (c) every run against D t (its own D) on the Eq. 3 master curve.
+    Without ``_pairs`` runs panel (b) says so."""
+    fig = Figure(figsize=(18, 5.6), layout="constrained")
+    ax, px, bx = fig.subplots(1, 3)
     t_end = float(np.nanmax(fits.time.values))
     dense = np.linspace(0.0, t_end, 400)
+    tops = {ax: 0.0, px: 0.0}
     for k, e in enumerate(fits.restitution.values):
         colour = _COLOURS[k % len(_COLOURS)]
         marker = _MARKERS[k % len(_MARKERS)]
         row = fits.isel(restitution=k)
-        for n, i in enumerate(_runs(fits, float(e))):
-            t, y = _curve(fits, i)
-            label = None
-            if n == 0:
-                D_mean, D_std = float(row.D_mean), float(row.D_seed_std)
-                label = (
-                    f"e = {e:g}: {int(row.seeds)} seeds, Eq. 3 D = {D_mean:.3g} ± {D_std:.2g} 1/s "
-                    "(mean ± seed std)"
-                    if np.isfinite(D_mean)
-                    else f"e = {e:g}: Eq. 3 fits failed"
-                )
-            ax.plot(
-                t, y, color=colour, lw=0, marker=marker, ms=2.5, mfc="none", alpha=0.6, label=label
-            )
-            D = _D(fits, i)
-            if np.isfinite(D):
-                ax.plot(dense, attrited_fraction(dense, D), color=colour, lw=1.0)
-                keep = t > 0
-                bx.plot(
-                    D * t[keep],
-                    y[keep],
+        D_mean, D_std = float(row.D_mean), float(row.D_seed_std)
+        ensemble = (
+            f"e = {e:g}: {int(row.seeds)} seeds, D = {D_mean:.3g} ± {D_std:.2g} 1/s"
+            if np.isfinite(D_mean)
+            else f"e = {e:g}: Eq. 3 fits failed"
+        )
+        groups = (
+            (ax, _runs(fits, float(e)), ensemble, "none"),
+            (px, _runs(fits, float(e), "_pairs"), None, colour),
+        )
+        for panel, runs, first_label, face in groups:
+            for n, i in enumerate(runs):
+                t, y = _curve(fits, i)
+                D = _D(fits, i)
+                label = first_label if n == 0 else None
+                if first_label is None:
+                    label = f"e = {e:g}, seed {int(fits.run_seed[i])}: " + (
+                        f"D = {D:.3g} 1/s" if np.isfinite(D) else "Eq. 3 fit failed"
+                    )
+                style = dict(color=colour, lw=0, marker=marker, ms=2.5, mfc=face, alpha=0.6)
+                panel.plot(t, y, label=label, **style)
+                tops[panel] = max(tops[panel], float(np.nanmax(y)) if y.size else 0.0)
+                if np.isfinite(D):
+                    panel.plot(dense, attrited_fraction(dense, D), color=colour, lw=1.0)
+                    keep = t > 0
+                    bx.plot(D * t[keep], y[keep], label=label, **style)
+            paper = float(row.paper_D)
+            if np.isfinite(paper) and runs:
+                panel.plot(
+                    dense,
+                    attrited_fraction(dense, paper),
                     color=colour,
-                    lw=0,
-                    marker=marker,
-                    ms=2.5,
-                    mfc="none",
-                    alpha=0.6,
-                    label=label,
+                    ls=":",
+                    lw=1.2,
+                    label=f"  Eq. 3 at the paper's D = {paper:.3g} 1/s",
                 )
-        for i in _runs(fits, float(e), "_pairs"):
-            t, y = _curve(fits, i)
-            D = _D(fits, i)
-            label = f"e = {e:g}, seed {int(fits.run_seed[i])}, particle-particle impacts too: " + (
-                f"D = {D:.3g} 1/s" if np.isfinite(D) else "Eq. 3 fit failed"
-            )
-            ax.plot(t, y, color=colour, lw=0, marker=marker, ms=3, alpha=0.8, label=label)
-            if np.isfinite(D):
-                ax.plot(dense, attrited_fraction(dense, D), color=colour, lw=1.0, ls="--")
-                keep = t > 0
-                bx.plot(D * t[keep], y[keep], color=colour, lw=0, marker=marker, ms=3, label=label)
-        paper = float(row.paper_D)
-        if np.isfinite(paper):
-            ax.plot(
-                dense,
-                attrited_fraction(dense, paper),
-                color=colour,
-                ls=":",
-                lw=1.2,
-                label=f"  Eq. 3 at the paper's D = {paper:.3g} 1/s",
-            )
-    ax.set(
-        xlabel="time since the wall was imposed, t (s)",
-        ylabel="attrited weight fraction W'",
-        title="(a) W'(t) of every run (open: wall impacts; filled: particle-particle too), "
-        "Eq. 3 fits (lines), paper's D (dotted)",
-        xlim=(0, t_end),
-    )
-    top = np.nanmax(fits.observed.values)
-    ax.set_ylim(0, 1.6 * top if np.isfinite(top) and top > 0 else 0.01)
-    ax.legend(fontsize=7.5, loc="lower right")
+    for panel, title in (
+        (ax, "(a) wall impacts, every seed"),
+        (px, "(b) particle-particle impacts counted too"),
+    ):
+        top = tops[panel]
+        panel.set(
+            xlabel="time since the wall was imposed, t (s)",
+            ylabel="attrited weight fraction W'",
+            title=title,
+            xlim=(0, t_end),
+            ylim=(0, 1.6 * top if top > 0 else 0.01),
+        )
+        if panel.get_legend_handles_labels()[0]:
+            panel.legend(fontsize=7.5, loc="upper left")
+        else:
+            panel.text(0.5, 0.5, "no such runs (bend.pair_comparison: none)", ha="center",
+                       transform=panel.transAxes)  # fmt: skip
+    for panel in (ax, px):
+        panel.title.set_fontsize(9)
     taus = np.geomspace(1e-7, 10, 400)
     bx.plot(
         taus,
@@ -127,18 +125,21 @@ def figure_3(fits: xr.Dataset) -> Figure:
         yscale="log",
         xlabel="dimensionless time D t (D of each run's Eq. 3 fit)",
         ylabel="W'",
-        title="(b) the runs against D t",
+        title="(c) every run against D t on the Eq. 3 master curve",
     )
-    bx.legend(fontsize=7.5, loc="lower right")
+    bx.title.set_fontsize(9)
+    bx.legend(fontsize=7, loc="lower right")
     fig.suptitle(
         "Fig. 3 of Lim & Wang (2005) from this pipeline's CFD-DEM: attrition at a wall imposed "
-        f"on developed conveying (impacts counted: {fits.attrs.get('impacts_counted', '?')}, "
-        f"pieces as {fits.attrs.get('fragments_mode', '?')})",
+        f"on developed conveying (pieces as {fits.attrs.get('fragments_mode', '?')})",
         fontsize=10,
     )
     fig.supxlabel(
+        "Markers: W'(t) of the runs (open: wall impacts; filled: particle-particle impacts "
+        "too); lines: their Eq. 3 fits; dotted: Eq. 3 at the paper's D.\n"
         "W' = mass of chips and fragments formed / initial particle mass. Ghadiri's model "
-        "(Eqs. 19-20): chipping at 4-13 m/s, fragmentation above 13 m/s, normal impact speed.\n"
+        "(Eqs. 19-20): chipping at 4-13 m/s, fragmentation above 13 m/s, normal impact speed "
+        "(relative normal approach speed for particle pairs).\n"
         "Eq. 3 rises as 2 sqrt(D t / pi) towards a plateau of 1/2; a curve that levels off at a "
         "small W' cannot follow it, so its fitted D depends on the time window fitted.",
         fontsize=8,
