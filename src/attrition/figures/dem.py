@@ -155,23 +155,24 @@ def gwyn_comparison_all(literature: xr.Dataset, fits: xr.Dataset) -> Figure:
     lows = []
     for k, e in enumerate(fits.restitution.values):
         colour = ("crimson", "darkorange", "darkgreen", "purple")[k % 4]
-        for n, i in enumerate(_runs(fits, float(e))):
-            D = _D(fits, i)
-            if not np.isfinite(D):
-                continue
-            t, y = _curve(fits, i)
-            keep = (t > 0) & (y > 0)
-            lows.append((D * t[keep]).min() if keep.any() else np.inf)
-            ax.plot(
-                D * t[keep],
-                y[keep],
-                color=colour,
-                lw=0,
-                marker="x",
-                ms=3,
-                alpha=0.7,
-                label=f"this pipeline's bend DEM, e = {e:g}" if n == 0 else None,
-            )
+        for variant, marker, what in (("", "x", "wall impacts"), ("_pairs", "+", "pairs too")):
+            for n, i in enumerate(_runs(fits, float(e), variant)):
+                D = _D(fits, i)
+                if not np.isfinite(D):
+                    continue
+                t, y = _curve(fits, i)
+                keep = (t > 0) & (y > 0)
+                lows.append((D * t[keep]).min() if keep.any() else np.inf)
+                ax.plot(
+                    D * t[keep],
+                    y[keep],
+                    color=colour,
+                    lw=0,
+                    marker=marker,
+                    ms=3,
+                    alpha=0.7,
+                    label=f"this pipeline's bend DEM, e = {e:g}, {what}" if n == 0 else None,
+                )
     low = min([*lows, ax.get_xlim()[0]])
     ax.set_xlim(low, ax.get_xlim()[1])
     taus = np.geomspace(low, ax.get_xlim()[1], 300)
@@ -179,5 +180,8 @@ def gwyn_comparison_all(literature: xr.Dataset, fits: xr.Dataset) -> Figure:
     y_low = float(np.nanmin(fits.observed.values[fits.observed.values > 0], initial=1.0))
     ax.set_ylim(min(ax.get_ylim()[0], 0.5 * y_low), ax.get_ylim()[1])
     ax.legend(fontsize=7, loc="lower right")
-    ax.set_title(ax.get_title() + "\n(crosses: bend DEM runs of this pipeline)", fontsize=9)
+    ax.set_title(
+        ax.get_title() + "\n(bend DEM runs: x counting wall impacts, + particle-particle too)",
+        fontsize=9,
+    )
     return fig
