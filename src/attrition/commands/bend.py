@@ -65,7 +65,8 @@ def fit_table(fits) -> str:
     """A plain-text table: D per restitution beside the paper's, and each run's fit."""
     lines = [
         f"{'e':>5} {'D mean (1/s)':>13} {'seed std':>10} {'fitted':>7} {'half-dt change':>15} "
-        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11} {'D pairs too':>12} {'pairs std':>10} {'W_end pairs':>12}"
+        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11} {'D pairs too':>12} {'pairs std':>10} "
+        f"{'W_end pairs':>12}"
     ]
     for k, e in enumerate(fits.restitution.values):
         row = fits.isel(restitution=k)
