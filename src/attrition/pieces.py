@@ -16,24 +16,35 @@ seconds, its mass being the final one from the start (mass is conserved at every
 * **Fragments** fill the mother's old sphere on a simple cubic lattice (the points nearest its
   centre), all with one start radius that fits both the lattice and the sphere.
 
-Pure functions over arrays; the bend loop (:mod:`attrition.bend`) applies them between chunks.
+The functions above the line are pure, over arrays; below it are the helpers the bend loop
+(:mod:`attrition.bend`) calls between chunks: :func:`place_pieces` (the tally's new pieces to
+insert), :class:`GrowingPieces` (radii of pieces still growing) and :func:`overrun_hint`.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
+from attrition import breakage
+from attrition.dem import engine
+from attrition.fragments import FinesTally
+
 __all__ = [
     "DIRECTIONS",
+    "GrowingPieces",
+    "NewPieces",
     "chip_position",
     "fragment_layout",
     "free_room",
     "grown_radius",
+    "overrun_hint",
+    "place_pieces",
     "time_step_for_mass",
 ]
 
@@ -138,3 +149,160 @@ def time_step_for_mass(
     if gas_time_step is None:
         return wanted
     return gas_time_step / math.ceil(gas_time_step / wanted * (1.0 - 1e-12))
+
+
+# ----------------------------------------------------------------------------------------------
+# between chunks of a bend
+
+
+@dataclass
+class NewPieces:
+    """Pieces to insert: start position (m), velocity (m/s), start and final radius (m), mass."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    start_radius: np.ndarray
+    final_radius: np.ndarray
+    mass: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return int(self.mass.size)
+
+
+def away_direction(particles, index: int, other: int, target: int) -> np.ndarray:
+    """Unit vector from what particle ``index`` struck towards it (the side a chip leaves by)."""
+    x = particles.position[index]
+    if target == engine.PARTICLE:
+        return x - particles.position[other]
+    if target == 0:  # the pipe's cylinder: inwards
+        return np.array([-x[0], -x[1], 0.0])
+    return np.array([0.0, 0.0, -1.0 if target == 2 else 1.0])
+
+
+def place_pieces(
+    tally, first_row, particles, struck, other, target, row, settings, dem_scene, density
+) -> NewPieces:
+    """Start positions and radii of the tally's pieces from row ``first_row`` on that are at
+    least ``settings.min_piece_diameter`` across (:mod:`attrition.pieces`)."""
+    tree = cKDTree(particles.position)
+    index_of_row = {int(row[i]): int(i) for i in np.unique(struck)}
+    impact_of = {int(row[s]): k for k, s in enumerate(struck)}
+    placed_x: list[np.ndarray] = []
+    placed_r: list[float] = []
+    out: dict[str, list] = {k: [] for k in ("position", "velocity", "start", "final", "mass")}
+    pipe_radius = 0.5 * dem_scene.pipe_diameter
+    top = dem_scene.length
+
+    def room_at(points: np.ndarray, mother: int) -> np.ndarray:
+        room = free_room(
+            points, particles.position, particles.radius, pipe_radius=pipe_radius, top=top,
+            tree=tree, exclude=mother,
+        )  # fmt: skip
+        for x, r in zip(placed_x, placed_r, strict=True):
+            room = np.minimum(room, np.linalg.norm(points - x, axis=1) - r)
+        return room
+
+    for parent, rows_here in rows_by_impact(tally, first_row):
+        sizes = [
+            (tally.piece_diameter[j], tally.count[j])
+            for j in rows_here
+            if tally.piece_diameter[j] >= settings.min_piece_diameter
+        ]
+        if not sizes:
+            continue
+        mother = index_of_row[parent]
+        x = particles.position[mother].copy()
+        if tally.mode[rows_here[0]] == breakage.CHIP:
+            chip = 0.5 * sizes[0][0]
+            j = impact_of[parent]
+            away = away_direction(particles, mother, int(other[j]), int(target[j]))
+            centre, start = chip_position(
+                x, float(particles.radius[mother]), chip, away,
+                lambda p, m=mother: room_at(p, m),
+            )  # fmt: skip
+            centres, starts, finals = centre[None, :], np.array([start]), np.array([chip])
+        else:
+            finals = np.concatenate([np.full(n, 0.5 * d) for d, n in sizes])
+            centres, start = fragment_layout(x, float(particles.radius[mother]), finals.size)
+            room = room_at(centres, mother)
+            starts = np.minimum(np.clip(np.minimum(start, 0.95 * room), 0.1 * finals, None), finals)
+        for c, s0, f in zip(centres, starts, finals, strict=True):
+            out["position"].append(c)
+            out["velocity"].append(particles.velocity[mother])
+            out["start"].append(s0)
+            out["final"].append(f)
+            out["mass"].append(float(breakage.sphere_mass(2.0 * f, density)))
+            placed_x.append(c)
+            placed_r.append(s0)
+    return NewPieces(
+        np.array(out["position"]).reshape(-1, 3),
+        np.array(out["velocity"]).reshape(-1, 3),
+        np.array(out["start"]),
+        np.array(out["final"]),
+        np.array(out["mass"]),
+    )
+
+
+def rows_by_impact(tally: FinesTally, first_row: int):
+    """(parent, rows) of each impact among the tally's rows from ``first_row`` on (the rows of
+    one impact are consecutive and share parent and time)."""
+    k = first_row
+    while k < len(tally.time):
+        end = k + 1
+        while end < len(tally.time) and (
+            tally.parent[end] == tally.parent[k] and tally.time[end] == tally.time[k]
+        ):
+            end += 1
+        yield tally.parent[k], list(range(k, end))
+        k = end
+
+
+class GrowingPieces:
+    """Inserted pieces still growing to their size, by particle identity."""
+
+    def __init__(self, growth_time: float):
+        self.growth_time = growth_time
+        self.ids = np.zeros(0, np.int64)
+        self.start = np.zeros(0)
+        self.final = np.zeros(0)
+        self.born = np.zeros(0)
+
+    @property
+    def active(self) -> bool:
+        return self.ids.size > 0
+
+    def add(self, ids, start, final, time: float) -> None:
+        grow = start < final
+        self.ids = np.concatenate([self.ids, np.asarray(ids)[grow]])
+        self.start = np.concatenate([self.start, start[grow]])
+        self.final = np.concatenate([self.final, final[grow]])
+        self.born = np.concatenate([self.born, np.full(int(grow.sum()), time)])
+
+    def keep(self, ids_left: np.ndarray) -> None:
+        stay = np.isin(self.ids, ids_left)
+        self.ids, self.start, self.final, self.born = (
+            a[stay] for a in (self.ids, self.start, self.final, self.born)
+        )
+
+    def grow(self, particles, dem_scene, time: float) -> None:
+        """Set the radii (mass kept) of the growing pieces at ``time``; drop the grown ones."""
+        order = np.argsort(particles.ids, kind="stable")
+        index = order[np.searchsorted(particles.ids[order], self.ids)]
+        radius = grown_radius(self.start, self.final, time - self.born, self.growth_time)
+        engine.set_radius(particles, dem_scene, index, radius, mass=particles.mass[index])
+        self.keep(self.ids[radius < self.final])
+
+
+def overrun_hint(dem_scene, mother_mass: float, piece_mass: float, density: float) -> str:
+    """Why a run with inserted pieces may stop on an overlap: soft linear springs let a mother
+    arriving at 10 m/s overlap v sqrt(m/k_n), which can exceed a piece's radius."""
+    overlap = 10.0 * math.sqrt(mother_mass / dem_scene.stiffness_normal)
+    piece_radius = (3.0 * piece_mass / (4.0 * math.pi * density)) ** (1.0 / 3.0)
+    return (
+        f"pieces are in the flow (smallest radius {piece_radius:.3g} m): a linear spring of "
+        f"k_n = {dem_scene.stiffness_normal:g} N/m lets a particle of {mother_mass:.3g} kg at "
+        f"10 m/s overlap v sqrt(m/k_n) = {overlap:.3g} m, so a piece between it and a wall or "
+        "another particle is overrun; stiffen the springs (dem.scene.stiffness_normal) or keep "
+        "the pieces as fines (bend.fragments = fines)"
+    )

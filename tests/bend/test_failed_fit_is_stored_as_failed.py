@@ -4,7 +4,7 @@ is stored as failed, with NaN and the optimiser's message, never as a number."""
 import numpy as np
 from bend_scenes import DENSITY, settings, shot
 
-from attrition import bend
+from attrition import bend, bend_fits
 
 
 def test_no_attrition_gives_a_failed_fit_not_a_number():
@@ -14,7 +14,7 @@ def test_no_attrition_gives_a_failed_fit_not_a_number():
         attrs={"restitution": 0.06, "seed": 1, "variant": ""},
     )  # fmt: skip
     assert float(run.attrited_fraction.max()) == 0.0
-    fits = bend.fit_bend_runs([run], models=("diffusion", "gwyn"))
+    fits = bend_fits.fit_bend_runs([run], models=("diffusion", "gwyn"))
     assert int(fits.converged.sel(model="diffusion").values[0]) == 0
     assert np.isnan(fits.value.sel(parameter="D").values[0])
     assert "did not converge" in str(fits.message.sel(model="diffusion").values[0])

@@ -15,7 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition import bend
+from attrition import bend, bend_fits
 from attrition.commands.common import add_config_source, add_fit_options, config_from_args
 from attrition.netcdf import read_dataset, write_dataset
 
@@ -98,7 +98,7 @@ def fit_table(fits) -> str:
 def _fit_dem(args: argparse.Namespace) -> int:
     runs = [read_dataset(p) for p in args.inputs]
     options = {"confidence": args.confidence, "profile_threshold": args.profile_threshold}
-    fits = bend.fit_bend_runs(runs, models=tuple(args.model), **options)
+    fits = bend_fits.fit_bend_runs(runs, models=tuple(args.model), **options)
     print(fit_table(fits))
     write_dataset(
         fits,
