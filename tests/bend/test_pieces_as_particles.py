@@ -71,3 +71,18 @@ def test_pieces_below_the_smallest_inserted_size_stay_fines():
     assert ds.sizes["particle"] == 0
     assert float(ds.attrs["dem_mass_balance_error"]) <= 1e-12
     assert float(ds.attrs["smallest_time_step"]) == float(ds.attrs["time_step"])
+
+
+def test_pair_impact_chips_enter_the_flow_and_impacts_on_pieces_do_not_count():
+    from bend_scenes import head_on_pair
+
+    state, scene = head_on_pair(6.0)
+    options = {"fragments": "particles", "growth_time": 1e-3, "impacts": "walls_and_particles"}
+    ds = bend.run_bend_state(state, scene, settings(**options), density=DENSITY)
+    assert ds.sizes["piece"] == 2 and int(ds.attrs["pieces_inserted"]) == 2
+    assert ds.sizes["particle"] == 4  # two mothers, two chips
+    initial = float(ds.attrs["initial_mass"])
+    assert abs(float(ds.particle_mass[-1]) - initial) / initial <= 1e-12
+    # no piece is fired off faster than the impact
+    assert float(ds.final_speed.max()) < 6.0
+    assert int(ds.attrs["impacts_applied"]) == 2
