@@ -297,8 +297,7 @@ def run_bend_state(
     if not np.allclose(state.particles.mass, density * 4 / 3 * np.pi * state.particles.radius**3):
         raise ValueError(f"particle masses are not those of spheres of density {density!r} kg/m^3")
     dt = dem_scene.time_step
-    unit = scene.interval if scene.gas is not None else 1
-    chunk = unit * max(1, round(settings.chunk_interval / (unit * dt)))
+    chunk = _whole_intervals(settings.chunk_interval, scene)
     chunk_seconds = chunk * dt
     per_record = max(1, round(settings.record_interval / chunk_seconds))
     n_records = max(1, round(settings.duration / (per_record * chunk_seconds)))
@@ -367,9 +366,7 @@ def run_bend_state(
         for _ in range(per_record):
             if growing.active:
                 # pieces grow in GROWTH_STEPS increments (whole gas steps), not once a chunk
-                unit = scene.interval if scene.gas is not None else 1
-                increment = settings.growth_time / GROWTH_STEPS
-                every = unit * max(1, round(increment / (unit * dem_scene.time_step)))
+                every = _whole_intervals(settings.growth_time / GROWTH_STEPS, scene)
                 done = 0
                 while done < chunk:
                     n = min(every, chunk - done)
@@ -411,8 +408,8 @@ def run_bend_state(
                     )
                 if settings.fragments == "particles" and len(tally.time) > before:
                     new_pieces = pieces.place_pieces(
-                        tally, before, state.particles, struck, other, target, row, settings,
-                        dem_scene, density,
+                        tally, before, state.particles, struck, other, target, row,
+                        settings.min_piece_diameter, dem_scene, density,
                     )  # fmt: skip
                 if destroyed.size:
                     keep = ~original | tally.alive[row]
@@ -447,9 +444,8 @@ def run_bend_state(
                 state = cfd_dem.CoupledState(particles, state.gas, drag, state.gas_info)
                 if smallest < smallest_inserted:
                     smallest_inserted = smallest
-                    scene, chunk = _rescaled_scene(
-                        scene, settings, reference_mass, smallest, time_steps[0], chunk_seconds
-                    )
+                    scene = _rescaled_scene(scene, reference_mass, smallest, time_steps[0])
+                    chunk = _whole_intervals(chunk_seconds, scene)
                     dem_scene = scene.particles
                     if dem_scene.time_step != time_steps[-1]:
                         time_steps.append(dem_scene.time_step)
@@ -621,15 +617,23 @@ def _struck(got: dict[str, np.ndarray], hot: np.ndarray):
     return struck[order], other[order], when[order], speed[order], target[order]
 
 
-def _rescaled_scene(scene, settings, reference_mass, smallest_mass, time_step, chunk_seconds):
-    """The bend scene at the DEM time step for the lightest piece (``pieces.time_step_for_mass``)
-    and the chunk's number of steps at that step."""
+def _whole_intervals(seconds: float, scene: cfd_dem.CoupledScene) -> int:
+    """DEM steps nearest ``seconds`` (s) that make a whole number (at least one) of coupling
+    intervals (single steps without gas)."""
+    unit = scene.interval if scene.gas is not None else 1
+    return unit * max(1, round(seconds / (unit * scene.particles.time_step)))
+
+
+def _rescaled_scene(
+    scene: cfd_dem.CoupledScene, reference_mass: float, smallest_mass: float, time_step: float
+) -> cfd_dem.CoupledScene:
+    """The bend scene at the DEM time step for the lightest piece (``pieces.time_step_for_mass``,
+    from the run's first ``time_step``), the gas step kept."""
     gas_dt = scene.gas_time_step if scene.gas is not None else None
     dt = pieces.time_step_for_mass(time_step, reference_mass, smallest_mass, gas_dt)
     dem_scene = dataclasses.replace(scene.particles, time_step=dt)
     interval = round(gas_dt / dt) if gas_dt is not None else 1
-    chunk = interval * max(1, round(chunk_seconds / (interval * dt)))
-    return cfd_dem.CoupledScene(dem_scene, scene.gas, interval), chunk
+    return cfd_dem.CoupledScene(dem_scene, scene.gas, interval)
 
 
 _SERIES: Final = {

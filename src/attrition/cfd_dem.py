@@ -73,8 +73,8 @@ class CoupledState:
 
 
 def fresh_drag(scene: CoupledScene, gas: GasState | None, particles: ParticleState) -> np.ndarray:
-    """Drag (N, (N, 3)) of the gas on every particle now; zero without gas (after particles were
-    added or changed between chunks)."""
+    """Drag of the gas on every particle now, N, shape (N, 3); zero without gas (also after
+    particles were added or changed between chunks)."""
     if gas is None or scene.gas is None:
         return np.zeros_like(particles.position)
     drag, _ = coupling.particle_drag(

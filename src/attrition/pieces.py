@@ -135,7 +135,9 @@ def grown_radius(
     """Radius (m) of growing pieces ``age`` seconds after they appeared: linear from ``start``
     to ``final`` over ``growth_time`` seconds, then ``final``."""
     fraction = np.clip(np.asarray(age, dtype=float) / growth_time, 0.0, 1.0)
-    return start + (final - start) * fraction
+    # exactly ``final`` once grown (start + (final - start) can miss it by a rounding error,
+    # and a piece a hair short of its size would be grown, and the list rebuilt, for ever)
+    return np.where(fraction >= 1.0, final, start + (final - start) * fraction)
 
 
 def time_step_for_mass(
@@ -181,10 +183,12 @@ def away_direction(particles, index: int, other: int, target: int) -> np.ndarray
 
 
 def place_pieces(
-    tally, first_row, particles, struck, other, target, row, settings, dem_scene, density
+    tally, first_row, particles, struck, other, target, row, min_diameter, dem_scene, density
 ) -> NewPieces:
-    """Start positions and radii of the tally's pieces from row ``first_row`` on that are at
-    least ``settings.min_piece_diameter`` across (:mod:`attrition.pieces`)."""
+    """Start positions and radii (module docstring) of the tally's pieces from row ``first_row``
+    on that are at least ``min_diameter`` (m) across. ``struck``, ``other`` and ``target`` are
+    the impacts just applied (particle index, what it struck, target code), ``row`` each
+    particle's row in the tally; ``density`` in kg/m^3."""
     tree = cKDTree(particles.position)
     index_of_row = {int(row[i]): int(i) for i in np.unique(struck)}
     impact_of = {int(row[s]): k for k, s in enumerate(struck)}
@@ -207,7 +211,7 @@ def place_pieces(
         sizes = [
             (tally.piece_diameter[j], tally.count[j])
             for j in rows_here
-            if tally.piece_diameter[j] >= settings.min_piece_diameter
+            if tally.piece_diameter[j] >= min_diameter
         ]
         if not sizes:
             continue

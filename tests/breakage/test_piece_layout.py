@@ -66,6 +66,8 @@ def test_growth_is_linear_then_stops():
     start, final = np.array([1.0, 2.0]), np.array([3.0, 2.0])
     assert pieces.grown_radius(start, final, np.array([0.5, 0.5]), 1.0).tolist() == [2.0, 2.0]
     assert pieces.grown_radius(start, final, np.array([5.0, 5.0]), 1.0).tolist() == [3.0, 2.0]
+    # grown means exactly the final size (0.1 + (0.3 - 0.1) is 0.30000000000000004)
+    assert pieces.grown_radius(np.array([0.1]), np.array([0.3]), np.array([1.0]), 1.0)[0] == 0.3
 
 
 def test_time_step_keeps_the_ratio_of_contact_time_to_step():

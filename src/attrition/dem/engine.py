@@ -63,7 +63,7 @@ class ImpactLog:
     ``speed`` is the normal approach speed (m/s) at first contact; ``wall`` is 0 for the pipe's
     cylinder, 1 for the bottom wall, 2 for the top wall and 3 (:data:`PARTICLE`) for another
     particle, whose index is ``partner`` (-1 for a wall). Particle-particle contacts are logged
-    only with ``pairs = True`` (once per pair, ``particle`` < or > ``partner`` as listed), which
+    only with ``pairs = True`` (once per pair, ``particle`` < ``partner``), which
     needs a scene with friction (its contact flags say when a pair contact is new). Passing a log
     to :func:`advance` compiles the recording in; without one the kernels do no such work.
     """
@@ -473,7 +473,8 @@ def add_particles(
 ) -> ParticleState:
     """A new state with particles appended (between chunks of a run): pieces of a broken
     particle entering the flow. They start without rotation or contact history, with gravity as
-    their acceleration and ids following the largest one so far; ``mass`` (kg) is given apart
+    their acceleration and ids following the largest one present (the id of a particle removed
+    earlier may come back); ``mass`` (kg) is given apart
     from ``radius`` (m), so a piece may start smaller than its final size (radius expansion).
     The neighbour list is rebuilt, carrying the histories of the existing pairs over."""
     position = np.ascontiguousarray(position, dtype=np.float64).reshape(-1, 3)

@@ -104,6 +104,21 @@ def _wrap(x, a, lo, hi, period):
 
 
 @numba.njit(cache=True, inline="always")
+def _image_distance2(a, i, b, j, period):
+    """Squared distance (m^2) from ``b[j]`` to ``a[i]``, nearest periodic image (outside the hot
+    passes, which unroll it)."""
+    d2 = 0.0
+    for k in range(3):
+        d = a[i, k] - b[j, k]
+        if d > 0.5 * period[k]:
+            d -= period[k]
+        elif d < -0.5 * period[k]:
+            d += period[k]
+        d2 += d * d
+    return d2
+
+
+@numba.njit(cache=True, inline="always")
 def _wall_force(
     delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, eta_n, dt, kn, kt, eta_t_ratio,
     tan_phi, cohesion, friction, rotation, hx, hy, hz,
@@ -721,7 +736,8 @@ def run_chunk(
             if ev_count[0] + 3 * n > ev_time.size:
                 last = True
         if pev_time is not None:
-            # the next step's list may be rebuilt longer, up to the build's capacity hint
+            # room for the next step's contacts, should the list be rebuilt a little longer
+            # (ImpactLog.drain refuses an overflow, advance() enlarges the buffer)
             if pev_count[0] + index.size + n // 4 + 16 > pev_time.size:
                 last = True
         wall_margin = 1.5 * dt * (vref_speed + dev) + 1e-12
@@ -776,14 +792,7 @@ def contact_diagnostics(
     for i in range(n):
         for k in range(offsets[i], offsets[i + 1]):
             j = index[k]
-            d2 = 0.0
-            for a in range(3):
-                d = pos[j, a] - pos[i, a]
-                if d > 0.5 * period[a]:
-                    d -= period[a]
-                elif d < -0.5 * period[a]:
-                    d += period[a]
-                d2 += d * d
+            d2 = _image_distance2(pos, j, pos, i, period)
             delta = radius[i] + radius[j] - math.sqrt(d2)
             if delta > 0.0:
                 n_pair += 1
@@ -859,14 +868,7 @@ def accept_without_overlap(candidates, radii, lo, hi, period, n_wanted):
                         continue
                     j = head[(q[2] * shape[1] + q[1]) * shape[0] + q[0]]
                     while j >= 0:
-                        d2 = 0.0
-                        for a in range(3):
-                            d = candidates[c, a] - candidates[j, a]
-                            if d > 0.5 * period[a]:
-                                d -= period[a]
-                            elif d < -0.5 * period[a]:
-                                d += period[a]
-                            d2 += d * d
+                        d2 = _image_distance2(candidates, c, candidates, j, period)
                         if d2 < (radii[c] + radii[j]) ** 2:
                             ok = False
                             break

@@ -65,6 +65,7 @@ def figure_3(fits: xr.Dataset) -> Figure:
             (ax, _runs(fits, float(e)), ensemble, "none"),
             (px, _runs(fits, float(e), "_pairs"), None, colour),
         )
+        paper = float(row.paper_D)
         for panel, runs, first_label, face in groups:
             for n, i in enumerate(runs):
                 t, y = _curve(fits, i)
@@ -81,7 +82,6 @@ def figure_3(fits: xr.Dataset) -> Figure:
                     panel.plot(dense, attrited_fraction(dense, D), color=colour, lw=1.0)
                     keep = t > 0
                     bx.plot(D * t[keep], y[keep], label=label, **style)
-            paper = float(row.paper_D)
             if np.isfinite(paper) and runs:
                 panel.plot(
                     dense,
