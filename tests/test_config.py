@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from attrition.config import ConfigError, load_config, validate_config
+from attrition.io.config import ConfigError, load_config, validate_config
 
 ROOT = Path(__file__).resolve().parents[1]
 

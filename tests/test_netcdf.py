@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
-from attrition import netcdf
+from attrition.io import netcdf
 
 
 def described_dataset() -> xr.Dataset:

@@ -18,6 +18,6 @@ netcdf, config, cli    self-describing results, the validated configuration, the
 figures                every figure, as a function of result Datasets.
 """
 
-from attrition.netcdf import package_version
+from attrition.io.netcdf import package_version
 
 __version__ = package_version()

@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from attrition import bend, cfd_dem
+from attrition.bend import run as bend
+from attrition.conveying import cfd_dem
 from attrition.dem.scene import Scene, new_state
 
 ROOT = Path(__file__).resolve().parents[2]

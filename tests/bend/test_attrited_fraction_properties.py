@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from bend_scenes import DENSITY, settings, shot
 
-from attrition import bend
-from attrition.fragments import attrited_fraction_series
+from attrition.bend import run as bend
+from attrition.bend.fragments import attrited_fraction_series
 
 
 @pytest.fixture(scope="module")

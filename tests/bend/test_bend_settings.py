@@ -2,7 +2,7 @@
 
 import pytest
 
-from attrition import bend
+from attrition.bend import run as bend
 
 
 def test_unknown_choices_are_refused_with_the_choices():

@@ -8,7 +8,7 @@ import pytest
 from bend_scenes import small_config
 
 from attrition.cli import main
-from attrition.netcdf import read_dataset
+from attrition.io.netcdf import read_dataset
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,8 @@ is stored as failed, with NaN and the optimiser's message, never as a number."""
 import numpy as np
 from bend_scenes import DENSITY, settings, shot
 
-from attrition import bend, bend_fits
+from attrition.bend import fits as bend_fits
+from attrition.bend import run as bend
 
 
 def test_no_attrition_gives_a_failed_fit_not_a_number():

@@ -6,7 +6,8 @@ import math
 import pytest
 from bend_scenes import DENSITY, DIAMETER, head_on_pair, settings
 
-from attrition import bend, breakage
+from attrition.bend import breakage
+from attrition.bend import run as bend
 
 
 def run(impacts: str, relative_speed: float = 6.0):

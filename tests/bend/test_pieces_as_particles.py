@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from bend_scenes import DENSITY, DIAMETER, settings, shot
 
-from attrition import bend
+from attrition.bend import run as bend
 
 
 def run(speeds, **overrides):

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from bend_scenes import DENSITY, DIAMETER, settings, shot
 
-from attrition import bend, breakage
+from attrition.bend import breakage
+from attrition.bend import run as bend
 
 
 def run(speed):

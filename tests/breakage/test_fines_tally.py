@@ -5,8 +5,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attrition import breakage
-from attrition.fragments import FinesTally, attrited_fraction_series
+from attrition.bend import breakage
+from attrition.bend.fragments import FinesTally, attrited_fraction_series
 
 D0, RHO = 2.8e-3, 1000.0
 

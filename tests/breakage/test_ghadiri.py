@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from attrition import breakage
+from attrition.bend import breakage
 
 PAPER = breakage.GhadiriParameters()
 D0, RHO = 2.8e-3, 1000.0  # the paper's particles; density as in the DEM benchmark scene

@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attrition import pieces
+from attrition.bend import pieces
 from attrition.dem.contact import contact_time, restitution_damping_factor
 
 

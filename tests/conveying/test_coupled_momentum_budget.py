@@ -27,8 +27,9 @@ import numpy as np
 import pytest
 from conveying_scenes import small_config
 
-from attrition import cfd_dem, conveying, coupling
-from attrition.gas import momentum_budget
+from attrition.conveying import cfd_dem
+from attrition.conveying import development as conveying
+from attrition.gas import coupling, momentum_budget
 
 
 def test_budget_closes_in_developed_flow():

@@ -3,10 +3,11 @@
 import numpy as np
 import pytest
 
-from attrition import cfd_dem, conveying
-from attrition.checkpoint import coupled_state_from_dataset
+from attrition.conveying import cfd_dem
+from attrition.conveying import development as conveying
+from attrition.conveying.checkpoint import coupled_state_from_dataset
 from attrition.dem import engine
-from attrition.netcdf import read_dataset, write_dataset
+from attrition.io.netcdf import read_dataset, write_dataset
 
 
 def settings(config):

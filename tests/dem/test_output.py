@@ -6,7 +6,7 @@ from dem_helpers import RHO, D, frictional_pipe
 
 from attrition.dem import ImpactLog, insert_particles, run
 from attrition.dem.output import diagnostics_dataset, impacts_dataset, snapshots_dataset
-from attrition.netcdf import read_dataset, write_dataset
+from attrition.io.netcdf import read_dataset, write_dataset
 
 
 def test_run_writes_diagnostics_snapshots_and_impacts(tmp_path, pipe_state):

@@ -94,8 +94,8 @@ def test_bad_external_force_shape_is_refused():
 def test_shipped_benchmark_scene_is_valid_and_its_time_step_allowed():
     from pathlib import Path
 
-    from attrition.config import load_config
     from attrition.dem.benchmark import benchmark_scene
+    from attrition.io.config import load_config
 
     root = Path(__file__).resolve().parents[2]
     section = load_config(root / "config" / "config.yaml")["dem"]["scene"]

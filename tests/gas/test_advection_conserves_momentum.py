@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from conftest import random_particles
 
-from attrition.coupling import particle_drag, porosity_field, reaction_source
 from attrition.gas import GasParameters, gas_step, init_gas, make_gas_model, make_grid
 from attrition.gas import solver as gas_solver
+from attrition.gas.coupling import particle_drag, porosity_field, reaction_source
 from attrition.gas.kernels import momentum_rate
 
 R, L, R_P, U = 0.02, 0.1, 1.4e-3, 12.0

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from attrition.cli import main
-from attrition.netcdf import read_dataset
+from attrition.io.netcdf import read_dataset
 
 
 def test_gas_benchmark_verb_writes_its_dataset(tmp_path):

@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from conftest import random_particles
 
-from attrition.coupling import particle_drag, porosity_field, reaction_source
 from attrition.gas import (
     GasParameters,
     GasStabilityError,
@@ -20,6 +19,7 @@ from attrition.gas import (
     make_grid,
     stability_limits,
 )
+from attrition.gas.coupling import particle_drag, porosity_field, reaction_source
 
 R, L, R_P, U = 0.02, 0.1, 1.4e-3, 12.0
 
@@ -105,7 +105,7 @@ def test_bad_parameters_name_themselves():
 def test_parameters_from_the_study_config():
     from pathlib import Path
 
-    from attrition.config import load_config
+    from attrition.io.config import load_config
 
     config = load_config(Path(__file__).resolve().parents[2] / "config" / "config.yaml")
     params = GasParameters.from_config(config["gas"])

@@ -8,8 +8,7 @@ import warnings
 import numpy as np
 import pytest
 
-from attrition import drag
-from attrition.gas import drag_kernels
+from attrition.gas import drag, drag_kernels
 
 RHO, MU, RADIUS = 1.2, 1.8e-5, 1.0e-3  # kg/m^3, Pa s, m
 

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 from conftest import random_particles
 
-from attrition.coupling import gas_at_particles, porosity_field, reaction_source
 from attrition.gas import GasParameters, init_gas, make_gas_model, make_grid
+from attrition.gas.coupling import gas_at_particles, porosity_field, reaction_source
 
 R, L, R_P = 0.02, 0.2, 1.4e-3
 
@@ -72,7 +72,7 @@ def test_overfull_cell_and_outside_particle_are_refused(grid):
 
 
 def test_held_drag_equals_fresh_drag_at_the_same_velocities(grid):
-    from attrition.coupling import held_drag, particle_drag
+    from attrition.gas.coupling import held_drag, particle_drag
 
     rng = np.random.default_rng(10)
     model = make_gas_model(grid, GasParameters(1.205, 1.81e-5, 15.0))

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 from conftest import random_particles
 
-from attrition.coupling import porosity_field
 from attrition.gas import GasParameters, gas_step, init_gas, make_gas_model, make_grid
+from attrition.gas.coupling import porosity_field
 from attrition.gas.io import gas_state_dataset, gas_state_from_dataset
-from attrition.netcdf import read_dataset, write_dataset
+from attrition.io.netcdf import read_dataset, write_dataset
 
 
 def test_restored_state_steps_bit_for_bit(tmp_path):

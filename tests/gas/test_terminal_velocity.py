@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from attrition.coupling import particle_drag
-from attrition.drag import di_felice_drag, terminal_velocity
 from attrition.gas import GasParameters, init_gas, make_gas_model, make_grid
+from attrition.gas.coupling import particle_drag
+from attrition.gas.drag import di_felice_drag, terminal_velocity
 
 D, RHO_P, RHO_F, MU, G = 2.8e-3, 1000.0, 1.205, 1.81e-5, 9.81  # the paper's particle, air
 MASS = RHO_P * math.pi * D**3 / 6.0

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from attrition.digitise import AxisCalibration, DigitiseError, read_points
+from attrition.literature.digitise import AxisCalibration, DigitiseError, read_points
 
 LINEAR_TIME = AxisCalibration("linear", 100.0, 0.0, 500.0, 10.0)  # x pixel 100 -> 0, 500 -> 10
 LOG_TIME = AxisCalibration("log", 100.0, 1.0, 400.0, 1000.0)  # x pixel 100 -> 1, 400 -> 1000

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import yaml
 
-from attrition.config import load_config
-from attrition.digitise import KIND_DIGITISED, KIND_REPORTED, series_dataset
-from attrition.literature import MetadataError, load_record, load_records, points_path
+from attrition.io.config import load_config
+from attrition.literature.digitise import KIND_DIGITISED, KIND_REPORTED, series_dataset
+from attrition.literature.records import MetadataError, load_record, load_records, points_path
 from attrition.model import attrited_fraction
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -9,12 +9,18 @@ import matplotlib
 import numpy as np
 import pytest
 
-from attrition import cli, fitting
-from attrition.digitise import read_points, reported_curve_dataset, series_dataset, user_dataset
+from attrition import cli
 from attrition.figures import literature as figures
-from attrition.literature import load_record
+from attrition.fitting import fit as fitting
+from attrition.io.netcdf import read_dataset, write_dataset
+from attrition.literature.digitise import (
+    read_points,
+    reported_curve_dataset,
+    series_dataset,
+    user_dataset,
+)
+from attrition.literature.records import load_record
 from attrition.model import attrited_fraction
-from attrition.netcdf import read_dataset, write_dataset
 
 matplotlib.use("Agg")
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from attrition import model
-from attrition.reference import forms_disagreement, reference_attrited_fraction
+from attrition.model.reference import forms_disagreement, reference_attrited_fraction
 
 TAU = np.logspace(-14, 4, 721)
 

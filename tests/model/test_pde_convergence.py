@@ -3,7 +3,8 @@
 import numpy as np
 import pytest
 
-from attrition import model, pde, studies
+from attrition import model
+from attrition.model import pde, studies
 
 POINTS = [41, 81, 161, 321]
 

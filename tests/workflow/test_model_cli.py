@@ -6,7 +6,7 @@ import sys
 import pytest
 
 from attrition import cli, model
-from attrition.netcdf import parameters, read_dataset
+from attrition.io.netcdf import parameters, read_dataset
 
 
 def test_evaluate_prints_exact_values(capsys):

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from attrition.netcdf import read_dataset
+from attrition.io.netcdf import read_dataset
 
 ROOT = Path(__file__).resolve().parents[2]
 

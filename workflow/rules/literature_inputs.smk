@@ -1,6 +1,6 @@
 # Named input functions of the literature stage (included by literature.smk; functions only, so
 # that the linter's rule "no functions beside rules" holds).
-from attrition.literature import load_record, points_path
+from attrition.literature.records import load_record, points_path
 
 
 def literature_series_input(wildcards):

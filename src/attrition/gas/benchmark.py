@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import xarray as xr
 
-from attrition.coupling import particle_drag, porosity_field, reaction_source
+from attrition.gas.coupling import particle_drag, porosity_field, reaction_source
 from attrition.gas.grid import make_grid
 from attrition.gas.solver import (
     GasParameters,

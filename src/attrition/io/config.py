@@ -22,7 +22,7 @@ class ConfigError(ValueError):
 
 def default_schema_path() -> Path:
     """``config/schema.yaml`` of the source checkout this package was installed from."""
-    return Path(__file__).resolve().parents[2] / "config" / "schema.yaml"
+    return Path(__file__).resolve().parents[3] / "config" / "schema.yaml"
 
 
 def _read_yaml(path: Path) -> Any:

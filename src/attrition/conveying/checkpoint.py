@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from attrition.cfd_dem import CoupledState
+from attrition.conveying.cfd_dem import CoupledState
 from attrition.dem.state import state_arrays, state_from_arrays
 from attrition.gas.grid import PipeGrid
 from attrition.gas.io import gas_state_dataset, gas_state_from_dataset

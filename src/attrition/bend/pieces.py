@@ -31,9 +31,9 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 
-from attrition import breakage
+from attrition.bend import breakage
+from attrition.bend.fragments import FinesTally
 from attrition.dem import engine
-from attrition.fragments import FinesTally
 
 __all__ = [
     "DIRECTIONS",

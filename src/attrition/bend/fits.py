@@ -14,8 +14,8 @@ from typing import Final
 import numpy as np
 import xarray as xr
 
-from attrition.bend import paper_D
-from attrition.fragments import ATTRITED_FRACTION_DEFINITION
+from attrition.bend.fragments import ATTRITED_FRACTION_DEFINITION
+from attrition.bend.run import paper_D
 
 __all__ = ["fit_bend_runs"]
 
@@ -84,7 +84,7 @@ def fit_bend_runs(
     seed at half the time step and its relative change, the paper's D and the ratio mean / paper.
     A failed fit is stored as NaN with its message, never as a number.
     """
-    from attrition import fitting
+    from attrition.fitting import fit as fitting
 
     if not runs:
         raise ValueError("no bend runs to fit")

@@ -17,11 +17,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from attrition import coupling
 from attrition.dem import engine
 from attrition.dem.scene import Scene
 from attrition.dem.state import ParticleState
-from attrition.gas import GasModel, GasState, GasStepInfo, gas_step, init_gas
+from attrition.gas import GasModel, GasState, GasStepInfo, coupling, gas_step, init_gas
 
 __all__ = ["CoupledScene", "CoupledState", "advance", "start"]
 

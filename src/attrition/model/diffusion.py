@@ -43,7 +43,7 @@ from typing import Final
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from attrition import model_kernels as kernels
+from attrition.model import kernels
 
 __all__ = [
     "PLATEAU",

@@ -35,7 +35,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from attrition.literature import FRACTION_UNITS, TIME_UNITS, Record, points_path
+from attrition.literature.records import FRACTION_UNITS, TIME_UNITS, Record, points_path
 from attrition.model import PLATEAU, attrited_fraction
 
 __all__ = [

@@ -17,9 +17,11 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from attrition import digitise, fitting, literature
-from attrition.commands.common import add_fit_options, add_plot_verb
-from attrition.netcdf import read_dataset, write_dataset
+from attrition.cli.common import add_fit_options, add_plot_verb
+from attrition.fitting import fit as fitting
+from attrition.io.netcdf import read_dataset, write_dataset
+from attrition.literature import digitise
+from attrition.literature import records as literature
 
 EQUATIONS = (
     "Eq. 3 (attrited fraction W', exact)",

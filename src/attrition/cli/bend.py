@@ -15,9 +15,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition import bend, bend_fits
-from attrition.commands.common import add_config_source, add_fit_options, config_from_args
-from attrition.netcdf import read_dataset, write_dataset
+from attrition.bend import fits as bend_fits
+from attrition.bend import run as bend
+from attrition.cli.common import add_config_source, add_fit_options, config_from_args
+from attrition.io.netcdf import read_dataset, write_dataset
 
 
 def _bend(args: argparse.Namespace) -> int:
@@ -111,7 +112,7 @@ def _fit_dem(args: argparse.Namespace) -> int:
 
 
 def _plot_dem(args: argparse.Namespace) -> int:
-    from attrition.figures import dem as figures
+    from attrition.figures import bend as figures
 
     fits = read_dataset(args.input)
     if args.figure == "fig3":
@@ -126,7 +127,7 @@ def _plot_dem(args: argparse.Namespace) -> int:
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    from attrition import fitting
+    from attrition.fitting import fit as fitting
 
     run = subparsers.add_parser(
         "bend", help="the bend experiment: a wall imposed on a developed state, Eqs. 19-20"

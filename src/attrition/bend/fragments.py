@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from attrition import breakage
+from attrition.bend import breakage
 
 __all__ = ["ATTRITED_FRACTION_DEFINITION", "FinesTally", "attrited_fraction_series"]
 

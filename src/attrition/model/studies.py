@@ -18,8 +18,9 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
-from attrition import model, pde
-from attrition.reference import reference_attrited_fraction
+from attrition import model
+from attrition.model import pde
+from attrition.model.reference import reference_attrited_fraction
 
 __all__ = ["model_limits", "observed_order", "pde_verification", "series_benchmark"]
 

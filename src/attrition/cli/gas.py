@@ -7,9 +7,9 @@ import sys
 
 import xarray as xr
 
-from attrition.drag import terminal_velocity
 from attrition.gas.benchmark import coupled_step_cost, poiseuille_study
-from attrition.netcdf import write_dataset
+from attrition.gas.drag import terminal_velocity
+from attrition.io.netcdf import write_dataset
 
 EQUATIONS = (
     "Eq. 15 (gas continuity with porosity)",

@@ -11,8 +11,8 @@ from typing import Any
 import xarray as xr
 from matplotlib.figure import Figure
 
-from attrition.config import load_config
-from attrition.netcdf import read_dataset
+from attrition.io.config import load_config
+from attrition.io.netcdf import read_dataset
 
 FigureFunction = Callable[[xr.Dataset], Figure]
 

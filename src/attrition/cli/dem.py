@@ -8,8 +8,8 @@ import sys
 
 import xarray as xr
 
-from attrition.config import load_config
-from attrition.netcdf import write_dataset
+from attrition.io.config import load_config
+from attrition.io.netcdf import write_dataset
 
 EQUATIONS = (
     "Eqs. 4-5 (translation and rotation of each particle)",

@@ -7,9 +7,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition import model, studies
-from attrition.commands.common import add_plot_verb
-from attrition.netcdf import write_dataset
+from attrition import model
+from attrition.cli.common import add_plot_verb
+from attrition.io.netcdf import write_dataset
+from attrition.model import studies
 
 EQUATIONS_3 = ("Eq. 3 (attrited fraction W', exact: Fourier and image forms)",)
 

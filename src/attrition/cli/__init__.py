@@ -13,12 +13,12 @@ import sys
 from collections.abc import Sequence
 
 COMMAND_MODULES = (
-    "attrition.commands.model",
-    "attrition.commands.literature",
-    "attrition.commands.gas",
-    "attrition.commands.dem",
-    "attrition.commands.conveying",
-    "attrition.commands.bend",
+    "attrition.cli.model",
+    "attrition.cli.literature",
+    "attrition.cli.gas",
+    "attrition.cli.dem",
+    "attrition.cli.conveying",
+    "attrition.cli.bend",
 )
 
 
@@ -41,7 +41,3 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (ValueError, FileNotFoundError) as exc:
         print(f"attrition {args.verb}: error: {exc}", file=sys.stderr)
         return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -28,12 +28,12 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from attrition import cfd_dem, coupling
-from attrition.checkpoint import coupled_state_dataset, coupled_state_from_dataset
+from attrition.conveying import cfd_dem
+from attrition.conveying.checkpoint import coupled_state_dataset, coupled_state_from_dataset
 from attrition.dem import engine
 from attrition.dem.scene import Scene, insert_particles
-from attrition.gas import GasParameters, make_gas_model, make_grid, superficial_velocity
-from attrition.netcdf import config_digest, read_dataset, write_dataset
+from attrition.gas import GasParameters, coupling, make_gas_model, make_grid, superficial_velocity
+from attrition.io.netcdf import config_digest, read_dataset, write_dataset
 
 __all__ = [
     "DEVELOPMENT_EQUATIONS",

@@ -55,11 +55,17 @@ from typing import Any, Final
 import numpy as np
 import xarray as xr
 
-from attrition import breakage, cfd_dem, conveying, pieces
-from attrition.checkpoint import coupled_state_from_dataset
+from attrition.bend import breakage, pieces
+from attrition.bend.fragments import (
+    ATTRITED_FRACTION_DEFINITION,
+    FinesTally,
+    attrited_fraction_series,
+)
+from attrition.conveying import cfd_dem
+from attrition.conveying import development as conveying
+from attrition.conveying.checkpoint import coupled_state_from_dataset
 from attrition.dem import engine
 from attrition.dem.scene import rebuild_neighbours
-from attrition.fragments import ATTRITED_FRACTION_DEFINITION, FinesTally, attrited_fraction_series
 
 __all__ = [
     "BEND_EQUATIONS",

@@ -19,7 +19,8 @@ import numba
 import numpy as np
 import xarray as xr
 
-from attrition import cfd_dem, conveying
+from attrition.conveying import cfd_dem
+from attrition.conveying import development as conveying
 
 __all__ = ["coupled_benchmark"]
 

@@ -7,9 +7,9 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition import conveying
-from attrition.commands.common import add_config_source, config_from_args
-from attrition.netcdf import write_dataset
+from attrition.cli.common import add_config_source, config_from_args
+from attrition.conveying import development as conveying
+from attrition.io.netcdf import write_dataset
 
 
 def _develop(args: argparse.Namespace) -> int:
@@ -56,7 +56,7 @@ def _develop(args: argparse.Namespace) -> int:
 
 
 def _coupled_benchmark(args: argparse.Namespace) -> int:
-    from attrition.conveying_benchmark import coupled_benchmark
+    from attrition.conveying.benchmark import coupled_benchmark
 
     config = config_from_args(args)
     settings = config["conveying"]["benchmark"]

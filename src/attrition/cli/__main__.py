@@ -1,0 +1,5 @@
+import sys
+
+from attrition.cli import main
+
+sys.exit(main())
