@@ -1,4 +1,11 @@
-"""Pieces every verb module shares."""
+"""Pieces every verb module shares: the one way a verb receives its configuration, plots, fits.
+
+Every verb that depends on the configuration takes it the same way (:func:`add_config_source`):
+``--settings JSON`` (the sections the step depends on, as the Snakemake rules pass them, so that a
+rule reruns exactly when one of those keys changes) or ``--config FILE`` (a whole, validated
+configuration file, for use by hand; the default is this checkout's ``config/config.yaml``). Both
+become :class:`attrition.io.settings.StudySettings` through :func:`settings_from_args`.
+"""
 
 from __future__ import annotations
 
@@ -11,10 +18,37 @@ from typing import Any
 import xarray as xr
 from matplotlib.figure import Figure
 
-from attrition.io.config import load_config
+from attrition.io.config import default_config_path, load_config
 from attrition.io.netcdf import read_dataset
+from attrition.io.settings import StudySettings, study_settings
 
 FigureFunction = Callable[[xr.Dataset], Figure]
+
+
+def add_config_source(parser: argparse.ArgumentParser, sections: str) -> None:
+    """``--settings JSON`` (``sections`` of the configuration) or ``--config FILE``."""
+    source = parser.add_mutually_exclusive_group()
+    source.add_argument(
+        "--config",
+        type=Path,
+        help="a whole configuration file, validated (default: config/config.yaml)",
+    )
+    source.add_argument(
+        "--settings", help=f"the {sections} sections as JSON (as the rules pass them)"
+    )
+
+
+def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
+    """The configuration mapping named by :func:`add_config_source`'s options."""
+    if args.settings:
+        return json.loads(args.settings)
+    return load_config(args.config or default_config_path())
+
+
+def settings_from_args(args: argparse.Namespace) -> StudySettings:
+    """The typed settings named by :func:`add_config_source`'s options."""
+    source = "--settings" if args.settings else str(args.config or default_config_path())
+    return study_settings(config_from_args(args), source=source)
 
 
 def add_plot_verb(
@@ -23,41 +57,35 @@ def add_plot_verb(
     *,
     help: str,
     figures: Mapping[str, Callable[[], FigureFunction]],
+    dpi: Callable[[StudySettings], int] | None = None,
     input_help: str = "netCDF result to draw",
 ) -> None:
     """Register ``attrition <verb> <figure> <input.nc> --out <png>``.
 
     ``figures`` maps each figure's name to a function returning its drawing function, so that
-    matplotlib is imported only when a figure is drawn.
+    matplotlib is imported only when a figure is drawn. With ``dpi`` (the resolution, read from
+    the settings), the verb takes the configuration (:func:`add_config_source`); ``--dpi``
+    overrides it by hand. Without, ``--dpi`` defaults to 150.
     """
 
     def handler(args: argparse.Namespace) -> int:
         draw = figures[args.figure]()
         figure = draw(read_dataset(args.input))
         args.out.parent.mkdir(parents=True, exist_ok=True)
-        figure.savefig(args.out, dpi=args.dpi)
+        resolution = args.dpi
+        if resolution is None:
+            resolution = dpi(settings_from_args(args)) if dpi is not None else 150
+        figure.savefig(args.out, dpi=resolution)
         return 0
 
     plot = subparsers.add_parser(verb, help=help)
     plot.add_argument("figure", choices=list(figures))
     plot.add_argument("input", type=Path, help=input_help)
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    plot.add_argument("--dpi", type=int, default=150)
+    plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    if dpi is not None:
+        add_config_source(plot, "figures")
     plot.set_defaults(handler=handler)
-
-
-def add_config_source(parser: argparse.ArgumentParser, sections: str) -> None:
-    """``--config FILE`` (validated) or ``--settings JSON`` (``sections`` of it, from a rule)."""
-    source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--config", type=Path, help="config/config.yaml (validated)")
-    source.add_argument(
-        "--settings", help=f"the {sections} sections as JSON (as the rules pass them)"
-    )
-
-
-def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    """The configuration named by :func:`add_config_source`'s options."""
-    return load_config(args.config) if args.config else json.loads(args.settings)
 
 
 def add_fit_options(

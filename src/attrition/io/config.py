@@ -13,7 +13,13 @@ from typing import Any
 import jsonschema
 import yaml
 
-__all__ = ["ConfigError", "default_schema_path", "load_config", "validate_config"]
+__all__ = [
+    "ConfigError",
+    "default_config_path",
+    "default_schema_path",
+    "load_config",
+    "validate_config",
+]
 
 
 class ConfigError(ValueError):
@@ -23,6 +29,11 @@ class ConfigError(ValueError):
 def default_schema_path() -> Path:
     """``config/schema.yaml`` of the source checkout this package was installed from."""
     return Path(__file__).resolve().parents[3] / "config" / "schema.yaml"
+
+
+def default_config_path() -> Path:
+    """``config/config.yaml`` of the source checkout this package was installed from."""
+    return Path(__file__).resolve().parents[3] / "config" / "config.yaml"
 
 
 def _read_yaml(path: Path) -> Any:

@@ -14,19 +14,21 @@ so a killed job never leaves a half-written file under the final name.
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as _dt
 import hashlib
 import json
 import os
 import subprocess
 import tempfile
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from importlib import metadata
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import xarray as xr
+from numpy.typing import ArrayLike
 
 __all__ = [
     "ProvenanceError",
@@ -37,6 +39,7 @@ __all__ = [
     "parameters",
     "provenance_attributes",
     "read_dataset",
+    "variable",
     "write_dataset",
 ]
 
@@ -73,7 +76,27 @@ def git_commit(directory: str | os.PathLike[str] | None = None) -> str:
     return commit + ("-dirty" if dirty else "")
 
 
+def variable(
+    dims: str | Sequence[str],
+    values: ArrayLike,
+    units: str,
+    long_name: str,
+    **attrs: Any,
+) -> xr.Variable:
+    """One described variable: ``dims`` (a name or names), ``values``, CF ``units`` and
+    ``long_name``, and any further attributes (``description``, ``standard_name``...).
+
+    Every numeric variable of a result is built with this, so none leaves undescribed.
+    """
+    names = (dims,) if isinstance(dims, str) else tuple(dims)
+    return xr.Variable(names, values, {"units": units, "long_name": long_name, **attrs})
+
+
 def _jsonable(value: Any) -> Any:
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        from attrition.io.settings import as_config
+
+        return _jsonable(as_config(value))
     if isinstance(value, Mapping):
         return {str(k): _jsonable(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
