@@ -2,23 +2,25 @@
 
 Modules: :mod:`~attrition.dem.contact` (force laws, damping from restitution, contact time),
 :mod:`~attrition.dem.state` (the state and checkpoints), :mod:`~attrition.dem.scene` (geometry,
-parameters, insertion), :mod:`~attrition.dem.neighbours` (Verlet lists), :mod:`~attrition.dem.
-kernels` (the compiled loops), :mod:`~attrition.dem.engine` (running, safety, diagnostics),
+parameters, insertion), :mod:`~attrition.dem.spheres` (sphere mass and inertia),
+:mod:`~attrition.dem.neighbours` (Verlet lists), :mod:`~attrition.dem.kernels` (the compiled
+loops), :mod:`~attrition.dem.engine` (stepping, safety, diagnostics, particle changes),
+:mod:`~attrition.dem.impacts` (the impact log), :mod:`~attrition.dem.recording` (recorded runs),
 :mod:`~attrition.dem.output` (xarray datasets), :mod:`~attrition.dem.ordering` (memory
 locality), :mod:`~attrition.dem.verification` (collisions with known answers),
 :mod:`~attrition.dem.benchmark`.
 """
 
 from attrition.dem.engine import (
-    ImpactLog,
     SimulationError,
     advance,
     diagnostics,
     remove_particles,
-    run,
     set_radius,
 )
+from attrition.dem.impacts import ImpactLog
 from attrition.dem.ordering import sort_particles
+from attrition.dem.recording import run
 from attrition.dem.scene import (
     Scene,
     check_time_step,

@@ -19,9 +19,11 @@ import numpy as np
 import xarray as xr
 
 from attrition.dem import kernels
-from attrition.dem.engine import advance, diagnostics
+from attrition.dem.engine import advance, diagnostics, kernel_arrays
 from attrition.dem.ordering import sort_particles
 from attrition.dem.scene import Scene, insert_particles
+from attrition.io.netcdf import variable
+from attrition.io.settings import DemAccuracySettings, DemSceneSettings
 
 __all__ = [
     "accuracy_sweep",
@@ -33,49 +35,49 @@ __all__ = [
 ]
 
 
-def benchmark_scene(config: dict, n_particles: int) -> tuple[Scene, dict]:
-    """The issue's benchmark scene, the pipe lengthened so the solid fraction stays the same."""
-    b = config
-    length = b["pipe_length"] * n_particles / b["n_particles"]
+def benchmark_scene(settings: DemSceneSettings, n_particles: int) -> tuple[Scene, dict]:
+    """The issue's benchmark scene (the pipe of ``dem.scene``), the pipe lengthened so the solid
+    fraction stays the same; and the keyword arguments of its insertion."""
+    b = settings
+    length = b.pipe_length * n_particles / b.n_particles
     scene = Scene(
         geometry="pipe",
         length=length,
-        pipe_diameter=b["pipe_diameter"],
+        pipe_diameter=b.pipe_diameter,
         periodic=True,
-        stiffness_normal=b["stiffness_normal"],
-        stiffness_tangential=b["stiffness_tangential"],
-        friction=b["friction"],
-        cohesion=b["cohesion"],
-        restitution_pp=b["restitution_pp"],
-        restitution_pw=b["restitution_pw"],
-        tangential_damping_ratio=b["tangential_damping_ratio"],
-        time_step=b["time_step"],
-        gravity=tuple(b["gravity"]),
-        skin=b["skin"],
-        overlap_limit=b["overlap_limit"],
+        stiffness_normal=b.stiffness_normal,
+        stiffness_tangential=b.stiffness_tangential,
+        friction=b.friction,
+        cohesion=b.cohesion,
+        restitution_pp=b.restitution_pp,
+        restitution_pw=b.restitution_pw,
+        tangential_damping_ratio=b.tangential_damping_ratio,
+        time_step=b.time_step,
+        gravity=tuple(b.gravity),
+        skin=b.skin,
+        overlap_limit=b.overlap_limit,
     )
     insertion = {
         "n_particles": n_particles,
-        "diameter": b["diameter"],
-        "density": b["density"],
-        "seed": b["seed"],
-        "velocity_mean": tuple(b["velocity_mean"]),
-        "velocity_spread": tuple(b["velocity_spread"]),
+        "diameter": b.diameter,
+        "density": b.density,
+        "seed": b.seed,
+        "velocity_mean": tuple(b.velocity_mean),
+        "velocity_spread": tuple(b.velocity_spread),
     }
     return scene, insertion
 
 
 @numba.njit(cache=True)
-def _loop_particles(reps, dt, pos, vel, acc, accp, force, rad, mass, im, om, al, alp, torque,
-                    ii, g, lo, hi, period, pipe, wh, wt, params, nl, busy, wall_eta, info,
-                    ratio):  # fmt: skip
-    devbuf = np.empty(pos.shape[0])
-    rmax = rad.max()
+def _loop_particles(reps, dt, particles, rotation, domain, pipe, wall_touch, params, nl, busy):
+    devbuf = np.empty(particles.position.shape[0])
+    rmax = particles.radius.max()
+    info = np.zeros(kernels.N_INFO, np.int64)
+    ratio = np.zeros(1)
     for _ in range(reps):
         kernels._particle_pass(
-            False, False, dt, 0.0, pos, vel, acc, accp, force, rad, mass, im, om, al, alp,
-            torque, ii, g, None, lo, hi, period, pipe, None, wh, wt, None, None, None, None,
-            None, params, nl, busy, wall_eta, 1.5 * dt * 12.0, info, ratio, devbuf, rmax,
+            False, False, dt, 0.0, particles, rotation, domain, None, pipe, None, wall_touch,
+            None, params, nl, busy, 1.5 * dt * 12.0, info, ratio, devbuf, rmax,
         )  # fmt: skip
 
 
@@ -83,17 +85,13 @@ def integration_cost(scene: Scene, state, *, steps: int) -> float:
     """Seconds per step of the per-particle pass without walls (free flight: integration, wrap
     and list bookkeeping only), on a copy of ``state``."""
     c = state.copy()
-    n = c.n_particles
-    dt = scene.time_step
-    lo, hi = scene.wrap_bounds()
-    params = scene.params()
+    particles, rotation, domain = kernel_arrays(c, scene)
+    # no wall damping: a wall contact costs the same whatever its dashpot
+    particles = particles._replace(wall_eta=np.zeros(c.n_particles))
+    wall_touch = c.wall_touch if rotation is not None else None
     args = (
-        dt, c.position, c.velocity, c.acceleration, c.acceleration_prev, np.zeros((n, 3)),
-        c.radius, c.mass, 1.0 / c.mass, c.angular_velocity, c.angular_acceleration,
-        c.angular_acceleration_prev, np.zeros((n, 3)), 1.0 / c.inertia,
-        np.asarray(scene.gravity, dtype=np.float64), lo, hi, scene.period(), None,
-        c.wall_history, c.wall_touch, params, c.neighbours.bookkeeping, np.zeros(n, np.uint8),
-        np.zeros(n), np.zeros(kernels.N_INFO, np.int64), np.zeros(1),
+        scene.time_step, particles, rotation, domain, None, wall_touch, scene.params(),
+        c.neighbours.bookkeeping, np.zeros(c.n_particles, np.uint8),
     )  # fmt: skip
     _loop_particles(1, *args)
     t0 = time.perf_counter()
@@ -203,27 +201,30 @@ def throughput_dataset(results: dict[tuple[int, int], dict[str, float]]) -> xr.D
         arr = np.full((len(ns), len(ts)), np.nan)
         for (n, t), r in results.items():
             arr[ns.index(n), ts.index(t)] = r[name]
-        data[name] = (("n_particles", "threads"), arr, {"units": units, "long_name": long_name})
+        data[name] = variable(("n_particles", "threads"), arr, units, long_name)
     return xr.Dataset(
         data,
         coords={
-            "n_particles": ("n_particles", ns, {"units": "1", "long_name": "number of particles"}),
-            "threads": ("threads", ts, {"units": "1", "long_name": "Numba threads"}),
+            "n_particles": variable("n_particles", ns, "1", "number of particles"),
+            "threads": variable("threads", ts, "1", "Numba threads"),
         },
     )
 
 
-def accuracy_sweep(
-    *, restitutions: list[float], dt_fractions: list[float], box_contact_times: float,
-    box_particles: int, seed: int,
-) -> xr.Dataset:  # fmt: skip
-    """Run time against error as dt varies: restitution error of a head-on particle-wall impact
-    and relative energy drift of the elastic frictionless periodic box over a fixed simulated
-    time (``box_contact_times`` contact times), with that run's stepping seconds."""
-    from attrition.dem.engine import run
+def accuracy_sweep(settings: DemAccuracySettings, *, seed: int) -> xr.Dataset:
+    """Run time against error as dt varies (``settings.dt_fractions`` of the contact time):
+    restitution error of a head-on particle-wall impact (for each of ``settings.restitutions``)
+    and relative energy drift of the elastic frictionless periodic box of
+    ``settings.box_particles`` particles (inserted with ``seed``) over a fixed simulated time
+    (``settings.box_contact_times`` contact times), with that run's stepping seconds."""
+    from attrition.dem.recording import run
     from attrition.dem.scene import time_step_limit
     from attrition.dem.verification import RADIUS, head_on_impact
 
+    restitutions = list(settings.restitutions)
+    dt_fractions = list(settings.dt_fractions)
+    box_particles = settings.box_particles
+    box_contact_times = settings.box_contact_times
     err = np.zeros((len(restitutions), len(dt_fractions)))
     for a, e in enumerate(restitutions):
         for b, f in enumerate(dt_fractions):
@@ -250,24 +251,20 @@ def accuracy_sweep(
         seconds[b] = record.wall_seconds
     return xr.Dataset(
         {
-            "restitution_error": (
-                ("restitution", "dt_fraction"), err,
-                {"units": "1", "long_name": "relative error of e, head-on particle-wall impact"},
+            "restitution_error": variable(
+                ("restitution", "dt_fraction"), err, "1",
+                "relative error of e, head-on particle-wall impact",
             ),
-            "energy_drift": (
-                "dt_fraction", drift,
-                {"units": "1", "long_name": "relative energy drift, elastic periodic box"},
+            "energy_drift": variable(
+                "dt_fraction", drift, "1", "relative energy drift, elastic periodic box"
             ),
-            "box_run_seconds": (
-                "dt_fraction", seconds,
-                {"units": "s", "long_name": "run time of the elastic box over the fixed time"},
+            "box_run_seconds": variable(
+                "dt_fraction", seconds, "s", "run time of the elastic box over the fixed time"
             ),
         },
         coords={
-            "restitution": (
-                "restitution", restitutions, {"units": "1", "long_name": "requested e"}
-            ),
-            "dt_fraction": ("dt_fraction", dt_fractions, {"units": "1", "long_name": "dt / t_c"}),
+            "restitution": variable("restitution", restitutions, "1", "requested e"),
+            "dt_fraction": variable("dt_fraction", dt_fractions, "1", "dt / t_c"),
         },
         attrs={"box_particles": box_particles, "box_contact_times": box_contact_times},
     )  # fmt: skip

@@ -1,11 +1,16 @@
-"""Running the DEM: thin keyword-only wrappers around the compiled kernels, with safety checks.
+"""Running the DEM (Eqs. 4-9): thin keyword-only wrappers around the compiled kernels, with
+safety checks.
 
 * :func:`advance` moves a state ``n_steps`` steps in one compiled call (the neighbour list is
   rebuilt inside it). An ``external_force`` array ``(N, 3)`` in newtons (the gas drag of Eq. 10,
   ``f_f`` of Eq. 4) is added to every particle on every step; a caller that updates it between
   calls (say, every few steps) couples the particles to a gas phase.
-* :func:`run` advances in chunks, records whole-system diagnostics and snapshots, checks for
-  NaN and runaway energy after every chunk and reports progress.
+* :func:`diagnostics`: whole-system quantities at an instant.
+* :func:`remove_particles`, :func:`add_particles`, :func:`set_radius`: particle changes between
+  chunks (attrition, pieces entering the flow).
+* :func:`attrition.dem.recording.run` advances in chunks, records diagnostics and snapshots,
+  checks for NaN and runaway energy after every chunk and reports progress;
+  :class:`~attrition.dem.impacts.ImpactLog` (re-exported here) records impacts.
 
 Before any step the time step is checked against the contact time (refused above ``t_c/10``);
 during a run, an overlap beyond ``scene.overlap_limit`` times the radius, a NaN or a runaway of
@@ -14,19 +19,16 @@ the kinetic energy stops it with :class:`SimulationError`, the state saved when 
 
 from __future__ import annotations
 
-import math
 import os
-import sys
-import time as _time
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from attrition.dem import kernels
 from attrition.dem.contact import restitution_damping_factor
+from attrition.dem.impacts import PARTICLE, ImpactLog
 from attrition.dem.scene import Scene, check_time_step, rebuild_neighbours
+from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState, save_checkpoint
 
 __all__ = [
@@ -36,8 +38,9 @@ __all__ = [
     "add_particles",
     "advance",
     "diagnostics",
+    "kernel_arrays",
+    "kinetic_energy",
     "remove_particles",
-    "run",
     "set_radius",
 ]
 
@@ -56,84 +59,6 @@ class SimulationError(RuntimeError):
         self.checkpoint = checkpoint
 
 
-@dataclass
-class ImpactLog:
-    """Record of impacts: one entry per contact, at its first step.
-
-    ``speed`` is the normal approach speed (m/s) at first contact; ``wall`` is 0 for the pipe's
-    cylinder, 1 for the bottom wall, 2 for the top wall and 3 (:data:`PARTICLE`) for another
-    particle, whose index is ``partner`` (-1 for a wall). Particle-particle contacts are logged
-    only with ``pairs = True`` (once per pair, ``particle`` < ``partner``), which
-    needs a scene with friction (its contact flags say when a pair contact is new). Passing a log
-    to :func:`advance` compiles the recording in; without one the kernels do no such work.
-    """
-
-    capacity: int = 1 << 16
-    pairs: bool = False
-    time: list[np.ndarray] = field(default_factory=list)
-    particle: list[np.ndarray] = field(default_factory=list)
-    wall: list[np.ndarray] = field(default_factory=list)
-    speed: list[np.ndarray] = field(default_factory=list)
-    partner: list[np.ndarray] = field(default_factory=list)
-
-    @staticmethod
-    def _buffer(size: int, code):
-        return (np.empty(size), np.empty(size, np.int64), code(size), np.empty(size))
-
-    def buffers(self, n_particles: int, n_listed: int = 0):
-        """Wall buffers (time, particle, wall, speed, count), then pair buffers (time, i, j,
-        speed, count), None where not logged."""
-        size = max(self.capacity, 3 * n_particles + 1024)
-        walls = (*self._buffer(size, lambda k: np.empty(k, np.int8)), np.zeros(1, np.int64))
-        if not self.pairs:
-            return (*walls, *(None,) * 5)
-        size = max(self.capacity, 2 * (n_listed + n_particles) + 1024)
-        pairs = (*self._buffer(size, lambda k: np.empty(k, np.int64)), np.zeros(1, np.int64))
-        return (*walls, *pairs)
-
-    def drain(self, buffers) -> None:
-        t, i, w, v, count = buffers[:5]
-        c = int(count[0])
-        self.time.append(t[:c].copy())
-        self.particle.append(i[:c].copy())
-        self.wall.append(w[:c].copy())
-        self.speed.append(v[:c].copy())
-        self.partner.append(np.full(c, -1, np.int64))
-        count[0] = 0
-        if buffers[5] is None:
-            return
-        t, i, j, v, count = buffers[5:]
-        c = int(count[0])
-        if c > t.size:
-            raise RuntimeError(f"pair impact buffer overflow ({c} > {t.size}): raise capacity")
-        self.time.append(t[:c].copy())
-        self.particle.append(i[:c].copy())
-        self.wall.append(np.full(c, PARTICLE, np.int8))
-        self.speed.append(v[:c].copy())
-        self.partner.append(j[:c].copy())
-        count[0] = 0
-
-    def arrays(self) -> dict[str, np.ndarray]:
-        """The entries so far, ordered by time (stable: walls before pairs within a step)."""
-        cat = np.concatenate
-        got = {
-            "time": cat(self.time) if self.time else np.zeros(0),
-            "particle": cat(self.particle) if self.particle else np.zeros(0, np.int64),
-            "wall": cat(self.wall) if self.wall else np.zeros(0, np.int8),
-            "speed": cat(self.speed) if self.speed else np.zeros(0),
-            "partner": cat(self.partner) if self.partner else np.zeros(0, np.int64),
-        }
-        order = np.argsort(got["time"], kind="stable")
-        return {k: v[order] for k, v in got.items()}
-
-    def clear(self) -> None:
-        for entries in (self.time, self.particle, self.wall, self.speed, self.partner):
-            entries.clear()
-
-
-#: ``ImpactLog.wall`` code of a particle-particle impact.
-PARTICLE = 3
-
 _EMPTY_HIST = np.zeros((0, 3))
 _EMPTY_TOUCH = np.zeros(0, np.uint8)
 _PARALLEL = np.zeros(1)
@@ -150,6 +75,36 @@ def _work(state: ParticleState, name: str, shape, dtype=np.float64) -> np.ndarra
 def _fail(state: ParticleState, message: str, checkpoint) -> SimulationError:
     path = save_checkpoint(state, checkpoint) if checkpoint is not None else None
     return SimulationError(message, state, path)
+
+
+def kernel_arrays(
+    state: ParticleState, scene: Scene
+) -> tuple[kernels.Particles, kernels.Rotation | None, kernels.Domain]:
+    """The kernels' argument groups for ``state`` in ``scene``: the per-particle arrays (the
+    state's own, so that the kernels move it in place, plus work arrays), the rotation group
+    (None without friction) and the domain (gravity, periodic bounds, cell grid)."""
+    n = state.n_particles
+    wall_eta = (
+        2.0
+        * restitution_damping_factor(scene.restitution_pw)
+        * np.sqrt(state.mass * scene.stiffness_normal)
+    )
+    particles = kernels.Particles(
+        state.position, state.velocity, state.acceleration, state.acceleration_prev,
+        _work(state, "force", (n, 3)), state.radius, state.mass, 1.0 / state.mass, wall_eta,
+    )  # fmt: skip
+    rotation = None
+    if scene.has_friction:
+        rotation = kernels.Rotation(
+            state.angular_velocity, state.angular_acceleration, state.angular_acceleration_prev,
+            _work(state, "torque", (n, 3)), 1.0 / state.inertia, state.wall_history,
+        )  # fmt: skip
+    lo, hi = scene.wrap_bounds()
+    glo, ghi = scene.grid_bounds()
+    domain = kernels.Domain(
+        np.asarray(scene.gravity, dtype=np.float64), lo, hi, scene.period(), glo, ghi
+    )
+    return particles, rotation, domain
 
 
 def advance(
@@ -200,42 +155,23 @@ def advance(
             "friction: its pair contact flags say when a contact is new"
         )
     rotation = scene.has_friction
-    force = _work(state, "force", (n, 3))
-    torque = _work(state, "torque", (n, 3)) if rotation else None
-    inv_mass = 1.0 / state.mass
-    wall_eta = (
-        2.0
-        * restitution_damping_factor(scene.restitution_pw)
-        * np.sqrt(state.mass * scene.stiffness_normal)
-    )
-    inv_inertia = 1.0 / state.inertia if rotation else None
-    lo, hi = scene.wrap_bounds()
-    glo, ghi = scene.grid_bounds()
-    period = scene.period()
+    particles, turning, domain = kernel_arrays(state, scene)
     params = scene.params()
-    gravity = np.asarray(scene.gravity, dtype=np.float64)
     pipe = scene.pipe_array()
     end_walls = scene.end_wall_array()
     nl = state.neighbours
     info = np.zeros(kernels.N_INFO, np.int64)
     ratio = np.zeros(1)
-    buffers = impacts.buffers(n, nl.index.size) if impacts is not None else (None,) * 10
+    buffers = impacts.buffers(n, nl.index.size) if impacts is not None else (None, None)
     wall_touch = state.wall_touch if (rotation or impacts is not None) else None
     done = 0
     while done < n_steps:
         offsets, index, pair_hist, pair_touch = kernels.run_chunk(
-            n_steps - done, scene.time_step, state.time, state.position, state.velocity,
-            state.acceleration, state.acceleration_prev, force, state.radius, state.mass,
-            inv_mass,
-            state.angular_velocity if rotation else None,
-            state.angular_acceleration if rotation else None,
-            state.angular_acceleration_prev if rotation else None,
-            torque, inv_inertia, gravity, external_force, lo, hi, period, glo, ghi,
-            pipe, end_walls, nl.offsets, nl.index,
+            n_steps - done, scene.time_step, state.time, particles, turning, domain,
+            external_force, pipe, end_walls, wall_touch, nl.offsets, nl.index,
             nl.pair_history if rotation else _EMPTY_HIST,
             nl.pair_touch if rotation else _EMPTY_TOUCH,
-            state.wall_history if rotation else None, wall_touch,
-            *buffers, params, nl.bookkeeping, wall_eta, info, ratio, timers,
+            *buffers, params, nl.bookkeeping, info, ratio, timers,
             _PARALLEL if parallel else None,
         )  # fmt: skip
         nl.offsets, nl.index = offsets, index
@@ -247,7 +183,7 @@ def advance(
         state.time += steps * scene.time_step
         if impacts is not None:
             impacts.drain(buffers)
-            if impacts.pairs and buffers[5].size < 2 * (index.size + n):
+            if impacts.pairs and buffers[1].time.size < 2 * (index.size + n):
                 buffers = impacts.buffers(n, index.size)
         status = int(info[kernels.I_STATUS])
         if status == kernels.STATUS_OVERLAP:
@@ -313,111 +249,6 @@ def diagnostics(state: ParticleState, scene: Scene) -> dict[str, float]:
         "momentum_y": float(state.mass @ state.velocity[:, 1]),
         "momentum_z": float(state.mass @ state.velocity[:, 2]),
     }
-
-
-@dataclass
-class RunRecord:
-    """What :func:`run` recorded: diagnostics per record step, snapshots, impacts, timing."""
-
-    times: list[float] = field(default_factory=list)
-    diagnostics: list[dict[str, float]] = field(default_factory=list)
-    snapshot_times: list[float] = field(default_factory=list)
-    snapshots: list[dict[str, np.ndarray]] = field(default_factory=list)
-    wall_seconds: float = 0.0
-    particle_steps: int = 0
-
-
-def _snapshot(state: ParticleState) -> dict[str, np.ndarray]:
-    """Per-particle arrays in order of particle id (indices change when arrays are sorted)."""
-    order = np.argsort(state.ids, kind="stable")
-    return {
-        "id": state.ids[order],
-        "position": state.position[order],
-        "velocity": state.velocity[order],
-        "angular_velocity": state.angular_velocity[order],
-        "radius": state.radius[order],
-    }
-
-
-def _progress_line(t: float, t_end: float, rate: float, left: float) -> str:
-    return f"dem: t = {t:.4g} of {t_end:.4g} s, {rate:.3g} particle-steps/s, {left:.0f} s left"
-
-
-def run(
-    state: ParticleState,
-    scene: Scene,
-    *,
-    n_steps: int,
-    record_every: int,
-    snapshot_every: int | None = None,
-    external_force: np.ndarray | None = None,
-    impacts: ImpactLog | None = None,
-    progress: bool | Callable[[str], None] = False,
-    progress_seconds: float = 10.0,
-    failure_checkpoint: str | os.PathLike[str] | None = None,
-) -> RunRecord:
-    """Advance ``n_steps`` steps, recording diagnostics every ``record_every`` steps.
-
-    Snapshots (positions, velocities, radii) are kept every ``snapshot_every`` steps (a multiple
-    of ``record_every``). Progress (simulated time, particle-steps per second, time left) goes to
-    ``progress`` (a callable taking a line, or True for standard error) every
-    ``progress_seconds``.
-    """
-    if not (isinstance(record_every, int | np.integer) and record_every > 0):
-        raise ValueError(f"record_every must be a positive integer, got {record_every!r}")
-    if snapshot_every is not None and (snapshot_every <= 0 or snapshot_every % record_every):
-        raise ValueError(
-            f"snapshot_every = {snapshot_every!r} must be a positive multiple of "
-            f"record_every = {record_every!r}"
-        )
-    say = (lambda line: print(line, file=sys.stderr)) if progress is True else progress
-    record = RunRecord()
-    first = diagnostics(state, scene)
-    reference = first["kinetic_energy"] + first["rotational_energy"]
-    extent = scene.length if scene.geometry == "pipe" else 0.0
-    reference += float(state.mass.sum()) * float(np.linalg.norm(scene.gravity)) * extent
-    reference = max(reference, 1e-300)
-    record.times.append(state.time)
-    record.diagnostics.append(first)
-    if snapshot_every is not None:
-        record.snapshot_times.append(state.time)
-        record.snapshots.append(_snapshot(state))
-    start = _time.perf_counter()
-    last_report = start
-    t_end = state.time + n_steps * scene.time_step
-    done = 0
-    while done < n_steps:
-        chunk = min(record_every, n_steps - done)
-        advance(
-            state, scene, n_steps=chunk, external_force=external_force, impacts=impacts,
-            failure_checkpoint=failure_checkpoint,
-        )  # fmt: skip
-        done += chunk
-        d = diagnostics(state, scene)
-        record.times.append(state.time)
-        record.diagnostics.append(d)
-        energy = d["kinetic_energy"] + d["rotational_energy"]
-        if not math.isfinite(energy) or energy > scene.max_energy_ratio * reference:
-            raise _fail(
-                state,
-                f"runaway energy at t = {state.time:.6g} s: kinetic energy {energy:.4g} J "
-                f"exceeds max_energy_ratio = {scene.max_energy_ratio!r} times the reference "
-                f"{reference:.4g} J",
-                failure_checkpoint,
-            )
-        if snapshot_every is not None and done % snapshot_every == 0:
-            record.snapshot_times.append(state.time)
-            record.snapshots.append(_snapshot(state))
-        now = _time.perf_counter()
-        if say and (now - last_report >= progress_seconds or done == n_steps):
-            elapsed = now - start
-            rate = done * state.n_particles / max(elapsed, 1e-12)
-            left = (n_steps - done) * state.n_particles / max(rate, 1e-12)
-            say(_progress_line(state.time, t_end, rate, left))
-            last_report = now
-    record.wall_seconds = _time.perf_counter() - start
-    record.particle_steps = n_steps * state.n_particles
-    return record
 
 
 def remove_particles(state: ParticleState, keep: np.ndarray) -> ParticleState:
@@ -494,7 +325,7 @@ def add_particles(
         "position": position, "velocity": velocity, "angular_velocity": zeros,
         "acceleration": gravity, "acceleration_prev": gravity,
         "angular_acceleration": zeros, "angular_acceleration_prev": zeros,
-        "radius": radius, "mass": mass, "inertia": 0.4 * mass * radius**2,
+        "radius": radius, "mass": mass, "inertia": sphere_inertia(mass, radius),
     }  # fmt: skip
     joined = {name: np.concatenate([getattr(state, name), values]) for name, values in new.items()}
     nl = state.neighbours
@@ -547,14 +378,14 @@ def set_radius(
     if mass is None:
         if not density > 0:
             raise ValueError(f"density must be positive, got {density!r}")
-        mass = density * 4.0 / 3.0 * math.pi * radius**3
+        mass = sphere_mass(radius, density)
     mass = np.broadcast_to(np.asarray(mass, dtype=np.float64), index.shape)
     if not np.all(mass > 0):
         raise ValueError("mass must be positive")
     grew = bool(np.any(radius > state.radius[index]))
     state.radius[index] = radius
     state.mass[index] = mass
-    state.inertia[index] = 0.4 * state.mass[index] * radius**2
+    state.inertia[index] = sphere_inertia(state.mass[index], radius)
     state._work.clear()
     if grew:
         rebuild_neighbours(scene, state)

@@ -7,26 +7,35 @@ Time integration: velocity Verlet, kick-drift-kick,
 
 (the same for the angular velocity, Eq. 5) with the velocity-dependent forces (dashpots, Eqs. 8-9,
 and the tangential spring increment) evaluated at the second-order Adams-Bashforth prediction of
-the step-point velocity ``v*_{n+1} = v_{n+1/2} + dt/2 (2 a_n - a_{n-1})``, and contact onset and
-separation resolved inside the step (:func:`attrition.dem.contact.window_overlap`). The scheme is
-second order in ``dt``, through contacts with damping included (``tests/dem/
-test_integrator_order.py``); for conservative forces, away from the steps where a contact begins
-or ends, it is plain velocity Verlet.
+the step-point velocity ``v*_{n+1} = v_{n+1/2} + dt/2 (2 a_n - a_{n-1})`` (:func:`_predict`), and
+contact onset and separation resolved inside the step
+(:func:`attrition.dem.contact.window_overlap`). The scheme is second order in ``dt``, through
+contacts with damping included (``tests/dem/test_integrator_order.py``); for conservative forces,
+away from the steps where a contact begins or ends, it is plain velocity Verlet.
+
+Eq. 9's contact kinematics (the slip velocity of the contact points, rotation included:
+:func:`_slip_velocity`) and the tangential spring (projected into the tangent plane, advanced,
+capped by Coulomb's rule: :func:`_tangential_spring`) are written once, for walls and pairs alike.
 
 Numba's on-disk cache keys each function on its own source file only: after editing
 ``contact.py`` or ``neighbours.py``, whose functions are compiled into these kernels, delete
 ``src/attrition/dem/__pycache__`` (a fresh checkout, as in CI, has no cache).
 
-Layout: flat arrays, one per quantity (vectors as ``(N, 3)``). A step is two passes: the pair
-pass over the Verlet list, then one fused per-particle pass that adds the wall contacts, the
-external force and gravity, finishes the step's kick and, except on a chunk's last step, does the
-next step's kick and drift, periodic wrap and neighbour-list bookkeeping. Chunks of many steps run
-inside one compiled call (:func:`run_chunk`); the neighbour list is rebuilt inside it.
+Layout: flat arrays, one per quantity (vectors as ``(N, 3)``), grouped into named tuples
+(:class:`Particles`, :class:`Rotation`, :class:`Domain`, :class:`WallImpacts`,
+:class:`PairImpacts`). A step is two passes: the pair pass over the Verlet list, then one fused
+per-particle pass that adds the wall contacts, the external force and gravity, finishes the
+step's kick and, except on a chunk's last step, does the next step's kick and drift, periodic
+wrap and neighbour-list bookkeeping. Chunks of many steps run inside one compiled call
+(:func:`run_chunk`); the neighbour list is rebuilt inside it.
 
-Specialisation: everything a scene does not have is passed as ``None`` (no rotation arrays for a
-frictionless scene, no tangential histories, no pipe, no end walls, no external force, no event
-buffer, no timers). Numba compiles one version per combination and removes the ``is None``
-branches at compile time, so no switch is tested per particle per step.
+Specialisation: everything a scene does not have is passed as ``None`` (no :class:`Rotation` for
+a frictionless scene, no pipe, no end walls, no external force, no impact buffers, no timers).
+Numba compiles one version per combination and removes the ``arg is None`` branches at compile
+time, so no switch is tested per particle per step. That pruning works on arguments only, not on
+a ``None`` member of a tuple (whose other branch would not even type): so a group is either whole
+or ``None``, and what may be absent on its own (pipe, end walls, wall contact flags) is an
+argument of its own.
 
 Free flight is cheap: a particle with no contact in this step or the two before skips the force
 and acceleration bookkeeping (its acceleration is the stored free one), which leaves only the
@@ -35,12 +44,18 @@ kick, drift, wrap and list bound; that is most particles in a dilute flow.
 Threads: ``_particle_pass_parallel`` is the same per-particle pass under ``numba.prange`` (bit
 for bit the serial result); the pair pass and list builds stay serial (the pair pass writes both
 particles of a pair).
+
+This module is longer than the package's 450-line guide: the two passes and the chunk loop are
+one compiled unit whose free-flight shortcut and fused wall/kick/drift loop rely on each other's
+array conventions, and splitting them across modules would also split Numba's per-file cache
+(see above) so that an edit in one file would silently reuse stale code compiled from another.
 """
 
 from __future__ import annotations
 
 import math
 import types as pytypes
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -56,6 +71,64 @@ from attrition.dem.contact import (
     window_overlap,
 )
 from attrition.dem.neighbours import build_neighbour_list, carry_history
+
+
+class Particles(NamedTuple):
+    """Per-particle arrays every kernel needs (SI units; ``(N, 3)`` vectors, ``(N,)`` scalars)."""
+
+    position: np.ndarray  #: m
+    velocity: np.ndarray  #: m/s
+    acceleration: np.ndarray  #: m/s^2, this step's
+    acceleration_prev: np.ndarray  #: m/s^2, the previous step's (for the AB2 prediction)
+    force: np.ndarray  #: N, pair forces accumulated by the pair pass (zeroed after use)
+    radius: np.ndarray  #: m
+    mass: np.ndarray  #: kg
+    inv_mass: np.ndarray  #: 1/kg
+    wall_eta: np.ndarray  #: kg/s, normal dashpot of each particle against a wall (Eq. 8)
+
+
+class Rotation(NamedTuple):
+    """Rotation (Eq. 5) and the wall springs of Eqs. 7 and 9: present (not None) exactly when the
+    scene has tangential forces (friction or cohesion)."""
+
+    angular_velocity: np.ndarray  #: rad/s, (N, 3)
+    angular_acceleration: np.ndarray  #: rad/s^2, (N, 3)
+    angular_acceleration_prev: np.ndarray  #: rad/s^2, (N, 3)
+    torque: np.ndarray  #: N m, pair torques accumulated by the pair pass (zeroed after use)
+    inv_inertia: np.ndarray  #: 1/(kg m^2), (N,)
+    wall_history: np.ndarray  #: m, tangential spring of each particle at each wall, (N, 3, 3)
+
+
+class Domain(NamedTuple):
+    """Gravity and the periodic box (arrays of 3)."""
+
+    gravity: np.ndarray  #: m/s^2
+    lo: np.ndarray  #: m, periodic bounds (``-inf`` on axes that do not wrap)
+    hi: np.ndarray  #: m, periodic bounds (``inf`` on axes that do not wrap)
+    period: np.ndarray  #: m, ``inf`` on axes that do not wrap
+    grid_lo: np.ndarray  #: m, finite box of the cell grid
+    grid_hi: np.ndarray  #: m
+
+
+class WallImpacts(NamedTuple):
+    """Buffers of particle-wall impacts (one entry per new contact), and their count (1,)."""
+
+    time: np.ndarray  #: s
+    particle: np.ndarray  #: int64
+    wall: np.ndarray  #: int8, WALL_PIPE, WALL_BOTTOM or WALL_TOP
+    speed: np.ndarray  #: m/s, normal approach speed at first contact
+    count: np.ndarray  #: int64 (1,)
+
+
+class PairImpacts(NamedTuple):
+    """Buffers of particle-particle impacts (one entry per new pair contact), and their count."""
+
+    time: np.ndarray  #: s
+    particle: np.ndarray  #: int64, the pair's first particle (the list's row)
+    partner: np.ndarray  #: int64
+    speed: np.ndarray  #: m/s, normal approach speed at first contact
+    count: np.ndarray  #: int64 (1,)
+
 
 # params layout
 P_KN, P_KT, P_TAN_PHI, P_COHESION, P_BETA_PP, P_BETA_PW, P_ETA_T_RATIO, P_OVERLAP_LIMIT = range(8)
@@ -119,15 +192,66 @@ def _image_distance2(a, i, b, j, period):
 
 
 @numba.njit(cache=True, inline="always")
+def _predict(v, a, a_prev, i, h):
+    """Second-order Adams-Bashforth prediction of particle ``i``'s step-point velocity (or
+    angular velocity), ``v + h (2 a - a_prev)`` with ``h = dt/2``; a float triple."""
+    return (
+        v[i, 0] + h * (2.0 * a[i, 0] - a_prev[i, 0]),
+        v[i, 1] + h * (2.0 * a[i, 1] - a_prev[i, 1]),
+        v[i, 2] + h * (2.0 * a[i, 2] - a_prev[i, 2]),
+    )
+
+
+@numba.njit(cache=True, inline="always")
+def _cross(ax, ay, az, bx, by, bz):
+    """``a x b`` as a float triple."""
+    return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+
+
+@numba.njit(cache=True, inline="always")
+def _slip_velocity(vx, vy, vz, scale, wx, wy, wz, nx, ny, nz):
+    """Eq. 9's kinematics: the relative velocity of the contact points, ``v + scale (w x n)``
+    (``v`` the relative velocity of the centres, ``scale w`` their radius-weighted spin, ``n``
+    the unit normal), less its normal part: the tangential slip velocity (m/s), a float triple.
+    A wall contact passes ``scale = r`` and the particle's ``w``; a pair ``scale = 1`` and
+    ``r_i w_i + r_j w_j``."""
+    sx, sy, sz = _cross(wx, wy, wz, nx, ny, nz)
+    cx = vx + scale * sx
+    cy = vy + scale * sy
+    cz = vz + scale * sz
+    cn = cx * nx + cy * ny + cz * nz
+    return cx - cn * nx, cy - cn * ny, cz - cn * nz
+
+
+@numba.njit(cache=True, inline="always")
+def _tangential_spring(
+    hx, hy, hz, nx, ny, nz, vt, w, dt, spring_normal, kt, eta_t, tan_phi, cohesion
+):  # fmt: skip
+    """Eqs. 7 and 9 for one contact: the stored spring ``h`` (m) projected into the tangent plane
+    of normal ``n``, advanced by the slip ``vt dt w`` (``w`` the in-contact fraction of the step)
+    and capped by Coulomb's rule (:func:`~attrition.dem.contact.tangential_force`, with
+    ``spring_normal = k_n delta_eff``, N). Returns ``(f_t, xi_new)``: the tangential force on the
+    particle (N) and the spring to store (m), float triples."""
+    hn = hx * nx + hy * ny + hz * nz
+    xi = (
+        hx - hn * nx + vt[0] * dt * w,
+        hy - hn * ny + vt[1] * dt * w,
+        hz - hn * nz + vt[2] * dt * w,
+    )
+    ft, xi_new, _ = tangential_force(xi, vt, w, spring_normal, kt, eta_t, tan_phi, cohesion)
+    return ft, xi_new
+
+
+@numba.njit(cache=True, inline="always")
 def _wall_force(
     delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, eta_n, dt, kn, kt, eta_t_ratio,
-    tan_phi, cohesion, friction, rotation, hx, hy, hz,
+    tan_phi, cohesion, friction, hx, hy, hz,
 ):  # fmt: skip
     """Force and torque of a wall on a particle (scalars in, scalars out; no arrays, so that the
     inlined code carries no reference counting). ``n`` points from the particle to the wall,
-    ``op`` is the predicted angular velocity (used if ``rotation``), ``h`` the tangential spring
-    (used if ``friction``). Returns ``(fx, fy, fz, tx, ty, tz, hx, hy, hz, w, rate)``; ``w = 0``
-    means no contact."""
+    ``op`` is the predicted angular velocity and ``h`` the tangential spring (both used if
+    ``friction``, which brings rotation with it). Returns ``(fx, fy, fz, tx, ty, tz, hx, hy, hz,
+    w, rate)``; ``w = 0`` means no contact."""
     rate = vpx * nx + vpy * ny + vpz * nz
     de, w = window_overlap(delta, rate, dt)
     if w == 0.0:
@@ -141,34 +265,21 @@ def _wall_force(
     tz = 0.0
     if friction:
         # contact-point velocity v + omega x (r n)
-        cx = vpx
-        cy = vpy
-        cz = vpz
-        if rotation:
-            cx += r * (opy * nz - opz * ny)
-            cy += r * (opz * nx - opx * nz)
-            cz += r * (opx * ny - opy * nx)
-        cn = cx * nx + cy * ny + cz * nz
-        vt = (cx - cn * nx, cy - cn * ny, cz - cn * nz)
-        hn = hx * nx + hy * ny + hz * nz
-        xi = (
-            hx - hn * nx + vt[0] * dt * w,
-            hy - hn * ny + vt[1] * dt * w,
-            hz - hn * nz + vt[2] * dt * w,
-        )
-        ft, xi_new, _ = tangential_force(
-            xi, vt, w, kn * de, kt, eta_t_ratio * eta_n, tan_phi, cohesion
-        )
+        vt = _slip_velocity(vpx, vpy, vpz, r, opx, opy, opz, nx, ny, nz)
+        ft, xi_new = _tangential_spring(
+            hx, hy, hz, nx, ny, nz, vt, w, dt, kn * de, kt, eta_t_ratio * eta_n, tan_phi,
+            cohesion,
+        )  # fmt: skip
         hx = xi_new[0]
         hy = xi_new[1]
         hz = xi_new[2]
         fx += ft[0]
         fy += ft[1]
         fz += ft[2]
-        if rotation:
-            tx = r * (ny * ft[2] - nz * ft[1])
-            ty = r * (nz * ft[0] - nx * ft[2])
-            tz = r * (nx * ft[1] - ny * ft[0])
+        tx, ty, tz = _cross(nx, ny, nz, ft[0], ft[1], ft[2])
+        tx = r * tx
+        ty = r * ty
+        tz = r * tz
     return fx, fy, fz, tx, ty, tz, hx, hy, hz, w, rate
 
 
@@ -184,21 +295,27 @@ def pair_rows(offsets, m):
 
 @numba.njit(cache=True)
 def _pair_pass(
-    dt, pos, vel, acc, acc_prev, force, radius, mass,
-    omega, alpha, alpha_prev, torque,
-    period, rows, index, friction, pair_hist, pair_touch, params, margin, busy, info, ratio,
-    time, pev_time, pev_i, pev_j, pev_speed, pev_count,
+    dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params, margin, busy,
+    info, ratio, time, pair_impacts,
 ):  # fmt: skip
-    """Eqs. 6-9 for every listed pair, accumulated into ``force`` (and ``torque``); marks both
-    particles of a touching pair in ``busy`` (bit 0). ``friction`` is None in a frictionless
-    scene (then ``pair_hist`` and ``pair_touch`` are not touched).
+    """Eqs. 6-9 for every listed pair, accumulated into ``particles.force`` (and
+    ``rotation.torque``); marks both particles of a touching pair in ``busy`` (bit 0).
+    ``rotation`` is None in a frictionless scene (then ``pair_hist`` and ``pair_touch`` are not
+    touched).
 
-    ``pev_*`` (None unless pair impacts are logged, which needs ``friction``: the contact flag
-    ``pair_touch`` says when a contact is new) receive one entry per new pair contact at its first
-    step: time ``time`` (s), the two particles, and the normal approach speed (m/s).
+    ``pair_impacts`` (None unless pair impacts are logged, which needs friction: the contact flag
+    ``pair_touch`` says when a contact is new) receives one entry per new pair contact at its
+    first step: time ``time`` (s), the two particles, and the normal approach speed (m/s).
 
     One flat loop over the list's entries (``rows[k]``, ``index[k]``), in row order: no branch
     on empty rows, which with 10^5 particles the branch predictor could not learn."""
+    pos = particles.position
+    vel = particles.velocity
+    acc = particles.acceleration
+    acc_prev = particles.acceleration_prev
+    force = particles.force
+    radius = particles.radius
+    mass = particles.mass
     kn = params[P_KN]
     beta = params[P_BETA_PP]
     limit = params[P_OVERLAP_LIMIT]
@@ -232,7 +349,7 @@ def _pair_pass(
         rj = radius[j]
         reach = ri + rj + margin
         if r2 >= reach * reach:
-            if friction is not None:
+            if rotation is not None:
                 if pair_touch[k]:
                     pair_touch[k] = 0
             continue
@@ -241,20 +358,15 @@ def _pair_pass(
         ny = dy / dist
         nz = dz / dist
         delta = ri + rj - dist
-        # predicted step-point velocities (AB2)
-        vix = vel[i, 0] + h * (2.0 * acc[i, 0] - acc_prev[i, 0])
-        viy = vel[i, 1] + h * (2.0 * acc[i, 1] - acc_prev[i, 1])
-        viz = vel[i, 2] + h * (2.0 * acc[i, 2] - acc_prev[i, 2])
-        vjx = vel[j, 0] + h * (2.0 * acc[j, 0] - acc_prev[j, 0])
-        vjy = vel[j, 1] + h * (2.0 * acc[j, 1] - acc_prev[j, 1])
-        vjz = vel[j, 2] + h * (2.0 * acc[j, 2] - acc_prev[j, 2])
+        vix, viy, viz = _predict(vel, acc, acc_prev, i, h)
+        vjx, vjy, vjz = _predict(vel, acc, acc_prev, j, h)
         rvx = vix - vjx
         rvy = viy - vjy
         rvz = viz - vjz
         rate = rvx * nx + rvy * ny + rvz * nz
         de, w = window_overlap(delta, rate, dt)
         if w == 0.0:
-            if friction is not None:
+            if rotation is not None:
                 pair_touch[k] = 0
             continue
         rmin = min(ri, rj)
@@ -270,50 +382,36 @@ def _pair_pass(
         fx = -fn * nx
         fy = -fn * ny
         fz = -fn * nz
-        if friction is not None:
+        if rotation is not None:
             if pair_touch[k] == 0:
                 pair_touch[k] = 1
                 pair_hist[k, 0] = 0.0
                 pair_hist[k, 1] = 0.0
                 pair_hist[k, 2] = 0.0
-                if pev_time is not None:
-                    c = pev_count[0]
-                    if c < pev_time.size:
-                        pev_time[c] = time
-                        pev_i[c] = i
-                        pev_j[c] = j
+                if pair_impacts is not None:
+                    c = pair_impacts.count[0]
+                    if c < pair_impacts.time.size:
+                        pair_impacts.time[c] = time
+                        pair_impacts.particle[c] = i
+                        pair_impacts.partner[c] = j
                         # a contact first seen already opening (say, across a list rebuild)
                         # is logged with approach speed 0
-                        pev_speed[c] = max(rate, 0.0)
-                    pev_count[0] = c + 1
-            if omega is not None:
-                oix = omega[i, 0] + h * (2.0 * alpha[i, 0] - alpha_prev[i, 0])
-                oiy = omega[i, 1] + h * (2.0 * alpha[i, 1] - alpha_prev[i, 1])
-                oiz = omega[i, 2] + h * (2.0 * alpha[i, 2] - alpha_prev[i, 2])
-                ojx = omega[j, 0] + h * (2.0 * alpha[j, 0] - alpha_prev[j, 0])
-                ojy = omega[j, 1] + h * (2.0 * alpha[j, 1] - alpha_prev[j, 1])
-                ojz = omega[j, 2] + h * (2.0 * alpha[j, 2] - alpha_prev[j, 2])
-                # v_c,i - v_c,j = v_i - v_j + (r_i w_i + r_j w_j) x n  (Eq. 9's rotation term)
-                wx = ri * oix + rj * ojx
-                wy = ri * oiy + rj * ojy
-                wz = ri * oiz + rj * ojz
-                rvx += wy * nz - wz * ny
-                rvy += wz * nx - wx * nz
-                rvz += wx * ny - wy * nx
-            cn = rvx * nx + rvy * ny + rvz * nz
-            vt = (rvx - cn * nx, rvy - cn * ny, rvz - cn * nz)
-            hx = pair_hist[k, 0]
-            hy = pair_hist[k, 1]
-            hz = pair_hist[k, 2]
-            hn = hx * nx + hy * ny + hz * nz
-            xi_t = (
-                hx - hn * nx + vt[0] * dt * w,
-                hy - hn * ny + vt[1] * dt * w,
-                hz - hn * nz + vt[2] * dt * w,
-            )
-            ft, xi_new, _ = tangential_force(
-                xi_t, vt, w, kn * de, params[P_KT], params[P_ETA_T_RATIO] * eta_n,
-                params[P_TAN_PHI], params[P_COHESION],
+                        pair_impacts.speed[c] = max(rate, 0.0)
+                    pair_impacts.count[0] = c + 1
+            omega = rotation.angular_velocity
+            alpha = rotation.angular_acceleration
+            alpha_prev = rotation.angular_acceleration_prev
+            oix, oiy, oiz = _predict(omega, alpha, alpha_prev, i, h)
+            ojx, ojy, ojz = _predict(omega, alpha, alpha_prev, j, h)
+            # v_c,i - v_c,j = v_i - v_j + (r_i w_i + r_j w_j) x n  (Eq. 9's rotation term)
+            vt = _slip_velocity(
+                rvx, rvy, rvz, 1.0, ri * oix + rj * ojx, ri * oiy + rj * ojy,
+                ri * oiz + rj * ojz, nx, ny, nz,
+            )  # fmt: skip
+            ft, xi_new = _tangential_spring(
+                pair_hist[k, 0], pair_hist[k, 1], pair_hist[k, 2], nx, ny, nz, vt, w, dt,
+                kn * de, params[P_KT], params[P_ETA_T_RATIO] * eta_n, params[P_TAN_PHI],
+                params[P_COHESION],
             )  # fmt: skip
             pair_hist[k, 0] = xi_new[0]
             pair_hist[k, 1] = xi_new[1]
@@ -321,16 +419,14 @@ def _pair_pass(
             fx += ft[0]
             fy += ft[1]
             fz += ft[2]
-            if omega is not None:
-                cx = ny * ft[2] - nz * ft[1]
-                cy = nz * ft[0] - nx * ft[2]
-                cz = nx * ft[1] - ny * ft[0]
-                torque[i, 0] += ri * cx
-                torque[i, 1] += ri * cy
-                torque[i, 2] += ri * cz
-                torque[j, 0] += rj * cx
-                torque[j, 1] += rj * cy
-                torque[j, 2] += rj * cz
+            torque = rotation.torque
+            cx, cy, cz = _cross(nx, ny, nz, ft[0], ft[1], ft[2])
+            torque[i, 0] += ri * cx
+            torque[i, 1] += ri * cy
+            torque[i, 2] += ri * cz
+            torque[j, 0] += rj * cx
+            torque[j, 1] += rj * cy
+            torque[j, 2] += rj * cz
         busy[i] |= 1
         busy[j] |= 1
         force[i, 0] += fx
@@ -343,11 +439,8 @@ def _pair_pass(
 
 @numba.njit(cache=True)
 def _particle_pass(
-    last, full, dt, time, pos, vel, acc, acc_prev, force, radius, mass, inv_mass,
-    omega, alpha, alpha_prev, torque, inv_inertia,
-    gravity, external, lo, hi, period, pipe, end_walls,
-    wall_hist, wall_touch, ev_time, ev_index, ev_wall, ev_speed, ev_count,
-    params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf, radius_max,
+    last, full, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
+    wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max,
 ):  # fmt: skip
     """Walls, external force, gravity; the kick that ends this step; unless ``last``, the next
     step's kick and drift, periodic wrap and the largest speed relative to the list's reference.
@@ -359,7 +452,32 @@ def _particle_pass(
     two stored accelerations are equal, so skipping their copy changes no bit. ``full`` (the
     first step of a chunk, when the external force may have changed) does the whole update for
     every particle and flags it for two more.
+
+    ``rotation`` (None without friction) brings the wall springs and the angular update;
+    ``wall_touch`` (None unless friction or impacts) flags each particle's wall contacts;
+    ``wall_impacts`` (None unless logged) receives one entry per new wall contact.
     """
+    pos = particles.position
+    vel = particles.velocity
+    acc = particles.acceleration
+    acc_prev = particles.acceleration_prev
+    force = particles.force
+    radius = particles.radius
+    inv_mass = particles.inv_mass
+    wall_eta = particles.wall_eta
+    gravity = domain.gravity
+    lo = domain.lo
+    hi = domain.hi
+    period = domain.period
+    if rotation is not None:
+        # unpacked outside the loop: under numba.prange, writes into arrays reached through a
+        # tuple inside the loop body are lost (Numba 0.6x parfor lowering)
+        omega = rotation.angular_velocity
+        alpha = rotation.angular_acceleration
+        alpha_prev = rotation.angular_acceleration_prev
+        torque = rotation.torque
+        inv_inertia = rotation.inv_inertia
+        wall_hist = rotation.wall_history
     n = pos.shape[0]
     h = 0.5 * dt
     gx = gravity[0]
@@ -429,20 +547,12 @@ def _particle_pass(
                     continue
                 r = radius[i]
                 delta = reach - radius_max + r
-            vpx = vel[i, 0] + h * (2.0 * acc[i, 0] - acc_prev[i, 0])
-            vpy = vel[i, 1] + h * (2.0 * acc[i, 1] - acc_prev[i, 1])
-            vpz = vel[i, 2] + h * (2.0 * acc[i, 2] - acc_prev[i, 2])
-            opx = 0.0
-            opy = 0.0
-            opz = 0.0
-            if omega is not None:
-                opx = omega[i, 0] + h * (2.0 * alpha[i, 0] - alpha_prev[i, 0])
-                opy = omega[i, 1] + h * (2.0 * alpha[i, 1] - alpha_prev[i, 1])
-                opz = omega[i, 2] + h * (2.0 * alpha[i, 2] - alpha_prev[i, 2])
+            vpx, vpy, vpz = _predict(vel, acc, acc_prev, i, h)
             new = True
             if wall_touch is not None:
                 new = wall_touch[i, wall] == 0
-            if wall_hist is not None:
+            if rotation is not None:
+                opx, opy, opz = _predict(omega, alpha, alpha_prev, i, h)
                 if new:
                     hx = 0.0
                     hy = 0.0
@@ -453,12 +563,12 @@ def _particle_pass(
                     hz = wall_hist[i, wall, 2]
                 wf = _wall_force(
                     delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
-                    eta_t_ratio, tan_phi, cohesion, True, omega is not None, hx, hy, hz,
+                    eta_t_ratio, tan_phi, cohesion, True, hx, hy, hz,
                 )  # fmt: skip
             else:
                 wf = _wall_force(
-                    delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
-                    eta_t_ratio, tan_phi, cohesion, False, False, 0.0, 0.0, 0.0,
+                    delta, nx, ny, nz, vpx, vpy, vpz, 0.0, 0.0, 0.0, r, wall_eta[i], dt, kn, kt,
+                    eta_t_ratio, tan_phi, cohesion, False, 0.0, 0.0, 0.0,
                 )  # fmt: skip
             if wf[9] == 0.0:
                 if wall_touch is not None:
@@ -472,19 +582,20 @@ def _particle_pass(
                     info[I_PARTICLE] = i
             if wall_touch is not None:
                 wall_touch[i, wall] = 1
-            if wall_hist is not None:
+            if rotation is not None:
                 wall_hist[i, wall, 0] = wf[6]
                 wall_hist[i, wall, 1] = wf[7]
                 wall_hist[i, wall, 2] = wf[8]
-            if ev_time is not None:
+            if wall_impacts is not None:
                 if new:
-                    c = ev_count[0]
-                    if c < ev_time.size:
-                        ev_time[c] = time
-                        ev_index[c] = i
-                        ev_wall[c] = wall
-                        ev_speed[c] = max(wf[10], 0.0)  # 0: a contact first seen opening
-                    ev_count[0] = c + 1
+                    c = wall_impacts.count[0]
+                    if c < wall_impacts.time.size:
+                        wall_impacts.time[c] = time
+                        wall_impacts.particle[c] = i
+                        wall_impacts.wall[c] = wall
+                        # 0: a contact first seen opening
+                        wall_impacts.speed[c] = max(wf[10], 0.0)
+                    wall_impacts.count[0] = c + 1
             wfx += wf[0]
             wfy += wf[1]
             wfz += wf[2]
@@ -527,7 +638,7 @@ def _particle_pass(
             bx = 0.0
             by = 0.0
             bz = 0.0
-            if omega is not None:
+            if rotation is not None:
                 rotating = True
                 ii = inv_inertia[i]
                 if paired:
@@ -624,8 +735,14 @@ _particle_pass_parallel = _compiled_copy(
 
 
 @numba.njit(cache=True)
-def _first_half(dt, pos, vel, acc, omega, alpha, lo, hi, period, nl):
+def _first_half(dt, particles, rotation, domain, nl):
     """Kick and drift that open a chunk (state at a whole step on entry); largest relative speed."""
+    pos = particles.position
+    vel = particles.velocity
+    acc = particles.acceleration
+    lo = domain.lo
+    hi = domain.hi
+    period = domain.period
     n = pos.shape[0]
     h = 0.5 * dt
     dev2 = 0.0
@@ -637,9 +754,9 @@ def _first_half(dt, pos, vel, acc, omega, alpha, lo, hi, period, nl):
         ey = vel[i, 1] - nl[NL_VREF_Y]
         ez = vel[i, 2] - nl[NL_VREF_Z]
         dev2 = max(dev2, ex * ex + ey * ey + ez * ez)
-        if omega is not None:
+        if rotation is not None:
             for a in range(3):
-                omega[i, a] += h * alpha[i, a]
+                rotation.angular_velocity[i, a] += h * rotation.angular_acceleration[i, a]
     return math.sqrt(dev2)
 
 
@@ -665,26 +782,35 @@ def reference_velocity(vel, nl):
 
 @numba.njit(cache=True)
 def run_chunk(
-    n_steps, dt, time, pos, vel, acc, acc_prev, force, radius, mass, inv_mass,
-    omega, alpha, alpha_prev, torque, inv_inertia,
-    gravity, external, lo, hi, period, grid_lo, grid_hi, pipe, end_walls,
-    offsets, index, pair_hist, pair_touch, wall_hist, wall_touch,
-    ev_time, ev_index, ev_wall, ev_speed, ev_count,
-    pev_time, pev_i, pev_j, pev_speed, pev_count,
-    params, nl, wall_eta, info, ratio, timers, parallel,
+    n_steps, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
+    offsets, index, pair_hist, pair_touch, wall_impacts, pair_impacts, params, nl, info, ratio,
+    timers, parallel,
 ):  # fmt: skip
     """Advance ``n_steps`` steps from a whole-step state; return the (possibly rebuilt) list.
 
-    ``lo``/``hi`` are the periodic bounds (``-inf``/``inf`` on axes that do not wrap, so that the
-    wrap never fires there) and ``grid_lo``/``grid_hi`` the finite box of the cell grid.
+    ``domain.lo``/``hi`` are the periodic bounds (``-inf``/``inf`` on axes that do not wrap, so
+    that the wrap never fires there) and ``domain.grid_lo``/``grid_hi`` the finite box of the
+    cell grid. ``pipe`` (its radius, m, shape (1,)) and ``end_walls`` (z of the bottom and top
+    walls, m, ``-inf``/``inf`` where absent) are None where the scene has none; ``external`` is
+    the external force (N, (N, 3)) or None.
 
-    ``pair_hist``/``pair_touch`` are arrays (empty without friction); ``wall_hist`` is None in a
+    ``pair_hist``/``pair_touch`` are arrays (empty without friction); ``rotation`` is None in a
     frictionless scene, and that is what switches tangential forces off at compile time.
+    ``wall_impacts``/``pair_impacts`` (None unless logged) receive the impacts; ``timers``
+    (uint64, ``N_TIMERS``) compiles cycle counters in; ``parallel`` (not None) runs the
+    per-particle pass on Numba's threads (then ``wall_impacts`` must be None).
 
     Stops early, at a whole step, when an overlap exceeds ``params[P_OVERLAP_LIMIT]`` times the
     radius (``info[I_STATUS] = STATUS_OVERLAP``) or when the event buffer could overflow in the
     next step (``STATUS_EVENTS_FULL``); ``info[I_STEPS]`` says how many steps were done.
     """
+    pos = particles.position
+    vel = particles.velocity
+    acc = particles.acceleration
+    radius = particles.radius
+    lo = domain.lo
+    hi = domain.hi
+    period = domain.period
     n = pos.shape[0]
     info[I_STATUS] = STATUS_OK
     info[I_STEPS] = 0
@@ -697,7 +823,7 @@ def run_chunk(
     for i in range(n):
         radius_max = max(radius_max, radius[i])
     vref_speed = math.sqrt(nl[NL_VREF_X] ** 2 + nl[NL_VREF_Y] ** 2 + nl[NL_VREF_Z] ** 2)
-    dev = _first_half(dt, pos, vel, acc, omega, alpha, lo, hi, period, nl)
+    dev = _first_half(dt, particles, rotation, domain, nl)
     nl[NL_ACCUM] += dt * dev
     skin = nl[NL_SKIN]
     for s in range(n_steps):
@@ -707,9 +833,9 @@ def run_chunk(
             c0 = cycle_counter()
         if 2.0 * nl[NL_ACCUM] + margin_pair > skin:
             new_offsets, new_index = build_neighbour_list(
-                pos, radius, skin, grid_lo, grid_hi, period, index.size + n // 4 + 16
+                pos, radius, skin, domain.grid_lo, domain.grid_hi, period, index.size + n // 4 + 16
             )
-            if wall_hist is not None:
+            if rotation is not None:
                 pair_hist, pair_touch = carry_history(
                     offsets, index, pair_hist, pair_touch, new_offsets, new_index
                 )
@@ -724,38 +850,32 @@ def run_chunk(
             c1 = cycle_counter()
             timers[T_NEIGHBOURS] += c1 - c0
         _pair_pass(
-            dt, pos, vel, acc, acc_prev, force, radius, mass, omega, alpha, alpha_prev, torque,
-            period, rows, index, wall_hist, pair_hist, pair_touch, params, margin_pair, busy,
-            info, ratio, t, pev_time, pev_i, pev_j, pev_speed, pev_count,
+            dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params,
+            margin_pair, busy, info, ratio, t, pair_impacts,
         )  # fmt: skip
         if timers is not None:
             c2 = cycle_counter()
             timers[T_PAIRS] += c2 - c1
         last = s == n_steps - 1 or info[I_STATUS] != STATUS_OK
-        if ev_time is not None:
-            if ev_count[0] + 3 * n > ev_time.size:
+        if wall_impacts is not None:
+            if wall_impacts.count[0] + 3 * n > wall_impacts.time.size:
                 last = True
-        if pev_time is not None:
+        if pair_impacts is not None:
             # room for the next step's contacts, should the list be rebuilt a little longer
             # (ImpactLog.drain refuses an overflow, advance() enlarges the buffer)
-            if pev_count[0] + index.size + n // 4 + 16 > pev_time.size:
+            if pair_impacts.count[0] + index.size + n // 4 + 16 > pair_impacts.time.size:
                 last = True
         wall_margin = 1.5 * dt * (vref_speed + dev) + 1e-12
         if parallel is not None:
             dev = _particle_pass_parallel(
-                last, s == 0, dt, t, pos, vel, acc, acc_prev, force, radius, mass, inv_mass,
-                omega, alpha, alpha_prev, torque, inv_inertia,
-                gravity, external, lo, hi, period, pipe, end_walls,
-                wall_hist, wall_touch, None, None, None, None, None,
-                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf, radius_max,
+                last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
+                wall_touch, None, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max,
             )  # fmt: skip
         else:
             dev = _particle_pass(
-                last, s == 0, dt, t, pos, vel, acc, acc_prev, force, radius, mass, inv_mass,
-                omega, alpha, alpha_prev, torque, inv_inertia,
-                gravity, external, lo, hi, period, pipe, end_walls,
-                wall_hist, wall_touch, ev_time, ev_index, ev_wall, ev_speed, ev_count,
-                params, nl, busy, wall_eta, wall_margin, info, ratio, devbuf, radius_max,
+                last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
+                wall_touch, wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf,
+                radius_max,
             )  # fmt: skip
         if timers is not None:
             timers[T_PARTICLES] += cycle_counter() - c2
@@ -772,11 +892,13 @@ def run_chunk(
                 for a in range(3):
                     pos[i, a] = _wrap(pos[i, a] - dt * vel[i, a], a, lo, hi, period)
                     vel[i, a] -= 0.5 * dt * acc[i, a]
-                if omega is not None:
+                if rotation is not None:
                     for a in range(3):
-                        omega[i, a] -= 0.5 * dt * alpha[i, a]
+                        rotation.angular_velocity[i, a] -= (
+                            0.5 * dt * rotation.angular_acceleration[i, a]
+                        )
             break
-    info[I_EVENTS] = ev_count[0] if ev_time is not None else 0
+    info[I_EVENTS] = wall_impacts.count[0] if wall_impacts is not None else 0
     return offsets, index, pair_hist, pair_touch
 
 

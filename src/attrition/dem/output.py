@@ -1,4 +1,5 @@
-"""DEM results as self-describing xarray Datasets (written with attrition.netcdf.write_dataset).
+"""DEM results (Eqs. 4-9) as self-describing xarray Datasets (written with
+:func:`attrition.io.netcdf.write_dataset`).
 
 * :func:`diagnostics_dataset`: whole-system quantities over ``time``.
 * :func:`snapshots_dataset`: particle positions, velocities, angular velocities and radii over
@@ -12,7 +13,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from attrition.dem.engine import ImpactLog, RunRecord
+from attrition.dem.impacts import ImpactLog
+from attrition.dem.recording import RunRecord
+from attrition.io.netcdf import variable
 
 __all__ = ["diagnostics_dataset", "impacts_dataset", "snapshots_dataset"]
 
@@ -32,16 +35,17 @@ _DIAGNOSTICS = {
     "momentum_z": ("kg m s-1", "total momentum, z"),
 }
 
-_TIME = {"units": "s", "long_name": "simulated time", "axis": "T"}
+
+def _time(times) -> xr.Variable:
+    return variable("time", np.array(times), "s", "simulated time", axis="T")
 
 
 def diagnostics_dataset(record: RunRecord) -> xr.Dataset:
     data = {
-        name: ("time", np.array([d[name] for d in record.diagnostics]),
-               {"units": units, "long_name": long_name})
+        name: variable("time", np.array([d[name] for d in record.diagnostics]), units, long_name)
         for name, (units, long_name) in _DIAGNOSTICS.items()
-    }  # fmt: skip
-    ds = xr.Dataset(data, coords={"time": ("time", np.array(record.times), _TIME)})
+    }
+    ds = xr.Dataset(data, coords={"time": _time(record.times)})
     ds.attrs["wall_seconds"] = record.wall_seconds
     ds.attrs["particle_steps"] = record.particle_steps
     return ds
@@ -57,22 +61,16 @@ def snapshots_dataset(record: RunRecord) -> xr.Dataset:
     vec = ("time", "particle", "component")
     return xr.Dataset(
         {
-            "position": (vec, stack["position"], {"units": "m", "long_name": "particle centre"}),
-            "velocity": (vec, stack["velocity"], {"units": "m s-1", "long_name": "velocity"}),
-            "angular_velocity": (
-                vec,
-                stack["angular_velocity"],
-                {"units": "rad s-1", "long_name": "angular velocity"},
+            "position": variable(vec, stack["position"], "m", "particle centre"),
+            "velocity": variable(vec, stack["velocity"], "m s-1", "velocity"),
+            "angular_velocity": variable(
+                vec, stack["angular_velocity"], "rad s-1", "angular velocity"
             ),
-            "radius": (
-                ("time", "particle"),
-                stack["radius"],
-                {"units": "m", "long_name": "particle radius"},
-            ),
+            "radius": variable(("time", "particle"), stack["radius"], "m", "particle radius"),
         },
         coords={
-            "time": ("time", np.array(record.snapshot_times), _TIME),
-            "particle": ("particle", ids, {"units": "1", "long_name": "particle id"}),
+            "time": _time(record.snapshot_times),
+            "particle": variable("particle", ids, "1", "particle id"),
             "component": ("component", ["x", "y", "z"]),
         },
     )
@@ -82,22 +80,19 @@ def impacts_dataset(log: ImpactLog) -> xr.Dataset:
     a = log.arrays()
     return xr.Dataset(
         {
-            "time": ("impact", a["time"], {"units": "s", "long_name": "time of first contact"}),
-            "particle": ("impact", a["particle"], {"units": "1", "long_name": "particle index"}),
-            "wall": (
+            "time": variable("impact", a["time"], "s", "time of first contact"),
+            "particle": variable("impact", a["particle"], "1", "particle index"),
+            "wall": variable(
                 "impact",
                 a["wall"].astype(np.int32),
-                {"units": "1", "long_name": "struck: 0 pipe, 1 bottom, 2 top, 3 a particle"},
+                "1",
+                "struck: 0 pipe, 1 bottom, 2 top, 3 a particle",
             ),
-            "partner": (
-                "impact",
-                a["partner"],
-                {"units": "1", "long_name": "index of the particle struck (-1: a wall)"},
+            "partner": variable(
+                "impact", a["partner"], "1", "index of the particle struck (-1: a wall)"
             ),
-            "speed": (
-                "impact",
-                a["speed"],
-                {"units": "m s-1", "long_name": "normal approach speed at first contact"},
+            "speed": variable(
+                "impact", a["speed"], "m s-1", "normal approach speed at first contact"
             ),
         },
     )

@@ -28,7 +28,9 @@ from attrition.dem.contact import (
     restitution_damping_factor,
 )
 from attrition.dem.neighbours import build_neighbour_list
+from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState
+from attrition.io.checks import positive
 
 __all__ = [
     "Scene",
@@ -38,12 +40,6 @@ __all__ = [
     "rebuild_neighbours",
     "time_step_limit",
 ]
-
-
-def _positive(name: str, value: float) -> float:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a positive finite number, got {value!r}")
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -95,33 +91,33 @@ class Scene:
     def __post_init__(self) -> None:
         if self.geometry not in ("pipe", "box"):
             raise ValueError(f"geometry must be 'pipe' or 'box', got {self.geometry!r}")
-        _positive("length", self.length)
+        positive("length", self.length)
         if self.geometry == "pipe":
-            _positive("pipe_diameter", self.pipe_diameter)
+            positive("pipe_diameter", self.pipe_diameter)
             if self.periodic and (self.bottom_wall or self.top_wall):
                 raise ValueError(
                     "a periodic pipe has no end walls: set periodic = False to use "
                     f"bottom_wall = {self.bottom_wall!r} / top_wall = {self.top_wall!r}"
                 )
         else:
-            _positive("box_width", self.box_width)
+            positive("box_width", self.box_width)
             if self.bottom_wall or self.top_wall or not self.periodic:
                 raise ValueError("a box is periodic along every axis and has no walls")
-        _positive("stiffness_normal", self.stiffness_normal)
+        positive("stiffness_normal", self.stiffness_normal)
         for name in ("friction", "cohesion", "tangential_damping_ratio"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
         if self.has_friction:
-            _positive("stiffness_tangential", self.stiffness_tangential)
+            positive("stiffness_tangential", self.stiffness_tangential)
         for name in ("restitution_pp", "restitution_pw"):
             value = getattr(self, name)
             if not 0.0 < value <= 1.0:
                 raise ValueError(f"{name} must be in (0, 1], got {value!r}")
-        _positive("time_step", self.time_step)
-        _positive("skin", self.skin)
-        _positive("overlap_limit", self.overlap_limit)
-        _positive("max_energy_ratio", self.max_energy_ratio)
+        positive("time_step", self.time_step)
+        positive("skin", self.skin)
+        positive("overlap_limit", self.overlap_limit)
+        positive("max_energy_ratio", self.max_energy_ratio)
         if len(self.gravity) != 3 or not all(math.isfinite(g) for g in self.gravity):
             raise ValueError(f"gravity must be three finite numbers, got {self.gravity!r}")
 
@@ -228,7 +224,7 @@ def new_state(
     """A state at rest in the contact sense (accelerations = gravity), with its neighbour list."""
     n = position.shape[0]
     radius = np.ascontiguousarray(radius, dtype=np.float64)
-    mass = density * 4.0 / 3.0 * math.pi * radius**3
+    mass = sphere_mass(radius, density)
     acc = np.tile(np.asarray(scene.gravity, dtype=np.float64), (n, 1))
     state = ParticleState(
         position=np.ascontiguousarray(position, dtype=np.float64),
@@ -240,7 +236,7 @@ def new_state(
         angular_acceleration_prev=np.zeros((n, 3)),
         radius=radius,
         mass=mass,
-        inertia=0.4 * mass * radius**2,
+        inertia=sphere_inertia(mass, radius),
         neighbours=empty_neighbour_list(scene, n),
         wall_history=np.zeros((n, 3, 3)) if scene.has_friction else None,
         wall_touch=np.zeros((n, 3), np.uint8) if (scene.has_friction or impacts) else None,
@@ -313,8 +309,8 @@ def insert_particles(
     """
     if not (isinstance(n_particles, int | np.integer) and n_particles > 0):
         raise ValueError(f"n_particles must be a positive integer, got {n_particles!r}")
-    _positive("diameter", diameter)
-    _positive("density", density)
+    positive("diameter", diameter)
+    positive("density", density)
     r = 0.5 * diameter
     rng = np.random.default_rng(seed)
     lo, hi = scene.grid_bounds()

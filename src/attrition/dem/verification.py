@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from attrition.dem import spheres
 from attrition.dem.contact import contact_time, damping_from_restitution
 from attrition.dem.engine import advance
 from attrition.dem.scene import Scene, new_state
@@ -27,7 +28,8 @@ DENSITY = 1000.0
 
 
 def sphere_mass(radius: float = RADIUS, density: float = DENSITY) -> float:
-    return density * 4.0 / 3.0 * math.pi * radius**3
+    """Mass (kg) of the test sphere (:func:`attrition.dem.spheres.sphere_mass`)."""
+    return spheres.sphere_mass(radius, density)
 
 
 @dataclass
