@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from dem_helpers import RHO, D, frictional_pipe
+from dem_helpers import RHO, D, frictional_pipe, total_energy
 
 from attrition.dem import Scene, SimulationError, advance, insert_particles, load_checkpoint, run
 from attrition.dem.scene import new_state, time_step_limit
@@ -18,11 +18,21 @@ def test_time_step_above_a_tenth_of_the_contact_time_is_refused():
 
 
 def test_time_step_just_below_the_limit_runs():
-    probe = frictional_pipe()
-    state = insert_particles(probe, n_particles=5, diameter=D, density=RHO, seed=1)
+    probe = frictional_pipe(gravity=(0.0, 0.0, 0.0))
+    state = insert_particles(
+        probe, n_particles=5, diameter=D, density=RHO, seed=1, velocity_spread=(1.0, 1.0, 1.0)
+    )
     _, limit = time_step_limit(probe, float(state.mass.min()))
-    scene = frictional_pipe(time_step=0.99 * limit)
-    advance(state, scene, n_steps=3)
+    scene = frictional_pipe(gravity=(0.0, 0.0, 0.0), time_step=0.99 * limit)
+    before = total_energy(state, scene)
+    start = state.position.copy()
+    advance(state, scene, n_steps=300)
+    assert state.step == 300 and state.time == pytest.approx(300 * scene.time_step)
+    assert np.isfinite(state.position).all() and np.isfinite(state.velocity).all()
+    assert np.isfinite(state.angular_velocity).all()
+    assert not np.array_equal(state.position, start)  # the particles moved
+    # no work is done on them: dissipative contacts can only lose energy
+    assert total_energy(state, scene) <= before * 1.01
 
 
 def test_excessive_overlap_stops_the_run_and_saves_the_state(tmp_path):
@@ -96,12 +106,16 @@ def test_shipped_benchmark_scene_is_valid_and_its_time_step_allowed():
 
     from attrition.dem.benchmark import benchmark_scene
     from attrition.io.config import load_config
+    from attrition.io.settings import DemSceneSettings, section
 
     root = Path(__file__).resolve().parents[2]
-    section = load_config(root / "config" / "config.yaml")["dem"]["scene"]
-    scene, _ = benchmark_scene(section, 200)
-    assert scene.length == pytest.approx(0.2 * section["pipe_length"])
-    mass = RHO * np.pi / 6 * section["diameter"] ** 3
+    config = load_config(root / "config" / "config.yaml")
+    settings = section(config, "dem.scene", DemSceneSettings)
+    scene, insertion = benchmark_scene(settings, 200)
+    assert scene.length == pytest.approx(0.2 * settings.pipe_length)
+    assert insertion["n_particles"] == 200 and insertion["diameter"] == settings.diameter
+    assert Scene.from_settings(settings, length=scene.length) == scene
+    mass = RHO * np.pi / 6 * settings.diameter**3
     t_c, limit = time_step_limit(scene, mass)
     assert scene.time_step <= limit
     assert t_c / scene.time_step > 20  # the contact is resolved by > 20 steps

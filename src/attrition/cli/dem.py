@@ -8,7 +8,7 @@ import sys
 
 import xarray as xr
 
-from attrition.io.config import load_config
+from attrition.cli.common import add_config_source, settings_from_args
 from attrition.io.netcdf import write_dataset
 
 EQUATIONS = (
@@ -20,19 +20,20 @@ EQUATIONS = (
 def _dem_benchmark(args: argparse.Namespace) -> int:
     from attrition.dem import benchmark
 
-    config = load_config(args.config)["dem"]
-    scene_cfg = config["scene"]
-    bench = config["benchmark"]
-    particles = args.particles or bench["particles"]
-    threads = args.threads or bench["threads"]
-    steps = args.steps or bench["steps"]
+    dem = settings_from_args(args).dem
+    if dem is None or dem.benchmark is None:
+        raise SystemExit("dem-benchmark needs the settings' dem.scene and dem.benchmark sections")
+    bench = dem.benchmark
+    particles = list(args.particles if args.particles is not None else bench.particles)
+    threads = list(args.threads if args.threads is not None else bench.threads)
+    steps = args.steps if args.steps is not None else bench.steps
     results = {}
     for n in particles:
-        scene, insertion = benchmark.benchmark_scene(scene_cfg, n)
+        scene, insertion = benchmark.benchmark_scene(dem.scene, n)
         for t in threads:
             r = benchmark.throughput(
-                scene, insertion, steps=steps if t == 1 else min(steps, bench["parallel_steps"]),
-                threads=t, split_steps=bench["split_steps"], sort_every=bench["sort_every"],
+                scene, insertion, steps=steps if t == 1 else min(steps, bench.parallel_steps),
+                threads=t, split_steps=bench.split_steps, sort_every=bench.sort_every,
             )  # fmt: skip
             results[(n, t)] = r
             print(
@@ -45,13 +46,8 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
                 file=sys.stderr,
             )
     ds = benchmark.throughput_dataset(results)
-    acc = bench["accuracy"]
     if not args.skip_accuracy:
-        sweep = benchmark.accuracy_sweep(
-            restitutions=acc["restitutions"], dt_fractions=acc["dt_fractions"],
-            box_contact_times=acc["box_contact_times"], box_particles=acc["box_particles"],
-            seed=scene_cfg["seed"],
-        )  # fmt: skip
+        sweep = benchmark.accuracy_sweep(bench.accuracy, seed=dem.scene.seed)
         for f, drift in zip(sweep.dt_fraction.values, sweep.energy_drift.values, strict=True):
             errs = ", ".join(
                 f"e={e}: {v:.2e}"
@@ -70,13 +66,13 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
         "threads = 1: serial kernels; threads > 1: the per-particle pass on that many Numba "
         "threads (numba.prange), pair pass and list builds serial"
     )
-    ds.attrs["parallel_steps"] = bench["parallel_steps"]
-    ds.attrs["sort_every"] = bench["sort_every"]
+    ds.attrs["parallel_steps"] = bench.parallel_steps
+    ds.attrs["sort_every"] = bench.sort_every
     write_dataset(
         ds,
         args.out,
         title="DEM engine throughput (particle-steps per second), its split, and cost vs error",
-        config={"dem": config, "particles": particles, "threads": threads, "steps": steps},
+        config={"dem": dem, "particles": particles, "threads": threads, "steps": steps},
         equations=EQUATIONS,
     )
     return 0
@@ -92,10 +88,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "restitution error and energy drift against the time step."
         ),
     )
-    p.add_argument("--config", required=True, help="config/config.yaml (its 'dem' section)")
+    add_config_source(p, "dem (scene and benchmark)")
     p.add_argument("--out", required=True, help="netCDF file to write")
-    p.add_argument("--particles", type=int, nargs="+", help="override dem.benchmark.particles")
-    p.add_argument("--threads", type=int, nargs="+", help="override dem.benchmark.threads")
-    p.add_argument("--steps", type=int, help="override dem.benchmark.steps")
+    p.add_argument(
+        "--particles", type=int, nargs="+", default=None, help="override dem.benchmark.particles"
+    )
+    p.add_argument(
+        "--threads", type=int, nargs="+", default=None, help="override dem.benchmark.threads"
+    )
+    p.add_argument("--steps", type=int, default=None, help="override dem.benchmark.steps")
     p.add_argument("--skip-accuracy", action="store_true", help="throughput only")
     p.set_defaults(handler=_dem_benchmark)

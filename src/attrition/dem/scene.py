@@ -15,7 +15,9 @@ Geometries (z is the pipe axis, gravity usually along -z):
 
 from __future__ import annotations
 
+import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -31,6 +33,7 @@ from attrition.dem.neighbours import build_neighbour_list
 from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState
 from attrition.io.checks import positive
+from attrition.io.settings import DemSceneSettings, as_config
 
 __all__ = [
     "Scene",
@@ -122,8 +125,18 @@ class Scene:
             raise ValueError(f"gravity must be three finite numbers, got {self.gravity!r}")
 
     @classmethod
-    def from_config(cls, section: dict[str, Any], **overrides: Any) -> Scene:
-        """A scene from the ``dem.scene`` mapping of ``config/config.yaml`` (plus overrides)."""
+    def from_settings(cls, settings: DemSceneSettings, **overrides: Any) -> Scene:
+        """A scene from the typed ``dem.scene`` settings: the fields that are a scene's (the
+        others, such as ``n_particles`` or ``pipe_length``, describe the insertion and the
+        benchmark), plus ``overrides`` (``length``, walls...)."""
+        return cls.from_config(as_config(settings), **overrides)
+
+    @classmethod
+    def from_config(cls, section: Mapping[str, Any] | DemSceneSettings, **overrides: Any) -> Scene:
+        """A scene from a ``dem.scene`` mapping (or its settings, as :meth:`from_settings`),
+        plus overrides."""
+        if dataclasses.is_dataclass(section):
+            section = as_config(section)
         keys = {f.name for f in cls.__dataclass_fields__.values()}
         values = {k: v for k, v in section.items() if k in keys}
         if "gravity" in values:
