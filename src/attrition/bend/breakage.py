@@ -28,6 +28,8 @@ from typing import Final
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from attrition.io.checks import positive, positive_array
+
 __all__ = [
     "CHIP",
     "FRAGMENT",
@@ -62,23 +64,12 @@ class GhadiriParameters:
 
     def __post_init__(self) -> None:
         for name in ("chipping_speed", "fragmentation_speed", "coefficient"):
-            value = getattr(self, name)
-            if not (np.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+            positive(name, getattr(self, name))
         if self.fragmentation_speed <= self.chipping_speed:
             raise ValueError(
                 f"fragmentation_speed ({self.fragmentation_speed!r}) must exceed "
                 f"chipping_speed ({self.chipping_speed!r})"
             )
-
-
-def _positive(value: ArrayLike, name: str, allow_zero: bool = False) -> NDArray[np.float64]:
-    array = np.asarray(value, dtype=float)
-    bad = ~np.isfinite(array) | ((array < 0) if allow_zero else (array <= 0))
-    if bad.any():
-        bound = ">= 0" if allow_zero else "> 0"
-        raise ValueError(f"{name} must be finite and {bound}, got {array[bad].ravel()[0]!r}")
-    return array
 
 
 def sphere_mass(diameter: ArrayLike, density: ArrayLike) -> NDArray[np.float64]:
@@ -90,9 +81,9 @@ def chip_diameter(
     density: ArrayLike, speed: ArrayLike, diameter: ArrayLike, coefficient: float = 2e-4
 ) -> NDArray[np.float64]:
     """Eq. 19: chip diameter d_s = (c rho_s v_s^2 d_so^4)^(1/3), m."""
-    rho = _positive(density, "density")
-    v = _positive(speed, "speed", allow_zero=True)
-    d = _positive(diameter, "diameter")
+    rho = positive_array("density", density)
+    v = positive_array("speed", speed, allow_zero=True)
+    d = positive_array("diameter", diameter)
     return np.cbrt(coefficient * rho * v**2 * d**4)  # Eq. 19
 
 
@@ -102,15 +93,15 @@ def fragment_diameter(
     """Eq. 20: 2 ln(d_s / d_so) = ln(c rho_s v_s^2 d_so), i.e. d_s = d_so sqrt(c rho_s v_s^2 d_so).
 
     Diameter in m."""
-    rho = _positive(density, "density")
-    v = _positive(speed, "speed", allow_zero=True)
-    d = _positive(diameter, "diameter")
+    rho = positive_array("density", density)
+    v = positive_array("speed", speed, allow_zero=True)
+    d = positive_array("diameter", diameter)
     return d * np.sqrt(coefficient * rho * v**2 * d)  # Eq. 20
 
 
 def breakage_mode(speed: ArrayLike, parameters: GhadiriParameters) -> NDArray[np.int8]:
     """NONE below the chipping speed, CHIP up to the fragmentation speed, FRAGMENT above."""
-    v = _positive(speed, "speed", allow_zero=True)
+    v = positive_array("speed", speed, allow_zero=True)
     mode = np.full(v.shape, NONE, dtype=np.int8)
     mode[v >= parameters.chipping_speed] = CHIP
     mode[v >= parameters.fragmentation_speed] = FRAGMENT
@@ -146,9 +137,9 @@ def impact_outcome(
     ``speed`` (m/s, the normal approach speed). Mass is conserved: for each impact, the mother's
     mass before equals her mass after plus the ``attrited_mass`` of the pieces."""
     d, rho, v = np.broadcast_arrays(
-        _positive(diameter, "diameter"),
-        _positive(density, "density"),
-        _positive(speed, "speed", allow_zero=True),
+        positive_array("diameter", diameter),
+        positive_array("density", density),
+        positive_array("speed", speed, allow_zero=True),
     )
     mode = breakage_mode(v, parameters)
     c = parameters.coefficient

@@ -1,9 +1,10 @@
 """D per restitution coefficient from the bend runs (Fig. 3 of Lim & Wang 2005).
 
 :func:`fit_bend_runs` fits Eq. 3 (and the other models of :mod:`attrition.fitting`, the code
-that serves the literature stage) to W'(t) of every bend run of :mod:`attrition.bend`, and sums
-them up per restitution coefficient: the seed ensemble's mean D and spread, the D at half the
-DEM time step, the D with particle-particle impacts counted too, the paper's D and the ratios.
+that serves the literature stage, with its one builder of fit variables) to W'(t) of every bend
+run of :mod:`attrition.bend`, and sums them up per restitution coefficient: the seed ensemble's
+mean D and spread, the D at half the DEM time step, the D with particle-particle impacts counted
+too, the paper's D and the ratios.
 """
 
 from __future__ import annotations
@@ -16,6 +17,10 @@ import xarray as xr
 
 from attrition.bend.fragments import ATTRITED_FRACTION_DEFINITION
 from attrition.bend.run import paper_D
+from attrition.fitting.dataset import fit_coords, fit_variables, padded
+from attrition.fitting.fit import fit_curve
+from attrition.fitting.models import MODEL_PARAMETERS
+from attrition.io.netcdf import variable
 
 __all__ = ["fit_bend_runs"]
 
@@ -84,52 +89,36 @@ def fit_bend_runs(
     seed at half the time step and its relative change, the paper's D and the ratio mean / paper.
     A failed fit is stored as NaN with its message, never as a number.
     """
-    from attrition.fitting import fit as fitting
-
     if not runs:
         raise ValueError("no bend runs to fit")
     if "diffusion" not in models:
         raise ValueError("models must include 'diffusion' (Eq. 3, the D compared with the paper)")
     n_run = len(runs)
     n_time = max(r.sizes["time"] for r in runs)
-    par_names = [p for m in models for p in fitting.MODEL_PARAMETERS[m]]
+    par_names = [p for m in models for p in MODEL_PARAMETERS[m]]
     e = np.array([float(r.attrs["restitution"]) for r in runs])
     seed = np.array([int(r.attrs["seed"]) for r in runs], dtype=np.int64)
     variant = np.array([str(r.attrs.get("variant", "")) for r in runs], dtype=object)
-    time = np.full((n_run, n_time), np.nan)
-    observed = np.full((n_run, n_time), np.nan)
-    best = np.full((n_run, len(models), n_time), np.nan)
-    value, stderr, low, high = (np.full((n_run, len(par_names)), np.nan) for _ in range(4))
-    converged = np.zeros((n_run, len(models)), np.int8)
-    message = np.full((n_run, len(models)), "", dtype=object)
-    redchi = np.full((n_run, len(models)), np.nan)
     scalars = {k: np.full(n_run, np.nan) for k in _RUN_SCALARS}
+    fits = []
     for i, run in enumerate(runs):
-        t = run.time.values
-        y = run.attrited_fraction.values
-        n = t.size
-        time[i, :n], observed[i, :n] = t, y
         for k, v in _run_scalars(run).items():
             scalars[k][i] = v
-        for j, model in enumerate(models):
-            fit = fitting.fit_curve(
-                t,
-                y,
-                model=model,
-                confidence=confidence,
-                profile_threshold=profile_threshold,
-                source=f"bend e = {e[i]}, seed {seed[i]}{variant[i]}",
-            )
-            converged[i, j] = int(fit.converged)
-            message[i, j] = fit.message + ("; " + "; ".join(fit.warnings) if fit.warnings else "")
-            redchi[i, j] = fit.redchi
-            best[i, j, :n] = fit.best_fit
-            for name in fitting.MODEL_PARAMETERS[model]:
-                k = par_names.index(name)
-                value[i, k] = fit.values[name]
-                stderr[i, k] = fit.stderr[name]
-                low[i, k] = fit.ci_lower[name]
-                high[i, k] = fit.ci_upper[name]
+        source = f"bend e = {e[i]}, seed {seed[i]}{variant[i]}"
+        options = {"confidence": confidence, "profile_threshold": profile_threshold}
+        t, y = run.time.values, run.attrited_fraction.values
+        fits.append([fit_curve(t, y, model=m, source=source, **options) for m in models])
+    table = fit_variables(
+        fits,
+        entry="run",
+        parameters=par_names,
+        per_model=False,
+        n_point=n_time,
+        confidence=confidence,
+        value_long_name="best-fit value",
+        warnings_in_message=True,
+    )
+    value = table["value"].values
 
     restitutions = np.unique(e)
     d_index = par_names.index("D")
@@ -167,51 +156,29 @@ def fit_bend_runs(
             summary["final_attrited_fraction_pairs"][k] = np.mean(
                 scalars["final_attrited_fraction"][pairs]
             )
-    mixed = "see parameter_units"
+    time = padded([r.time.values for r in runs], n_time)
+    observed = padded([r.attrited_fraction.values for r in runs], n_time)
     data = {
-        "value": (("run", "parameter"), value, {"units": mixed, "long_name": "best-fit value"}),
-        "stderr": (("run", "parameter"), stderr, {"units": mixed, "long_name": "standard error"}),
-        "ci_lower": (
-            ("run", "parameter"),
-            low,
-            {"units": mixed, "long_name": f"lower {100 * confidence:g} % bound"},
-        ),
-        "ci_upper": (
-            ("run", "parameter"),
-            high,
-            {"units": mixed, "long_name": f"upper {100 * confidence:g} % bound"},
-        ),
-        "converged": (
-            ("run", "model"),
-            converged,
-            {"units": "1", "long_name": "fit converged (1) or not (0)", "flag_values": [0, 1]},
-        ),
-        "message": (("run", "model"), message, {"long_name": "optimiser message and warnings"}),
-        "redchi": (("run", "model"), redchi, {"units": "1", "long_name": "reduced chi-square"}),
-        "time": (("run", "point"), time, {"units": "s", "long_name": "time since the wall"}),
-        "observed": (
+        **{k: table[k] for k in ("value", "stderr", "ci_lower", "ci_upper", "converged")},
+        **{k: table[k] for k in ("message", "redchi")},
+        "time": variable(("run", "point"), time, "s", "time since the wall"),
+        "observed": variable(
             ("run", "point"),
             observed,
-            {
-                "units": "1",
-                "long_name": "attrited weight fraction W' of the run",
-                "definition": ATTRITED_FRACTION_DEFINITION,
-            },
+            "1",
+            "attrited weight fraction W' of the run",
+            definition=ATTRITED_FRACTION_DEFINITION,
         ),
-        "best_fit": (
-            ("run", "model", "point"),
-            best,
-            {"units": "1", "long_name": "best-fit W'"},
-        ),
+        "best_fit": table["best_fit"],
     }
     for k, (units, long_name) in _RUN_SCALARS.items():
-        data[k] = ("run", scalars[k], {"units": units, "long_name": long_name})
+        data[k] = variable("run", scalars[k], units, long_name)
     for k, (units, long_name) in _SUMMARY.items():
-        data[k] = ("restitution", summary[k], {"units": units, "long_name": long_name})
+        data[k] = variable("restitution", summary[k], units, long_name)
     coords = {
-        "run_restitution": ("run", e, {"units": "1", "long_name": "coefficient of restitution"}),
-        "run_seed": ("run", seed, {"units": "1", "long_name": "seed of the development run"}),
-        "run_variant": (
+        "run_restitution": variable("run", e, "1", "coefficient of restitution"),
+        "run_seed": variable("run", seed, "1", "seed of the development run"),
+        "run_variant": xr.Variable(
             "run",
             variant,
             {
@@ -219,18 +186,8 @@ def fit_bend_runs(
                 "particle-particle impacts counted too"
             },
         ),
-        "restitution": (
-            "restitution",
-            restitutions,
-            {"units": "1", "long_name": "coefficient of restitution"},
-        ),
-        "model": ("model", list(models), {"long_name": "fitted model"}),
-        "parameter": ("parameter", par_names, {"long_name": "model parameter"}),
-        "parameter_units": (
-            "parameter",
-            [fitting.PARAMETER_UNITS[p] for p in par_names],
-            {"long_name": "units of each parameter (times in s)"},
-        ),
+        "restitution": variable("restitution", restitutions, "1", "coefficient of restitution"),
+        **fit_coords(models, par_names),
     }
     return xr.Dataset(
         data,
