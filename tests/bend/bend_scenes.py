@@ -7,19 +7,39 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from attrition.bend import run as bend
 from attrition.conveying import cfd_dem
 from attrition.dem.scene import Scene, new_state
+from attrition.io.settings import BendSettings, section
 
 ROOT = Path(__file__).resolve().parents[2]
 DIAMETER = 2.8e-3
 DENSITY = 1000.0
 
 
-def settings(**overrides) -> bend.BendSettings:
-    values = {"duration": 0.004, "record_interval": 1e-3, "chunk_interval": 1e-3}
-    values.update(overrides)
-    return bend.BendSettings(**values)
+#: settings of ``bend`` held in its sub-sections, by the name the tests give them
+_NESTED = {
+    "min_piece_diameter": ("pieces", "min_diameter"),
+    "growth_time": ("pieces", "growth_time"),
+    "chipping_speed": ("ghadiri", "chipping_speed"),
+    "fragmentation_speed": ("ghadiri", "fragmentation_speed"),
+    "speed_max": ("histogram", "speed_max"),
+    "bins": ("histogram", "bins"),
+}
+
+
+def settings(**overrides) -> BendSettings:
+    """The shipped ``bend`` settings, 4 ms long in 1 ms records and chunks, with ``overrides``
+    (top-level fields, or the nested ones of :data:`_NESTED` by their short name)."""
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    bend = config["bend"]
+    bend.update(duration=0.004, record_interval=1e-3, chunk_interval=1e-3)
+    for name, value in overrides.items():
+        if name in _NESTED:
+            part, key = _NESTED[name]
+            bend[part][key] = value
+        else:
+            bend[name] = value
+    return section(config, "bend", BendSettings, source="test")
 
 
 def wall_scene(length: float = 0.05) -> Scene:

@@ -1,33 +1,36 @@
 """Bend settings: read from the config, checked at the door, and what each impacts choice counts."""
 
 import pytest
+from bend_scenes import settings, small_config
 
 from attrition.bend import run as bend
+from attrition.io.settings import BendSettings, section
 
 
 def test_unknown_choices_are_refused_with_the_choices():
     with pytest.raises(ValueError, match="impacts must be one of"):
-        bend.BendSettings(impacts="everything")
+        bend.check_settings(settings(impacts="everything"))
     with pytest.raises(ValueError, match="fragments must be one of"):
-        bend.BendSettings(fragments="dust")
-    with pytest.raises(ValueError, match="min_piece_diameter"):
-        bend.BendSettings(min_piece_diameter=0.0)
+        bend.check_settings(settings(fragments="dust"))
+    with pytest.raises(ValueError, match=r"pieces\.min_diameter .* got 0\.0"):
+        bend.check_settings(settings(min_piece_diameter=0.0))
+    with pytest.raises(ValueError, match=r"histogram\.bins"):
+        bend.check_settings(settings(bins=0))
+    with pytest.raises(ValueError, match="fragmentation_speed"):
+        bend.check_settings(settings(fragmentation_speed=3.0))
 
 
 def test_config_section_reads_into_settings():
-    from bend_scenes import small_config
-
-    settings = bend.BendSettings.from_config(small_config()["bend"])
-    assert settings.impacts == "walls" and settings.fragments == "fines"
-    assert settings.chipping_speed == 4.0 and settings.fragmentation_speed == 13.0
-    assert settings.min_piece_diameter == 5e-4 and settings.growth_time == 5e-3
+    read = section(small_config(), "bend", BendSettings)
+    bend.check_settings(read)
+    assert read.impacts == "walls" and read.fragments == "fines"
+    assert read.ghadiri.chipping_speed == 4.0 and read.ghadiri.fragmentation_speed == 13.0
+    assert read.pieces.min_diameter == 5e-4 and read.pieces.growth_time == 5e-3
 
 
 def test_each_impacts_choice_counts_its_targets():
     names = bend.TARGET_NAMES
-    assert [names[c] for c in bend.BendSettings(impacts="top_wall").targets()] == ["top"]
-    assert [names[c] for c in bend.BendSettings(impacts="walls").targets()] == [
-        "pipe", "bottom", "top",
-    ]  # fmt: skip
-    both = bend.BendSettings(impacts="walls_and_particles").targets()
+    assert [names[c] for c in bend.counted_targets("top_wall")] == ["top"]
+    assert [names[c] for c in bend.counted_targets("walls")] == ["pipe", "bottom", "top"]
+    both = bend.counted_targets("walls_and_particles")
     assert [names[c] for c in both] == ["pipe", "bottom", "top", "particle"]

@@ -1,29 +1,49 @@
 """Verbs of the bend stage (Eqs. 17-20, Fig. 3 of Lim & Wang 2005).
 
 ``attrition bend --developed results/dem/developed_e0.3_s1.nc --settings '<json>' --out X.nc``
-    the bend experiment from one developed state (:func:`attrition.bend.run_bend`).
-``attrition fit-dem results/dem/bend_*.nc --out results/fits/dem.nc``
-    Eq. 3 (and Gwyn) fitted to every bend run; D per restitution beside the paper's.
-``attrition plot-dem fig3 results/fits/dem.nc --out fig3.png``
-``attrition plot-dem gwyn-comparison-all results/fits/dem.nc --literature
-results/fits/literature.nc --out gwyn_comparison_all.png``
+    the bend experiment from one developed state (:func:`attrition.bend.run.run_bend`); the
+    settings hold ``dem.scene``, ``gas`` and ``bend``.
+``attrition fit-bend results/dem/bend_*.nc --settings '{"bend": {"fit": ...}}' --out F.nc``
+    Eq. 3 (and Gwyn) fitted to every bend run; D per restitution beside the paper's
+    (--model, --confidence, --profile-threshold override the settings by hand).
+``attrition plot-bend fig3 F.nc --settings '{"bend": {"figures": ...}}' --out fig3.png``
+``attrition plot-bend gwyn-comparison-all F.nc --literature results/fits/literature.nc
+--out gwyn_comparison_all.png``
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
+from typing import TypeVar
 
-from attrition.bend import fits as bend_fits
-from attrition.bend import run as bend
-from attrition.cli.common import add_config_source, add_fit_options, config_from_args
+from attrition.bend.fits import fit_bend_runs
+from attrition.bend.run import BEND_EQUATIONS, VARIANTS, run_bend
+from attrition.cli.common import add_config_source, settings_from_args
+from attrition.fitting.models import MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
+from attrition.io.settings import FigureSettings, FitSettings, section
+
+T = TypeVar("T")
+
+
+def _bend_part(args: argparse.Namespace, name: str, cls: type[T]) -> T:
+    """``bend.<name>`` of the configuration source. A partial ``--settings`` such as
+    ``{"bend": {"fit": ...}}`` is read at that path only: :class:`BendSettings` needs its run
+    fields, so it cannot go through the whole-study settings."""
+    if args.settings:
+        return section(json.loads(args.settings), f"bend.{name}", cls, source="--settings")
+    part = getattr(settings_from_args(args).bend, name)
+    if part is None:
+        raise ValueError(f"the configuration has no bend.{name} section")
+    return part
 
 
 def _bend(args: argparse.Namespace) -> int:
-    config = config_from_args(args)
-    settings = bend.BendSettings.from_config(config["bend"])
+    study = settings_from_args(args)
+    settings = study.bend
     developed = read_dataset(args.developed)
     print(
         f"bend: from {args.developed} (e = {developed.attrs['restitution']}, seed "
@@ -31,15 +51,22 @@ def _bend(args: argparse.Namespace) -> int:
         f"pieces as {settings.fragments}",
         file=sys.stderr,
     )
-    ds = bend.run_bend(developed, config, settings, time_step=args.time_step, variant=args.variant)
+    ds = run_bend(
+        developed,
+        settings,
+        study.dem.scene,
+        study.gas,
+        time_step=args.time_step,
+        variant=args.variant,
+    )
     top = ds.sel(target="top")
     print(
         f"bend: {ds.attrs['wall_seconds']:.1f} s wall; W'(end) = "
         f"{float(ds.attrited_fraction[-1]):.4g}, {int(ds.pieces_formed[-1])} pieces "
         f"({int(ds.chipping_events[-1])} chips, {int(ds.fragmentation_events[-1])} "
         f"fragmentations); top wall: {int(top.impacts_logged)} impacts, "
-        f"{int(top.impacts_above_chipping_speed)} at >= {settings.chipping_speed} m/s, largest "
-        f"{float(top.largest_impact_speed):.3g} m/s; mass balance error "
+        f"{int(top.impacts_above_chipping_speed)} at >= {settings.ghadiri.chipping_speed} m/s, "
+        f"largest {float(top.largest_impact_speed):.3g} m/s; mass balance error "
         f"{ds.attrs['dem_mass_balance_error']:.2g}",
         file=sys.stderr,
     )
@@ -53,11 +80,11 @@ def _bend(args: argparse.Namespace) -> int:
         config={
             "developed": str(args.developed),
             "developed_config_sha256": developed.attrs.get("config_sha256", ""),
-            "dem": config["dem"]["scene"],
-            "gas": config["gas"],
-            "bend": config["bend"],
+            "dem": study.dem.scene,
+            "gas": study.gas,
+            "bend": settings,
         },
-        equations=bend.BEND_EQUATIONS,
+        equations=BEND_EQUATIONS,
     )
     return 0
 
@@ -96,22 +123,29 @@ def fit_table(fits) -> str:
     return "\n".join(lines)
 
 
-def _fit_dem(args: argparse.Namespace) -> int:
+def _fit_bend(args: argparse.Namespace) -> int:
+    settings = _bend_part(args, "fit", FitSettings)
+    models = tuple(args.model if args.model is not None else settings.models)
+    options = {
+        "confidence": settings.confidence if args.confidence is None else args.confidence,
+        "profile_threshold": (
+            settings.profile_threshold if args.profile_threshold is None else args.profile_threshold
+        ),
+    }
     runs = [read_dataset(p) for p in args.inputs]
-    options = {"confidence": args.confidence, "profile_threshold": args.profile_threshold}
-    fits = bend_fits.fit_bend_runs(runs, models=tuple(args.model), **options)
+    fits = fit_bend_runs(runs, models=models, **options)
     print(fit_table(fits))
     write_dataset(
         fits,
         args.out,
         title="Attrition diffusivity D of the bend experiments (Eq. 3 fits) beside Fig. 3's",
-        config={"inputs": [str(p) for p in args.inputs], "models": list(args.model), **options},
+        config={"inputs": [str(p) for p in args.inputs], "models": list(models), **options},
         equations=("Eq. 3 (attrited fraction W', exact)", "Gwyn (1969) W' = K t^m"),
     )
     return 0
 
 
-def _plot_dem(args: argparse.Namespace) -> int:
+def _plot_bend(args: argparse.Namespace) -> int:
     from attrition.figures import bend as figures
 
     fits = read_dataset(args.input)
@@ -121,19 +155,18 @@ def _plot_dem(args: argparse.Namespace) -> int:
         if args.literature is None:
             raise ValueError("gwyn-comparison-all needs --literature results/fits/literature.nc")
         figure = figures.gwyn_comparison_all(read_dataset(args.literature), fits)
+    dpi = args.dpi if args.dpi is not None else _bend_part(args, "figures", FigureSettings).dpi
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(args.out, dpi=args.dpi)
+    figure.savefig(args.out, dpi=dpi)
     return 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    from attrition.fitting import fit as fitting
-
     run = subparsers.add_parser(
         "bend", help="the bend experiment: a wall imposed on a developed state, Eqs. 19-20"
     )
     run.add_argument("--developed", type=Path, required=True, help="a file of `attrition develop`")
-    add_config_source(run, "dem, gas and bend")
+    add_config_source(run, "dem.scene, gas and bend")
     run.add_argument(
         "--time-step",
         type=float,
@@ -142,7 +175,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     run.add_argument(
         "--variant",
-        choices=bend.VARIANTS,
+        choices=VARIANTS,
         default=None,
         help="label of the run for the fits (default: from the time step)",
     )
@@ -150,22 +183,39 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     run.set_defaults(handler=_bend)
 
     fit = subparsers.add_parser(
-        "fit-dem", help="fit Eq. 3 to every bend run; D per restitution beside the paper's"
+        "fit-bend", help="fit Eq. 3 to every bend run; D per restitution beside the paper's"
     )
     fit.add_argument("inputs", type=Path, nargs="+", help="bend files of `attrition bend`")
-    add_fit_options(
-        fit,
-        models=fitting.MODEL_NAMES,
-        default=["diffusion", "gwyn"],
-        help="models to fit (diffusion is required)",
+    add_config_source(fit, "bend.fit")
+    fit.add_argument(
+        "--model",
+        nargs="+",
+        choices=list(MODEL_NAMES),
+        default=None,
+        help="models to fit, diffusion required (default: bend.fit.models)",
+    )
+    fit.add_argument(
+        "--confidence", type=float, default=None, help="confidence level (default: settings)"
+    )
+    fit.add_argument(
+        "--profile-threshold",
+        type=float,
+        default=None,
+        help="relative half-width of the covariance interval above which lmfit's "
+        "profile-likelihood conf_interval is used instead (default: settings)",
     )
     fit.add_argument("--out", type=Path, required=True, help="netCDF file to write")
-    fit.set_defaults(handler=_fit_dem)
+    fit.set_defaults(handler=_fit_bend)
 
-    plot = subparsers.add_parser("plot-dem", help="draw Fig. 3 or the collapse beside literature")
+    plot = subparsers.add_parser(
+        "plot-bend", help="draw Fig. 3 or the bend runs' collapse beside the literature"
+    )
     plot.add_argument("figure", choices=["fig3", "gwyn-comparison-all"])
-    plot.add_argument("input", type=Path, help="results/fits/dem.nc")
-    plot.add_argument("--literature", type=Path, default=None, help="results/fits/literature.nc")
+    plot.add_argument("input", type=Path, help="the bend fits file of `attrition fit-bend`")
+    plot.add_argument(
+        "--literature", type=Path, default=None, help="the literature fits (gwyn-comparison-all)"
+    )
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    plot.add_argument("--dpi", type=int, default=150)
-    plot.set_defaults(handler=_plot_dem)
+    plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    add_config_source(plot, "bend.figures")
+    plot.set_defaults(handler=_plot_bend)

@@ -1,8 +1,9 @@
 """Figures of the bend stage: Fig. 3 of Lim & Wang (2005) from this pipeline's own simulations,
-and the DEM runs on the master curve beside the literature series.
+and the bend runs on the master curve beside the literature series.
 
-Functions of the fits Dataset ``results/fits/dem.nc`` (:func:`attrition.bend_fits.fit_bend_runs`)
-that return a :class:`matplotlib.figure.Figure` (no pyplot state).
+Functions of the bend fits Dataset (``attrition fit-bend``,
+:func:`attrition.bend.fits.fit_bend_runs`) that return a :class:`matplotlib.figure.Figure` (no
+pyplot state).
 """
 
 from __future__ import annotations
