@@ -5,15 +5,15 @@ import numpy as np
 import pytest
 from bend_scenes import DENSITY, settings, shot
 
-from attrition.bend import run as bend
 from attrition.bend.fragments import attrited_fraction_series
+from attrition.bend.run import run_bend_state
 
 
 @pytest.fixture(scope="module")
 def many():
     speeds = np.random.default_rng(5).uniform(1.0, 18.0, size=30)
     state, scene = shot(speeds, seed=3)
-    return bend.run_bend_state(state, scene, settings(duration=0.006), density=DENSITY)
+    return run_bend_state(state, scene, settings(duration=0.006), density=DENSITY)
 
 
 def test_attrited_fraction_never_decreases_and_stays_at_most_one(many):

@@ -3,34 +3,34 @@
 import pytest
 from bend_scenes import settings, small_config
 
-from attrition.bend import run as bend
+from attrition.bend import run as bend_run
 from attrition.io.settings import BendSettings, section
 
 
 def test_unknown_choices_are_refused_with_the_choices():
     with pytest.raises(ValueError, match="impacts must be one of"):
-        bend.check_settings(settings(impacts="everything"))
+        bend_run.check_settings(settings(impacts="everything"))
     with pytest.raises(ValueError, match="fragments must be one of"):
-        bend.check_settings(settings(fragments="dust"))
+        bend_run.check_settings(settings(fragments="dust"))
     with pytest.raises(ValueError, match=r"pieces\.min_diameter .* got 0\.0"):
-        bend.check_settings(settings(min_piece_diameter=0.0))
+        bend_run.check_settings(settings(min_piece_diameter=0.0))
     with pytest.raises(ValueError, match=r"histogram\.bins"):
-        bend.check_settings(settings(bins=0))
+        bend_run.check_settings(settings(bins=0))
     with pytest.raises(ValueError, match="fragmentation_speed"):
-        bend.check_settings(settings(fragmentation_speed=3.0))
+        bend_run.check_settings(settings(fragmentation_speed=3.0))
 
 
 def test_config_section_reads_into_settings():
     read = section(small_config(), "bend", BendSettings)
-    bend.check_settings(read)
+    bend_run.check_settings(read)
     assert read.impacts == "walls" and read.fragments == "fines"
     assert read.ghadiri.chipping_speed == 4.0 and read.ghadiri.fragmentation_speed == 13.0
     assert read.pieces.min_diameter == 5e-4 and read.pieces.growth_time == 5e-3
 
 
 def test_each_impacts_choice_counts_its_targets():
-    names = bend.TARGET_NAMES
-    assert [names[c] for c in bend.counted_targets("top_wall")] == ["top"]
-    assert [names[c] for c in bend.counted_targets("walls")] == ["pipe", "bottom", "top"]
-    both = bend.counted_targets("walls_and_particles")
+    names = bend_run.TARGET_NAMES
+    assert [names[c] for c in bend_run.counted_targets("top_wall")] == ["top"]
+    assert [names[c] for c in bend_run.counted_targets("walls")] == ["pipe", "bottom", "top"]
+    both = bend_run.counted_targets("walls_and_particles")
     assert [names[c] for c in both] == ["pipe", "bottom", "top", "particle"]

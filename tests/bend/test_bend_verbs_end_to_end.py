@@ -1,4 +1,4 @@
-"""A short, small bend through the verbs the rules call: develop -> bend -> fit-dem -> plot-dem,
+"""A short, small bend through the verbs the rules call: develop -> bend -> fit-bend -> plot-bend,
 on the conveying tests' small scene (0.2 m pipe, 100 particles, with gas)."""
 
 import json
@@ -6,9 +6,13 @@ import json
 import numpy as np
 import pytest
 from bend_scenes import small_config
+from matplotlib.image import imread
 
 from attrition.cli import main
+from attrition.figures.bend import figure_3
 from attrition.io.netcdf import read_dataset
+
+DPI = 40
 
 
 @pytest.fixture(scope="module")
@@ -26,11 +30,13 @@ def outputs(tmp_path_factory):
     config["bend"]["impacts"] = "walls_and_particles"
     assert main(["bend", "--developed", str(developed), "--settings", json.dumps(config),
                  "--variant", "_pairs", "--out", str(paired)]) == 0  # fmt: skip
-    fits = where / "dem.nc"
-    assert main(["fit-dem", str(bent), str(paired), "--model", "diffusion", "gwyn",
+    fits = where / "bend_fits.nc"
+    fit = {"bend": {"fit": {**config["bend"]["fit"], "models": ["diffusion", "gwyn"]}}}
+    assert main(["fit-bend", str(bent), str(paired), "--settings", json.dumps(fit),
                  "--out", str(fits)]) == 0  # fmt: skip
     figure = where / "fig3.png"
-    assert main(["plot-dem", "fig3", str(fits), "--out", str(figure), "--dpi", "40"]) == 0
+    dpi = json.dumps({"bend": {"figures": {"dpi": DPI}}})
+    assert main(["plot-bend", "fig3", str(fits), "--settings", dpi, "--out", str(figure)]) == 0
     return read_dataset(bent), read_dataset(fits), figure, read_dataset(paired)
 
 
@@ -57,6 +63,12 @@ def test_fits_hold_D_or_say_they_failed(outputs):
     assert (ok == 1 and np.isfinite(D) and D > 0) or (ok == 0 and np.isnan(D))
     assert float(fits.paper_D.sel(restitution=0.3)) == 1.22e-2
     assert figure.stat().st_size > 0
+    image = imread(figure)
+    width, height = figure_3(fits).get_size_inches() * DPI  # the dpi of the settings
+    assert image.shape[:2] == (round(height), round(width))
+    rgb = image[..., :3].reshape(-1, 3)
+    assert len(np.unique(rgb, axis=0)) > 10  # drawn, not one flat colour
+    assert np.mean(np.any(rgb < 0.9, axis=1)) > 0.01  # ink on more than 1 % of the pixels
 
 
 def test_pair_run_counts_particle_impacts_and_the_fits_keep_it_apart(outputs):

@@ -5,12 +5,12 @@ import numpy as np
 from bend_scenes import DENSITY, settings, shot
 
 from attrition.bend import fits as bend_fits
-from attrition.bend import run as bend
+from attrition.bend.run import run_bend_state
 
 
 def test_no_attrition_gives_a_failed_fit_not_a_number():
     state, scene = shot([3.0, 2.0])
-    run = bend.run_bend_state(
+    run = run_bend_state(
         state, scene, settings(), density=DENSITY,
         attrs={"restitution": 0.06, "seed": 1, "variant": ""},
     )  # fmt: skip

@@ -7,12 +7,12 @@ import pytest
 from bend_scenes import DENSITY, DIAMETER, head_on_pair, settings
 
 from attrition.bend import breakage
-from attrition.bend import run as bend
+from attrition.bend.run import run_bend_state
 
 
 def run(impacts: str, relative_speed: float = 6.0):
     state, scene = head_on_pair(relative_speed)
-    return bend.run_bend_state(state, scene, settings(impacts=impacts), density=DENSITY)
+    return run_bend_state(state, scene, settings(impacts=impacts), density=DENSITY)
 
 
 def test_head_on_pair_chips_both_particles_at_the_relative_speed():

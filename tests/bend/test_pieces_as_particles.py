@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 from bend_scenes import DENSITY, DIAMETER, settings, shot
 
-from attrition.bend import run as bend
+from attrition.bend.run import run_bend_state
 
 
 def run(speeds, **overrides):
     state, scene = shot(speeds)
     options = {"fragments": "particles", "growth_time": 1e-3, **overrides}
-    ds = bend.run_bend_state(state, scene, settings(**options), density=DENSITY)
+    ds = run_bend_state(state, scene, settings(**options), density=DENSITY)
     return ds, scene
 
 
@@ -78,7 +78,7 @@ def test_pair_impact_chips_enter_the_flow_and_impacts_on_pieces_do_not_count():
 
     state, scene = head_on_pair(6.0)
     options = {"fragments": "particles", "growth_time": 1e-3, "impacts": "walls_and_particles"}
-    ds = bend.run_bend_state(state, scene, settings(**options), density=DENSITY)
+    ds = run_bend_state(state, scene, settings(**options), density=DENSITY)
     assert ds.sizes["piece"] == 2 and int(ds.attrs["pieces_inserted"]) == 2
     assert ds.sizes["particle"] == 4  # two mothers, two chips
     initial = float(ds.attrs["initial_mass"])

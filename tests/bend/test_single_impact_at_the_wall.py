@@ -9,12 +9,12 @@ import pytest
 from bend_scenes import DENSITY, DIAMETER, settings, shot
 
 from attrition.bend import breakage
-from attrition.bend import run as bend
+from attrition.bend.run import run_bend_state
 
 
 def run(speed):
     state, scene = shot([speed])
-    ds = bend.run_bend_state(state, scene, settings(), density=DENSITY)
+    ds = run_bend_state(state, scene, settings(), density=DENSITY)
     return ds, state
 
 

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from attrition.fitting import fit as fitting
+from attrition import fitting
 from attrition.model import attrited_fraction, first_order
 
 SPANS = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)  # D * t_max

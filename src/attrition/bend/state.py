@@ -33,6 +33,7 @@ from attrition.bend import breakage, pieces
 from attrition.bend.fragments import FinesTally
 from attrition.conveying import cfd_dem
 from attrition.dem import engine
+from attrition.dem.scene import Scene
 from attrition.io.settings import BendSettings
 
 __all__ = [
@@ -184,7 +185,8 @@ class BendRun:
     smallest_inserted: float = math.inf
 
     @property
-    def dem_scene(self):
+    def dem_scene(self) -> Scene:
+        """The DEM part of the bend scene (at the current time step)."""
         return self.scene.particles
 
     def tally_index(self) -> tuple[np.ndarray, np.ndarray]:
@@ -296,7 +298,9 @@ def _struck(got: dict[str, np.ndarray], hot: np.ndarray):
     return struck[order], other[order], when[order], speed[order], target[order]
 
 
-def apply_impacts(run: BendRun, got: dict[str, np.ndarray]):
+def apply_impacts(
+    run: BendRun, got: dict[str, np.ndarray]
+) -> tuple[np.ndarray | None, pieces.NewPieces | None]:
     """Apply the counted impacts of ``got`` at or above the chipping speed (Eqs. 19-20).
 
     Chipped particles shrink in place (their mass kept with the chip in the tally); returns
@@ -367,7 +371,7 @@ def _rescaled_scene(
     return cfd_dem.CoupledScene(dem_scene, scene.gas, interval)
 
 
-def insert_pieces(run: BendRun, new_pieces) -> None:
+def insert_pieces(run: BendRun, new_pieces: pieces.NewPieces | None) -> None:
     """Add the placed pieces (None or none: nothing) as DEM particles at their start size,
     growing; renew the drag; shorten the DEM time step for the lightest piece so far."""
     if new_pieces is None or not new_pieces.count:
