@@ -1,30 +1,57 @@
 """Verbs of the conveying stage: ``develop`` (the periodic CFD-DEM development run) and
-``coupled-benchmark`` (its cost and error)."""
+``coupled-benchmark`` (its cost and error).
+
+``attrition develop --settings {dem.scene, gas, conveying.development} --restitution E --seed S
+--checkpoint CK.nc --out F`` (the checkpoint is deleted after a successful run) and
+``attrition coupled-benchmark --settings {dem.scene, gas, conveying.benchmark} --out F``; either
+takes ``--config FILE`` instead of ``--settings``.
+"""
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
-from attrition.cli.common import add_config_source, config_from_args
-from attrition.conveying import development as conveying
+from attrition.cli.common import add_config_source, settings_from_args
+from attrition.conveying import development
 from attrition.io.netcdf import write_dataset
+from attrition.io.settings import SettingsError, StudySettings
+
+
+def _sections(settings: StudySettings, part: str):
+    """(dem.scene, gas without its benchmark, conveying.<part>) of ``settings``, or an error
+    naming what is missing."""
+    conveying = settings.conveying
+    missing = [
+        name
+        for name, value in (
+            ("dem.scene", settings.dem),
+            ("gas", settings.gas),
+            (f"conveying.{part}", getattr(conveying, part) if conveying else None),
+        )
+        if value is None
+    ]
+    if missing:
+        raise SettingsError(f"the settings lack {', '.join(missing)}")
+    gas = dataclasses.replace(settings.gas, benchmark=None)
+    return settings.dem.scene, gas, getattr(conveying, part)
 
 
 def _develop(args: argparse.Namespace) -> int:
-    config = config_from_args(args)
-    settings = conveying.DevelopmentSettings.from_config(config["conveying"]["development"])
+    scene, gas, settings = _sections(settings_from_args(args), "development")
     print(
         f"develop: e = {args.restitution}, seed = {args.seed}, {settings.duration} s, "
-        f"time step {args.time_step or config['dem']['scene']['time_step']} s",
+        f"time step {args.time_step or scene.time_step} s",
         file=sys.stderr,
     )
-    ds = conveying.develop(
-        config,
+    ds = development.develop(
+        scene,
+        gas,
+        settings,
         restitution=args.restitution,
         seed=args.seed,
-        settings=settings,
         time_step=args.time_step,
         checkpoint=args.checkpoint,
     )
@@ -44,11 +71,11 @@ def _develop(args: argparse.Namespace) -> int:
             "restitution": args.restitution,
             "seed": args.seed,
             "time_step": ds.attrs["time_step"],
-            "dem": config["dem"]["scene"],
-            "gas": config["gas"],
-            "development": config["conveying"]["development"],
+            "dem": {"scene": scene},
+            "gas": gas,
+            "conveying": {"development": settings},
         },
-        equations=conveying.DEVELOPMENT_EQUATIONS,
+        equations=development.DEVELOPMENT_EQUATIONS,
     )
     if args.checkpoint is not None:
         Path(args.checkpoint).unlink(missing_ok=True)
@@ -58,9 +85,8 @@ def _develop(args: argparse.Namespace) -> int:
 def _coupled_benchmark(args: argparse.Namespace) -> int:
     from attrition.conveying.benchmark import coupled_benchmark
 
-    config = config_from_args(args)
-    settings = config["conveying"]["benchmark"]
-    ds = coupled_benchmark(config, **settings)
+    scene, gas, settings = _sections(settings_from_args(args), "benchmark")
+    ds = coupled_benchmark(scene, gas, settings)
     for n in ds.threads.values:
         row = ds.sel(threads=n)
         print(
@@ -73,8 +99,8 @@ def _coupled_benchmark(args: argparse.Namespace) -> int:
         ds,
         args.out,
         title="Cost and error of the coupled CFD-DEM step",
-        config={"benchmark": settings, "dem": config["dem"]["scene"], "gas": config["gas"]},
-        equations=conveying.DEVELOPMENT_EQUATIONS,
+        config={"dem": {"scene": scene}, "gas": gas, "conveying": {"benchmark": settings}},
+        equations=development.DEVELOPMENT_EQUATIONS,
     )
     return 0
 
@@ -83,17 +109,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     develop = subparsers.add_parser(
         "develop", help="run the periodic CFD-DEM conveying scene until it is developed"
     )
-    add_config_source(develop, "dem, gas and conveying")
+    add_config_source(develop, "dem.scene, gas (without gas.benchmark), conveying.development")
     develop.add_argument("--restitution", type=float, required=True, help="e, both contacts")
     develop.add_argument("--seed", type=int, required=True, help="seed of the insertion")
-    develop.add_argument("--time-step", type=float, default=None, help="DEM time step, s")
-    develop.add_argument("--checkpoint", type=Path, default=None, help="checkpoint file")
+    develop.add_argument(
+        "--time-step", type=float, default=None, help="DEM time step, s (default: the settings')"
+    )
+    develop.add_argument(
+        "--checkpoint", type=Path, default=None, help="checkpoint file (deleted on success)"
+    )
     develop.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     develop.set_defaults(handler=_develop)
 
     bench = subparsers.add_parser(
         "coupled-benchmark", help="cost and error of the coupled CFD-DEM step"
     )
-    add_config_source(bench, "dem, gas and conveying")
+    add_config_source(bench, "dem.scene, gas (without gas.benchmark), conveying.benchmark")
     bench.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     bench.set_defaults(handler=_coupled_benchmark)

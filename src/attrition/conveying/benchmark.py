@@ -6,28 +6,41 @@
 * error: the mean slip velocity and mean pressure gradient over the same simulated window from
   the same initial state, for coarser gas grids and longer coupling intervals, against the
   finest configuration (the reference), beside each one's run time.
+
+The scene is the ``dem.scene`` and ``gas`` settings' (Eqs. 4-16), the cases the
+``conveying.benchmark`` settings' (:class:`attrition.io.settings.ConveyingBenchmarkSettings`).
 """
 
 from __future__ import annotations
 
-import copy
+import dataclasses
 import time
-from collections.abc import Sequence
-from typing import Any
 
 import numba
 import numpy as np
 import xarray as xr
 
 from attrition.conveying import cfd_dem
-from attrition.conveying import development as conveying
+from attrition.conveying.development import coupled_scene, flow_diagnostics, initial_state
+from attrition.io.netcdf import variable
+from attrition.io.settings import ConveyingBenchmarkSettings, DemSceneSettings, GasSettings
 
 __all__ = ["coupled_benchmark"]
 
+RESTITUTION = 0.3
+"""Coefficient of restitution of both contacts in every benchmark run (the paper's middle case)."""
 
-def _run(config: dict[str, Any], *, seed: int, duration: float, threads: int) -> dict[str, float]:
-    scene = conveying.coupled_scene(config, restitution=0.3)
-    state = conveying.initial_state(config, scene, seed=seed)
+
+def _run(
+    scene_settings: DemSceneSettings,
+    gas: GasSettings,
+    *,
+    seed: int,
+    duration: float,
+    threads: int,
+) -> dict[str, float]:
+    scene = coupled_scene(scene_settings, gas, restitution=RESTITUTION)
+    state = initial_state(scene_settings, scene, seed=seed)
     warm = cfd_dem.advance(state, scene, n_steps=scene.interval, parallel=threads > 1)
     numba.set_num_threads(threads)
     timers: dict[str, float] = {}
@@ -39,7 +52,7 @@ def _run(config: dict[str, Any], *, seed: int, duration: float, threads: int) ->
         state = cfd_dem.advance(
             state, scene, n_steps=scene.interval, timers=timers, parallel=threads > 1
         )
-        row = conveying.flow_diagnostics(scene, state)
+        row = flow_diagnostics(scene, state)
         slip.append(row["slip_velocity"])
         gradient.append(row["pressure_gradient"])
     wall = time.perf_counter() - start
@@ -54,48 +67,53 @@ def _run(config: dict[str, Any], *, seed: int, duration: float, threads: int) ->
     }
 
 
+def _variant(gas: GasSettings, across: int, axial: int, interval: int) -> GasSettings:
+    """``gas`` on another grid and coupling interval."""
+    return dataclasses.replace(
+        gas,
+        grid=dataclasses.replace(gas.grid, cells_across=int(across), axial_cells=int(axial)),
+        coupling=dataclasses.replace(gas.coupling, interval=int(interval)),
+    )
+
+
 def coupled_benchmark(
-    config: dict[str, Any],
-    *,
-    seed: int,
-    cost_duration: float,
-    threads: Sequence[int],
-    error_duration: float,
-    grids: Sequence[Sequence[int]],
-    intervals: Sequence[int],
+    scene: DemSceneSettings, gas: GasSettings, settings: ConveyingBenchmarkSettings
 ) -> xr.Dataset:
     """Cost split per thread count, and error against the finest grid and shortest interval.
 
-    ``grids`` are (cells_across, axial_cells) pairs; the first grid and first interval in the
-    lists are the reference (finest); every grid runs at the first interval and every interval
-    on the configured grid.
+    ``settings.grids`` are (cells_across, axial_cells) pairs; the first grid and first interval
+    in the lists are the reference (finest); every grid runs at the first interval and every
+    interval on the configured grid. Runs start from the insertion of ``settings.seed``.
     """
+    seed = settings.seed
     available = numba.config.NUMBA_NUM_THREADS
     cost = [
-        _run(config, seed=seed, duration=cost_duration, threads=min(n, available)) for n in threads
+        _run(scene, gas, seed=seed, duration=settings.cost_duration, threads=min(n, available))
+        for n in settings.threads
     ]
     numba.set_num_threads(1)
 
-    cases = [(tuple(g), int(intervals[0])) for g in grids]
-    configured = (config["gas"]["grid"]["cells_across"], config["gas"]["grid"]["axial_cells"])
-    cases += [(configured, int(n)) for n in intervals[1:]]
-    results = []
-    for (across, axial), interval in cases:
-        variant = copy.deepcopy(config)
-        variant["gas"]["grid"].update(cells_across=int(across), axial_cells=int(axial))
-        variant["gas"]["coupling"]["interval"] = interval
-        results.append(_run(variant, seed=seed, duration=error_duration, threads=1))
+    cases = [(tuple(g), int(settings.intervals[0])) for g in settings.grids]
+    configured = (gas.grid.cells_across, gas.grid.axial_cells)
+    cases += [(configured, int(n)) for n in settings.intervals[1:]]
+    results = [
+        _run(
+            scene,
+            _variant(gas, across, axial, interval),
+            seed=seed,
+            duration=settings.error_duration,
+            threads=1,
+        )
+        for (across, axial), interval in cases
+    ]
     reference = results[0]
 
     def column(rows, key):
         return np.array([row[key] for row in rows])
 
-    per_s = {"units": "s", "long_name": ""}
     cost_vars = {
-        f"cost_{part}": (
-            "threads",
-            column(cost, key),
-            {**per_s, "long_name": f"wall seconds per simulated second: {label}"},
+        f"cost_{part}": variable(
+            "threads", column(cost, key), "s", f"wall seconds per simulated second: {label}"
         )
         for part, key, label in (
             ("total", "wall_per_simulated_second", "whole coupled step"),
@@ -105,60 +123,56 @@ def coupled_benchmark(
         )
     }
     error_vars = {
-        "case_run_time": (
+        "case_run_time": variable(
             "case",
             column(results, "wall_per_simulated_second"),
-            {**per_s, "long_name": "wall seconds per simulated second"},
+            "s",
+            "wall seconds per simulated second",
         ),
-        "slip_velocity": (
+        "slip_velocity": variable(
             "case",
             column(results, "slip_velocity"),
-            {"units": "m s-1", "long_name": "mean slip velocity over the window"},
+            "m s-1",
+            "mean slip velocity over the window",
         ),
-        "pressure_gradient": (
+        "pressure_gradient": variable(
             "case",
             column(results, "pressure_gradient"),
-            {"units": "Pa m-1", "long_name": "mean pressure gradient over the window"},
+            "Pa m-1",
+            "mean pressure gradient over the window",
         ),
-        "slip_velocity_error": (
+        "slip_velocity_error": variable(
             "case",
             np.abs(column(results, "slip_velocity") / reference["slip_velocity"] - 1),
-            {"units": "1", "long_name": "relative error of the slip velocity (vs case 0)"},
+            "1",
+            "relative error of the slip velocity (vs case 0)",
         ),
-        "pressure_gradient_error": (
+        "pressure_gradient_error": variable(
             "case",
             np.abs(column(results, "pressure_gradient") / reference["pressure_gradient"] - 1),
-            {"units": "1", "long_name": "relative error of the pressure gradient (vs case 0)"},
+            "1",
+            "relative error of the pressure gradient (vs case 0)",
         ),
     }
+    threads = np.array([min(n, available) for n in settings.threads])
     return xr.Dataset(
         {**cost_vars, **error_vars},
         coords={
-            "threads": (
-                "threads",
-                np.array([min(n, available) for n in threads]),
-                {"units": "1", "long_name": "Numba threads"},
+            "threads": variable("threads", threads, "1", "Numba threads"),
+            "case": variable("case", np.arange(len(cases)), "1", "case"),
+            "cells_across": variable(
+                "case", np.array([c[0][0] for c in cases]), "1", "gas cells across the pipe"
             ),
-            "case": ("case", np.arange(len(cases)), {"units": "1", "long_name": "case"}),
-            "cells_across": (
-                "case",
-                np.array([c[0][0] for c in cases]),
-                {"units": "1", "long_name": "gas cells across the pipe"},
+            "axial_cells": variable(
+                "case", np.array([c[0][1] for c in cases]), "1", "gas cells along the pipe"
             ),
-            "axial_cells": (
-                "case",
-                np.array([c[0][1] for c in cases]),
-                {"units": "1", "long_name": "gas cells along the pipe"},
-            ),
-            "coupling_interval": (
-                "case",
-                np.array([c[1] for c in cases]),
-                {"units": "1", "long_name": "DEM steps per gas step"},
+            "coupling_interval": variable(
+                "case", np.array([c[1] for c in cases]), "1", "DEM steps per gas step"
             ),
         },
         attrs={
-            "cost_duration": cost_duration,
-            "error_duration": error_duration,
+            "cost_duration": settings.cost_duration,
+            "error_duration": settings.error_duration,
             "comment": "case 0 (finest grid, shortest interval) is the reference; errors are "
             "relative to it over the same window from the same initial state",
         },

@@ -17,6 +17,7 @@ from attrition.conveying.cfd_dem import CoupledState
 from attrition.dem.state import state_arrays, state_from_arrays
 from attrition.gas.grid import PipeGrid
 from attrition.gas.io import gas_state_dataset, gas_state_from_dataset
+from attrition.io.netcdf import variable
 
 __all__ = ["coupled_state_dataset", "coupled_state_from_dataset"]
 
@@ -81,9 +82,7 @@ def coupled_state_dataset(state: CoupledState, grid: PipeGrid | None) -> xr.Data
         raise ValueError(f"particle state arrays without units here: {', '.join(unknown)}")
     for name, value in flat.items():
         units, long_name = _UNITS[name]
-        variables[PREFIX + name] = xr.DataArray(
-            value, dims=_DIMS.get(name, ()), attrs={"units": units, "long_name": long_name}
-        )
+        variables[PREFIX + name] = variable(_DIMS.get(name, ()), value, units, long_name)
     ds = xr.Dataset(variables)
     if state.gas is not None and grid is not None:
         ds = ds.merge(gas_state_dataset(grid, state.gas))

@@ -5,10 +5,13 @@ along the pipe (a particle leaving the top re-enters at the bottom with the same
 radial position), run until the flow is fully developed. The developed state starts every bend
 experiment (:mod:`attrition.bend`).
 
-:func:`coupled_scene` builds the coupled scene from the ``dem`` and ``gas`` sections of the
-configuration; :func:`develop` runs it, recording flow diagnostics, checkpointing as it goes (a
-killed run resumes from its last checkpoint) and returning a Dataset that holds the diagnostics,
-the radial profiles at the end and the whole final state (:mod:`attrition.checkpoint`).
+:func:`coupled_scene` builds the coupled scene from the ``dem.scene`` and ``gas`` settings
+(:class:`attrition.io.settings.DemSceneSettings`, :class:`attrition.io.settings.GasSettings`);
+:func:`develop` runs it with the ``conveying.development`` settings
+(:class:`attrition.io.settings.DevelopmentSettings`), recording flow diagnostics, checkpointing as
+it goes (a killed run resumes from its last checkpoint, if that checkpoint was made with the same
+settings) and returning a Dataset that holds the diagnostics, the radial profiles at the end and
+the whole final state (:mod:`attrition.conveying.checkpoint`).
 
 **Developed flow**, the criterion used: over the last two windows of ``developed_window`` s each,
 the mean solids velocity and the mean pressure gradient each change by less than
@@ -17,11 +20,10 @@ the mean solids velocity and the mean pressure gradient each change by less than
 
 from __future__ import annotations
 
+import dataclasses
 import math
-import sys
 import time as _time
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -33,16 +35,26 @@ from attrition.conveying.checkpoint import coupled_state_dataset, coupled_state_
 from attrition.dem import engine
 from attrition.dem.scene import Scene, insert_particles
 from attrition.gas import GasParameters, coupling, make_gas_model, make_grid, superficial_velocity
-from attrition.io.netcdf import config_digest, read_dataset, write_dataset
+from attrition.io.netcdf import config_digest, read_dataset, variable, write_dataset
+from attrition.io.progress import Progress, reporter
+from attrition.io.settings import (
+    DemSceneSettings,
+    DevelopmentSettings,
+    GasSettings,
+    as_config,
+    section,
+)
 
 __all__ = [
     "DEVELOPMENT_EQUATIONS",
-    "DevelopmentSettings",
     "coupled_scene",
     "develop",
+    "developed_verdict",
     "flow_diagnostics",
     "initial_state",
+    "particle_scene",
     "radial_profiles",
+    "run_identity",
 ]
 
 DEVELOPMENT_EQUATIONS = (
@@ -66,33 +78,20 @@ _DIAGNOSTICS = {
 }
 
 
-@dataclass(frozen=True)
-class DevelopmentSettings:
-    """How long and how finely a development run records (s)."""
-
-    duration: float = 5.0
-    record_interval: float = 0.01
-    checkpoint_interval: float = 0.5
-    developed_window: float = 0.5
-    developed_tolerance: float = 0.02
-    radial_bins: int = 8
-
-    @classmethod
-    def from_config(cls, section: dict[str, Any]) -> DevelopmentSettings:
-        return cls(**{k: section[k] for k in cls.__dataclass_fields__ if k in section})
-
-
 def particle_scene(
-    config: dict[str, Any],
+    scene: DemSceneSettings,
     *,
     restitution: float,
     time_step: float | None = None,
     bend: bool = False,
 ) -> Scene:
-    """The DEM scene of the pipe: periodic (development) or with a top wall and no wrap (bend)."""
-    section = config["dem"]["scene"]
+    """The DEM scene of the pipe: periodic (development) or with a top wall and no wrap (bend).
+
+    ``restitution`` (both contacts) and ``time_step`` (s, default the configured one) override
+    the ``dem.scene`` settings.
+    """
     overrides: dict[str, Any] = {
-        "length": section["pipe_length"],
+        "length": scene.pipe_length,
         "restitution_pp": restitution,
         "restitution_pw": restitution,
     }
@@ -100,47 +99,58 @@ def particle_scene(
         overrides["time_step"] = time_step
     if bend:
         overrides.update(periodic=False, top_wall=True, bottom_wall=False)
-    return Scene.from_config(section, **overrides)
+    return Scene.from_config(as_config(scene), **overrides)
 
 
 def coupled_scene(
-    config: dict[str, Any],
+    scene: DemSceneSettings | Mapping[str, Any],
+    gas: GasSettings | None = None,
     *,
     restitution: float,
     time_step: float | None = None,
     bend: bool = False,
 ) -> cfd_dem.CoupledScene:
-    """The paper's pipe with its gas; the coupling interval keeps the gas step fixed when
-    ``time_step`` differs from the configured one."""
-    particles = particle_scene(config, restitution=restitution, time_step=time_step, bend=bend)
-    gas_section = config["gas"]
-    base_dt = float(config["dem"]["scene"]["time_step"])
-    interval = int(gas_section["coupling"]["interval"])
+    """The paper's pipe (``dem.scene`` settings) with its gas (``gas`` settings); the coupling
+    interval keeps the gas step fixed when ``time_step`` differs from the configured one.
+
+    Transitional: a whole configuration mapping in place of ``scene`` (and no ``gas``) is read
+    into both settings, for callers that still hold the raw mapping.
+    """
+    if isinstance(scene, Mapping):
+        scene, gas = (
+            section(scene, "dem.scene", DemSceneSettings),
+            section(scene, "gas", GasSettings),
+        )
+    if gas is None:
+        raise ValueError("coupled_scene needs the gas settings")
+    particles = particle_scene(scene, restitution=restitution, time_step=time_step, bend=bend)
+    base_dt = float(scene.time_step)
+    interval = int(gas.coupling.interval)
     if time_step is not None:
         interval = max(1, round(interval * base_dt / time_step))
     grid = make_grid(
         0.5 * particles.pipe_diameter,
         particles.length,
-        int(gas_section["grid"]["cells_across"]),
-        int(gas_section["grid"]["axial_cells"]),
+        int(gas.grid.cells_across),
+        int(gas.grid.axial_cells),
     )
-    model = make_gas_model(grid, GasParameters.from_config(gas_section))
+    model = make_gas_model(grid, GasParameters.from_settings(gas))
     return cfd_dem.CoupledScene(particles, model, interval)
 
 
 def initial_state(
-    config: dict[str, Any], scene: cfd_dem.CoupledScene, *, seed: int
+    scene_settings: DemSceneSettings, scene: cfd_dem.CoupledScene, *, seed: int
 ) -> cfd_dem.CoupledState:
-    """Particles inserted at random without overlap (seeded), the gas flowing through them."""
-    section = config["dem"]["scene"]
+    """Particles inserted at random without overlap (seeded), the gas flowing through them:
+    ``n_particles`` spheres of the ``diameter`` and ``density`` of ``scene_settings``."""
     particles = insert_particles(
         scene.particles,
-        n_particles=int(section["n_particles"]),
-        diameter=float(section["diameter"]),
-        density=float(section["density"]),
+        n_particles=int(scene_settings.n_particles),
+        diameter=float(scene_settings.diameter),
+        density=float(scene_settings.density),
         seed=int(seed),
-        velocity_mean=tuple(section["velocity_mean"]),
-        velocity_spread=tuple(section["velocity_spread"]),
+        velocity_mean=tuple(scene_settings.velocity_mean),
+        velocity_spread=tuple(scene_settings.velocity_spread),
         impacts=True,
     )
     return cfd_dem.start(scene, particles)
@@ -205,36 +215,29 @@ def radial_profiles(
         sums = np.bincount(cell_bin, centre_u[grid.cell_fluid], n_bins)
         cells = np.bincount(cell_bin, minlength=n_bins)
         gas_v = np.where(cells > 0, sums / np.maximum(cells, 1), np.nan)
-    attrs = {"units": "m", "long_name": "radius of the annulus centre"}
     return xr.Dataset(
         {
-            "profile_solids_volume_fraction": (
-                "radius",
-                volume / annulus,
-                {"units": "1", "long_name": "solids volume fraction in the annulus"},
+            "profile_solids_volume_fraction": variable(
+                "radius", volume / annulus, "1", "solids volume fraction in the annulus"
             ),
-            "profile_solids_velocity": (
-                "radius",
-                solids_v,
-                {"units": "m s-1", "long_name": "mean particle axial velocity in the annulus"},
+            "profile_solids_velocity": variable(
+                "radius", solids_v, "m s-1", "mean particle axial velocity in the annulus"
             ),
-            "profile_gas_velocity": (
-                "radius",
-                gas_v,
-                {"units": "m s-1", "long_name": "mean gas axial velocity in the annulus"},
+            "profile_gas_velocity": variable(
+                "radius", gas_v, "m s-1", "mean gas axial velocity in the annulus"
             ),
         },
-        coords={"radius": ("radius", centres, attrs)},
+        coords={"radius": variable("radius", centres, "m", "radius of the annulus centre")},
     )
 
 
 def _diagnostics_dataset(times: list[float], rows: list[dict[str, float]]) -> xr.Dataset:
     data = {
-        name: ("time", np.array([row[name] for row in rows]), {"units": u, "long_name": ln})
-        for name, (u, ln) in _DIAGNOSTICS.items()
+        name: variable("time", np.array([row[name] for row in rows]), units, long_name)
+        for name, (units, long_name) in _DIAGNOSTICS.items()
     }
-    time_attrs = {"units": "s", "long_name": "simulated time", "axis": "T"}
-    return xr.Dataset(data, coords={"time": ("time", np.array(times), time_attrs)})
+    time = variable("time", np.array(times), "s", "simulated time", axis="T")
+    return xr.Dataset(data, coords={"time": time})
 
 
 def developed_verdict(diagnostics: xr.Dataset, settings: DevelopmentSettings) -> dict[str, Any]:
@@ -264,89 +267,108 @@ def developed_verdict(diagnostics: xr.Dataset, settings: DevelopmentSettings) ->
     return verdict
 
 
-def develop(
-    config: dict[str, Any],
+def run_identity(
+    scene: DemSceneSettings,
+    gas: GasSettings,
+    settings: DevelopmentSettings,
     *,
     restitution: float,
     seed: int,
+    time_step: float,
+) -> dict[str, Any]:
+    """What decides whether a checkpoint may continue a run: every setting that changes its
+    steps (the duration aside, so that a longer run continues a shorter one; the gas
+    benchmark's settings aside), as plain config data (:func:`attrition.io.settings.as_config`)."""
+    development = as_config(settings)
+    development.pop("duration")
+    return {
+        "restitution": restitution,
+        "seed": seed,
+        "time_step": time_step,
+        "development": development,
+        "dem": {"scene": as_config(scene)},
+        "gas": as_config(dataclasses.replace(gas, benchmark=None)),
+    }
+
+
+def develop(
+    scene: DemSceneSettings,
+    gas: GasSettings,
     settings: DevelopmentSettings,
+    *,
+    restitution: float,
+    seed: int,
     time_step: float | None = None,
     checkpoint: str | Path | None = None,
-    progress: Callable[[str], None] | None = None,
+    progress: Callable[[str], None] | bool | None = None,
     progress_seconds: float = 10.0,
 ) -> xr.Dataset:
     """Run the periodic conveying scene for ``settings.duration`` s; return the developed state.
 
-    With ``checkpoint``, the run writes its state and diagnostics there every
-    ``checkpoint_interval`` s and, if that file already holds a run of the same parameters
-    (any duration), continues from it; the result is bit for bit the uninterrupted run's.
+    ``scene`` and ``gas`` describe the pipe, its particles and its gas (:func:`coupled_scene`),
+    ``restitution`` both contacts' coefficient, ``seed`` the insertion's, ``time_step`` (s) the
+    DEM step (default the configured one). With ``checkpoint``, the run writes its state and
+    diagnostics there every ``checkpoint_interval`` s and, if that file already holds a run of the
+    same :func:`run_identity` (any duration), continues from it; the result is bit for bit the
+    uninterrupted run's. ``progress``: where progress lines go (:func:`attrition.io.progress.
+    reporter`; stderr by default), at most every ``progress_seconds`` s.
     """
-    say = progress or (lambda line: print(line, file=sys.stderr))
-    scene = coupled_scene(config, restitution=restitution, time_step=time_step)
-    dt = scene.particles.time_step
-    unit = scene.interval
+    say = reporter(progress)
+    coupled = coupled_scene(scene, gas, restitution=restitution, time_step=time_step)
+    dt = coupled.particles.time_step
+    unit = coupled.interval
     steps_per_record = max(unit, unit * round(settings.record_interval / (dt * unit)))
     n_records = round(settings.duration / (steps_per_record * dt))
     per_checkpoint = max(1, round(settings.checkpoint_interval / (steps_per_record * dt)))
-    identity = {
-        "restitution": restitution,
-        "seed": seed,
-        "time_step": dt,
-        "settings": {k: v for k, v in settings.__dict__.items() if k != "duration"},
-        "dem": config["dem"]["scene"],
-        "gas": config["gas"],
-    }
+    identity = run_identity(scene, gas, settings, restitution=restitution, seed=seed, time_step=dt)
+    digest = config_digest(identity)
 
     times: list[float] = []
     rows: list[dict[str, float]] = []
     state = None
     if checkpoint is not None and Path(checkpoint).is_file():
         saved = read_dataset(checkpoint)
-        if saved.attrs.get("run_identity_sha256") == config_digest(identity):
+        if saved.attrs.get("run_identity_sha256") == digest:
             state = coupled_state_from_dataset(saved)
             times = [float(t) for t in saved.time.values]
             rows = [{name: float(saved[name].values[i]) for name in _DIAGNOSTICS} for i in
                     range(len(times))]  # fmt: skip
             say(f"develop: resuming from {checkpoint} at t = {state.particles.time:.4g} s")
     if state is None:
-        state = initial_state(config, scene, seed=seed)
-        times, rows = [0.0], [flow_diagnostics(scene, state)]
+        state = initial_state(scene, coupled, seed=seed)
+        times, rows = [0.0], [flow_diagnostics(coupled, state)]
 
     start = _time.perf_counter()
-    last_report = start
-    done_at_start = len(times) - 1
+    line = Progress(
+        f"develop e = {restitution}",
+        start=state.particles.time,
+        end=settings.duration,
+        say=say,
+        every=progress_seconds,
+    )
     for record in range(len(times) - 1, n_records):
-        state = cfd_dem.advance(state, scene, n_steps=steps_per_record)
+        state = cfd_dem.advance(state, coupled, n_steps=steps_per_record)
         times.append(state.particles.time)
-        rows.append(flow_diagnostics(scene, state))
-        now = _time.perf_counter()
-        if now - last_report > progress_seconds:
-            done = record + 1 - done_at_start
-            left = (n_records - record - 1) * (now - start) / done
-            say(
-                f"develop e = {restitution}: t = {state.particles.time:.3f} of "
-                f"{settings.duration} s, solids {rows[-1]['solids_velocity']:.3f} m/s, "
-                f"{left:.0f} s left"
-            )
-            last_report = now
+        rows.append(flow_diagnostics(coupled, state))
+        line.update(state.particles.time, solids=f"{rows[-1]['solids_velocity']:.3f} m/s")
         if checkpoint is not None and (record + 1) % per_checkpoint == 0:
-            partial = _assemble(scene, state, times, rows, settings)
+            partial = _assemble(coupled, state, times, rows, settings)
             write_dataset(
-                partial.assign_attrs(run_identity_sha256=config_digest(identity)),
+                partial.assign_attrs(run_identity_sha256=digest),
                 checkpoint,
                 title="checkpoint of a development run (incomplete)",
                 config=identity,
             )
 
-    result = _assemble(scene, state, times, rows, settings)
+    result = _assemble(coupled, state, times, rows, settings)
     result.attrs.update(
         restitution=restitution,
         seed=seed,
         time_step=dt,
-        gas_time_step=scene.gas_time_step,
-        coupling_interval=scene.interval,
+        gas_time_step=coupled.gas_time_step,
+        coupling_interval=coupled.interval,
         wall_seconds=_time.perf_counter() - start,
-        run_identity_sha256=config_digest(identity),
+        run_identity_sha256=digest,
     )
     return result
 

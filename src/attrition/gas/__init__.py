@@ -1,15 +1,25 @@
 """The gas phase of the coupled model: Eqs. 15-16 of Lim & Wang (2005) in a periodic pipe.
 
-:mod:`.grid` (the staggered grid and the circular wall), :mod:`.solver` (state, init and step),
-:mod:`.kernels` (the Numba momentum kernel), :mod:`.drag_kernels` (Eqs. 10-14 in Numba),
-:mod:`.coupling_kernels` (deposit and interpolation), :mod:`.io` (the state as netCDF
-variables, for exact restarts), :mod:`.benchmark` (Poiseuille verification and timing).
+:mod:`.grid` (the staggered grid and the circular wall), :mod:`.state` (parameters, state,
+errors), :mod:`.solver` (init and step, Eq. 16's predictor), :mod:`.poisson` (the pressure
+projection onto Eq. 15), :mod:`.diagnostics` (flow rate, residual, momentum budget),
+:mod:`.kernels` (the Numba momentum kernel), :mod:`.drag` (the Di Felice drag, Eqs. 10-14),
+:mod:`.coupling` and :mod:`.coupling_kernels` (porosity, reaction, drag on the particles),
+:mod:`.io` (the state as netCDF variables, for exact restarts), :mod:`.benchmark` (Poiseuille
+verification and timing).
 """
 
+from attrition.gas.diagnostics import (
+    continuity_residual,
+    momentum_budget,
+    superficial_velocity,
+    wall_shear_force,
+)
 from attrition.gas.grid import PipeGrid, make_grid
-from attrition.gas.solver import (
+from attrition.gas.poisson import GasModel, make_gas_model
+from attrition.gas.solver import gas_step, init_gas, stability_limits
+from attrition.gas.state import (
     GasError,
-    GasModel,
     GasParameters,
     GasStabilityError,
     GasState,
@@ -17,14 +27,6 @@ from attrition.gas.solver import (
     PorosityError,
     PressureSolveError,
     StabilityLimits,
-    continuity_residual,
-    gas_step,
-    init_gas,
-    make_gas_model,
-    momentum_budget,
-    stability_limits,
-    superficial_velocity,
-    wall_shear_force,
 )
 
 __all__ = [

@@ -6,7 +6,8 @@ pipe: ``u_z(r) = 2 U_s (1 - r^2 / R^2)`` with the mean pressure gradient ``G = 8
 runs the solver from plug flow to its steady state on one grid and measures the errors of G and
 of the profile at the u_z nodes; :func:`poiseuille_study` does so over a refinement and fits the
 convergence order. :func:`coupled_step_cost` times gas steps of the paper's grid with a moving
-particle-laden porosity and the particles' drag as the source.
+particle-laden porosity and the particles' drag as the source. :func:`gas_benchmark` runs both,
+and the terminal velocity of the paper's particle (Eqs. 10-14), from the ``gas`` settings.
 """
 
 from __future__ import annotations
@@ -20,20 +21,20 @@ import numpy as np
 import xarray as xr
 
 from attrition.gas.coupling import particle_drag, porosity_field, reaction_source
+from attrition.gas.diagnostics import momentum_budget
+from attrition.gas.drag import terminal_velocity
 from attrition.gas.grid import make_grid
-from attrition.gas.solver import (
-    GasParameters,
-    gas_step,
-    init_gas,
-    make_gas_model,
-    momentum_budget,
-    stability_limits,
-)
+from attrition.gas.poisson import make_gas_model
+from attrition.gas.solver import gas_step, init_gas, stability_limits
+from attrition.gas.state import GasParameters
+from attrition.io.netcdf import variable
+from attrition.io.settings import GasSettings
 
 __all__ = [
     "PoiseuilleResult",
     "convergence_order",
     "coupled_step_cost",
+    "gas_benchmark",
     "poiseuille_case",
     "poiseuille_pressure_gradient",
     "poiseuille_profile",
@@ -81,6 +82,7 @@ def poiseuille_case(
     fluid_density: float = 1.205,
     viscosity: float = 1.81e-5,
     superficial_velocity: float = 0.01,
+    gravity: float = 9.81,
     cfl: float = 0.8,
     steady_tolerance: float = 1.0e-8,
     max_steps: int = 100_000,
@@ -89,7 +91,8 @@ def poiseuille_case(
 
     Steady when the remaining slowest-mode error, estimated as
     ``max|du| / (dt nu 5.78 / R^2)``, is below ``steady_tolerance * U_s``. The pipe length is
-    ``nz`` cells of the cross-section's size (the flow does not depend on z).
+    ``nz`` cells of the cross-section's size (the flow does not depend on z). ``gravity``
+    (m/s^2) acts along -z.
     """
     h = 2.0 * radius / cells_across
     grid = make_grid(radius, nz * h, cells_across, nz)
@@ -97,7 +100,7 @@ def poiseuille_case(
         fluid_density=fluid_density,
         viscosity=viscosity,
         superficial_velocity=superficial_velocity,
-        gravity=(0.0, 0.0, -9.81),
+        gravity=(0.0, 0.0, -gravity),
         cfl=cfl,
     )
     model = make_gas_model(grid, params)
@@ -143,40 +146,34 @@ def poiseuille_study(cells_across: Sequence[int], **kwargs: float) -> xr.Dataset
     results = [poiseuille_case(int(n), **kwargs) for n in cells_across]
     h = np.array([r.h for r in results])
 
-    def var(name: str, units: str, long_name: str) -> xr.DataArray:
+    def column(name: str, units: str, long_name: str) -> xr.Variable:
         values = np.array([getattr(r, name) for r in results])
-        return xr.DataArray(
-            values, dims="cells_across", attrs={"units": units, "long_name": long_name}
-        )
+        return variable("cells_across", values, units, long_name)
 
     ds = xr.Dataset(
         {
-            "h": var("h", "m", "cell size across the pipe"),
-            "pressure_gradient": var("pressure_gradient", "Pa m-1", "mean pressure gradient"),
-            "pressure_gradient_error": var(
+            "h": column("h", "m", "cell size across the pipe"),
+            "pressure_gradient": column("pressure_gradient", "Pa m-1", "mean pressure gradient"),
+            "pressure_gradient_error": column(
                 "pressure_gradient_error", "1", "relative error of G against 8 mu U / R^2"
             ),
-            "profile_l2_error": var(
+            "profile_l2_error": column(
                 "profile_l2_error", "1", "rms error of u_z over the centreline velocity"
             ),
-            "profile_max_error": var(
+            "profile_max_error": column(
                 "profile_max_error", "1", "largest error of u_z over the centreline velocity"
             ),
-            "budget_error": var(
+            "budget_error": column(
                 "budget_error", "1", "momentum budget residual over the pressure force"
             ),
-            "max_continuity_residual": var(
+            "max_continuity_residual": column(
                 "max_continuity_residual", "1", "largest continuity residual over U_s, all steps"
             ),
-            "steps": var("steps", "1", "time steps to the steady state"),
-            "seconds_per_step": var("seconds_per_step", "s", "wall time per gas step"),
+            "steps": column("steps", "1", "time steps to the steady state"),
+            "seconds_per_step": column("seconds_per_step", "s", "wall time per gas step"),
         },
         coords={
-            "cells_across": xr.DataArray(
-                np.array([r.cells_across for r in results]),
-                dims="cells_across",
-                attrs={"units": "1", "long_name": "cells across the pipe diameter"},
-            )
+            "cells_across": column("cells_across", "1", "cells across the pipe diameter"),
         },
     )
     ds.attrs["order_pressure_gradient"] = convergence_order(
@@ -200,6 +197,7 @@ def coupled_step_cost(
     viscosity: float,
     superficial_velocity: float,
     steps: int,
+    gravity: float = 9.81,
     seed: int = 0,
 ) -> dict[str, float]:
     """Wall time (s) per gas step on the paper's grid with moving particles.
@@ -207,11 +205,13 @@ def coupled_step_cost(
     Particles are placed at random in the pipe and moved axially at ``particle_speed``; each
     step deposits their porosity, computes their drag (Eq. 10) and its reaction, and takes one
     gas step at 80 % of its stability limit. Returns the time per step of the gas step and of
-    the coupling (porosity, drag, reaction), the step size, and the mean CG iterations.
+    the coupling (porosity, drag, reaction), the step size, and the mean CG iterations. The
+    pressure solve runs at :class:`GasParameters`' default tolerance (1e-10), as it always has
+    for this measurement.
     """
     rng = np.random.default_rng(seed)
     grid = make_grid(radius, length, cells_across, axial_cells)
-    params = GasParameters(fluid_density, viscosity, superficial_velocity)
+    params = GasParameters(fluid_density, viscosity, superficial_velocity, (0.0, 0.0, -gravity))
     model = make_gas_model(grid, params)
     r_p = 0.5 * particle_diameter
     r = np.sqrt(rng.uniform(0.0, (radius - r_p) ** 2, particles))
@@ -245,3 +245,66 @@ def coupled_step_cost(
         "pressure_iterations": iterations / steps,
         "fluid_cells": float(grid.n_fluid),
     }
+
+
+_COST = {
+    "gas_seconds_per_step": ("s", "wall time per gas step, paper grid, moving particles"),
+    "coupling_seconds_per_step": (
+        "s",
+        "wall time per step of porosity, drag and reaction (the coupling)",
+    ),
+    "gas_time_step": ("s", "gas time step used (half its stability limit)"),
+    "pressure_iterations": ("1", "mean conjugate-gradient iterations per gas step"),
+    "fluid_cells": ("1", "fluid cells of the paper grid"),
+}
+
+
+def gas_benchmark(gas: GasSettings) -> xr.Dataset:
+    """The Poiseuille study, the coupled step cost and the terminal velocity as one dataset.
+
+    From ``gas`` (its ``benchmark`` part required): the Poiseuille pipe (diameter, grids, U_s,
+    steady tolerance) with the study's gas properties, gravity and cfl; the cost on the study's
+    gas grid and U_s in a pipe of the Poiseuille diameter and the coupled benchmark's length,
+    with its particles; the terminal velocity of those particles in the gas (Eqs. 10-14).
+    """
+    if gas.benchmark is None:
+        raise ValueError("gas-benchmark needs the gas.benchmark settings (poiseuille, coupled)")
+    poiseuille, coupled = gas.benchmark.poiseuille, gas.benchmark.coupled
+    radius = 0.5 * poiseuille.pipe_diameter
+    ds = poiseuille_study(
+        poiseuille.cells_across,
+        radius=radius,
+        fluid_density=gas.fluid_density,
+        viscosity=gas.viscosity,
+        superficial_velocity=poiseuille.superficial_velocity,
+        gravity=gas.gravity,
+        cfl=gas.cfl,
+        steady_tolerance=poiseuille.steady_tolerance,
+    )
+    cost = coupled_step_cost(
+        radius=radius,
+        length=coupled.pipe_length,
+        cells_across=gas.grid.cells_across,
+        axial_cells=gas.grid.axial_cells,
+        particles=coupled.particles,
+        particle_diameter=coupled.particle_diameter,
+        particle_speed=coupled.particle_speed,
+        fluid_density=gas.fluid_density,
+        viscosity=gas.viscosity,
+        superficial_velocity=gas.superficial_velocity,
+        steps=coupled.steps,
+        gravity=gas.gravity,
+    )
+    for name, value in cost.items():
+        ds[name] = variable((), value, *_COST[name])
+    vt = terminal_velocity(
+        coupled.particle_diameter,
+        coupled.particle_density,
+        gas.fluid_density,
+        gas.viscosity,
+        gas.gravity,
+    )
+    ds["terminal_velocity"] = variable(
+        (), vt, "m s-1", "terminal velocity in the gas: weight = drag of Eqs. 10-14"
+    )
+    return ds

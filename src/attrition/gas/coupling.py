@@ -21,7 +21,8 @@ with V_c the true pipe volume per cell (:attr:`attrition.gas.grid.PipeGrid.cell_
 particle volume shared to a cell than it holds) is refused with a ValueError. The reaction
 F (N/m^3) uses the same weights: ``sum(F V_c) = sum(drag)`` exactly, and the gas and porosity at a
 particle are read back with them (the gas velocity by trilinear interpolation of each staggered
-component). Numba kernels: :mod:`attrition.gas.coupling_kernels`, :mod:`attrition.gas.drag_kernels`.
+component). Numba kernels: :mod:`attrition.gas.coupling_kernels` (the drag law itself:
+:mod:`attrition.gas.drag`).
 """
 
 from __future__ import annotations
@@ -30,10 +31,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from attrition.gas.coupling_kernels import deposit, gather_cells, interpolate_staggered
-from attrition.gas.drag_kernels import di_felice_drag_loop
+from attrition.gas.coupling_kernels import (
+    deposit,
+    di_felice_drag_loop,
+    gather_cells,
+    interpolate_staggered,
+)
 from attrition.gas.grid import PipeGrid
-from attrition.gas.solver import GasModel, GasState, PorosityError
+from attrition.gas.poisson import GasModel
+from attrition.gas.state import GasState, PorosityError
+from attrition.io.checks import positive_array
 
 __all__ = [
     "CouplingParameters",
@@ -79,10 +86,7 @@ def _positions(grid: PipeGrid, position: np.ndarray) -> np.ndarray:
 
 
 def _per_particle(name: str, value: np.ndarray, n: int) -> np.ndarray:
-    array = np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=np.float64), (n,)))
-    if not np.all(np.isfinite(array)) or np.any(array <= 0.0):
-        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
-    return array
+    return np.ascontiguousarray(np.broadcast_to(positive_array(name, value), (n,)))
 
 
 def _x0(grid: PipeGrid) -> float:

@@ -1,4 +1,5 @@
-"""Numba kernels of the particle-gas coupling: deposit to cells, interpolation to particles.
+"""Numba kernels of the particle-gas coupling: deposit to cells, interpolation to particles, and
+the Di Felice drag (Eqs. 10-14) on every particle.
 
 Particle to cell (porosity, reaction force): each particle's quantity is shared among the
 eight cells whose centres surround its centre with trilinear ("cloud-in-cell") weights; weights
@@ -7,7 +8,8 @@ of solid cells are dropped and the rest rescaled to sum to one, so nothing is lo
 cross-section). The same weights bring the cell porosity back to the particle, so deposit and
 gather are adjoint. Cell to particle (gas velocity): trilinear interpolation of each staggered
 component from its own nodes, the no-slip value 0 standing at non-fluid nodes. z is periodic.
-Thin checked wrappers: :mod:`attrition.coupling`.
+Drag: :func:`di_felice_drag_loop` applies the one scalar law of :mod:`attrition.gas.drag`.
+Thin checked wrappers: :mod:`attrition.gas.coupling`.
 """
 
 from __future__ import annotations
@@ -17,7 +19,15 @@ import math
 import numba
 import numpy as np
 
-__all__ = ["cell_weights", "deposit", "gather_cells", "interpolate_staggered"]
+from attrition.gas.drag import di_felice_beta
+
+__all__ = [
+    "cell_weights",
+    "deposit",
+    "di_felice_drag_loop",
+    "gather_cells",
+    "interpolate_staggered",
+]
 
 
 @numba.njit(cache=True)
@@ -175,3 +185,27 @@ def interpolate_staggered(
                 wb = ty if b == 1 else 1.0 - ty
                 value += wa * wb * ((1.0 - tz) * q[i0 + a, j0 + b, k0] + tz * q[i0 + a, j0 + b, k1])
         out[p, column] = value
+
+
+@numba.njit(cache=True, fastmath=False)
+def di_felice_drag_loop(
+    gas_velocity: np.ndarray,
+    velocity: np.ndarray,
+    radius: np.ndarray,
+    porosity: np.ndarray,
+    fluid_density: float,
+    viscosity: float,
+    drag: np.ndarray,
+    beta: np.ndarray,
+) -> None:
+    """Drag (N) on each particle into ``drag[N, 3]``, and its ``beta[N]`` (kg/s), Eq. 10."""
+    for p in range(velocity.shape[0]):
+        wx = gas_velocity[p, 0] - velocity[p, 0]
+        wy = gas_velocity[p, 1] - velocity[p, 1]
+        wz = gas_velocity[p, 2] - velocity[p, 2]
+        speed = math.sqrt(wx * wx + wy * wy + wz * wz)
+        b = di_felice_beta(speed, radius[p], porosity[p], fluid_density, viscosity)
+        beta[p] = b
+        drag[p, 0] = b * wx
+        drag[p, 1] = b * wy
+        drag[p, 2] = b * wz

@@ -15,7 +15,8 @@ import numpy as np
 import xarray as xr
 
 from attrition.gas.grid import PipeGrid
-from attrition.gas.solver import GasState
+from attrition.gas.state import GasState
+from attrition.io.netcdf import variable
 
 __all__ = ["gas_state_dataset", "gas_state_from_dataset"]
 
@@ -25,10 +26,8 @@ def gas_state_dataset(grid: PipeGrid, state: GasState) -> xr.Dataset:
     x_face = -grid.radius - grid.h + np.arange(grid.nx + 1) * grid.h
     z_face = np.arange(grid.nz) * grid.hz
 
-    def coord(name: str, values: np.ndarray, axis: str, long_name: str) -> xr.DataArray:
-        return xr.DataArray(
-            values, dims=name, attrs={"units": "m", "long_name": long_name, "axis": axis}
-        )
+    def coord(name: str, values: np.ndarray, axis: str, long_name: str) -> xr.Variable:
+        return variable(name, values, "m", long_name, axis=axis)
 
     coords = {
         "gas_x": coord("gas_x", grid.x, "X", "x of gas cell centres"),
@@ -39,25 +38,28 @@ def gas_state_dataset(grid: PipeGrid, state: GasState) -> xr.Dataset:
         "gas_z_face": coord("gas_z_face", z_face, "Z", "z of gas cell faces normal to z"),
     }
     cells = ("gas_x", "gas_y", "gas_z")
-    variables = {
-        "gas_u_x": (("gas_x_face", "gas_y", "gas_z"), state.u_x, "m s-1", "gas velocity, x"),
-        "gas_u_y": (("gas_x", "gas_y_face", "gas_z"), state.u_y, "m s-1", "gas velocity, y"),
-        "gas_u_z": (("gas_x", "gas_y", "gas_z_face"), state.u_z, "m s-1", "gas velocity, z"),
-        "gas_pressure": (cells, state.pressure, "Pa", "periodic part of the gas pressure"),
-        "gas_porosity": (cells, state.porosity, "1", "porosity of the gas cells"),
-        "gas_pressure_gradient": ((), state.pressure_gradient, "Pa m-1", "mean -dP/dz"),
-        "gas_time": ((), state.time, "s", "time of the gas state"),
-        "gas_steps": ((), np.int64(state.steps), "1", "gas steps taken"),
-    }
     data = {
-        name: xr.DataArray(value, dims=dims, attrs={"units": units, "long_name": long_name})
-        for name, (dims, value, units, long_name) in variables.items()
+        "gas_u_x": variable(
+            ("gas_x_face", "gas_y", "gas_z"), state.u_x, "m s-1", "gas velocity, x"
+        ),
+        "gas_u_y": variable(
+            ("gas_x", "gas_y_face", "gas_z"), state.u_y, "m s-1", "gas velocity, y"
+        ),
+        "gas_u_z": variable(
+            ("gas_x", "gas_y", "gas_z_face"), state.u_z, "m s-1", "gas velocity, z"
+        ),
+        "gas_pressure": variable(cells, state.pressure, "Pa", "periodic part of the gas pressure"),
+        "gas_porosity": variable(cells, state.porosity, "1", "porosity of the gas cells"),
+        "gas_pressure_gradient": variable((), state.pressure_gradient, "Pa m-1", "mean -dP/dz"),
+        "gas_time": variable((), state.time, "s", "time of the gas state"),
+        "gas_steps": variable((), np.int64(state.steps), "1", "gas steps taken"),
+        "gas_fluid": variable(
+            ("gas_x", "gas_y"),
+            grid.cell_fluid.astype(np.int8),
+            "1",
+            "1 where the gas cell centre is inside the pipe",
+        ),
     }
-    data["gas_fluid"] = xr.DataArray(
-        grid.cell_fluid.astype(np.int8),
-        dims=("gas_x", "gas_y"),
-        attrs={"units": "1", "long_name": "1 where the gas cell centre is inside the pipe"},
-    )
     return xr.Dataset(data, coords=coords)
 
 
