@@ -27,15 +27,15 @@ import numpy as np
 import pytest
 from conveying_scenes import small_config
 
-from attrition.conveying import cfd_dem
-from attrition.conveying import development as conveying
+from attrition.conveying import cfd_dem, development
 from attrition.gas import coupling, momentum_budget
+from attrition.io.settings import study_settings
 
 
 def test_budget_closes_in_developed_flow():
-    config = small_config()
-    scene = conveying.coupled_scene(config, restitution=0.3)
-    state = conveying.initial_state(config, scene, seed=5)
+    settings = study_settings(small_config())
+    scene = development.coupled_scene(settings.dem.scene, settings.gas, restitution=0.3)
+    state = development.initial_state(settings.dem.scene, scene, seed=5)
     grid, dt = scene.gas.grid, scene.gas_time_step
     gravity = abs(scene.particles.gravity[2])
     state = cfd_dem.advance(state, scene, n_steps=scene.interval * round(1.0 / dt))  # develop

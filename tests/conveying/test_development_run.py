@@ -1,59 +1,51 @@
 """The development run: reproducible, resumable bit for bit, and free of gas work without gas."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
-from attrition.conveying import cfd_dem
-from attrition.conveying import development as conveying
+from attrition.conveying import cfd_dem, development
 from attrition.conveying.checkpoint import coupled_state_from_dataset
 from attrition.dem import engine
 from attrition.io.netcdf import read_dataset, write_dataset
-
-
-def settings(config):
-    return conveying.DevelopmentSettings.from_config(config["conveying"]["development"])
 
 
 def quiet(line):
     pass
 
 
+def develop(settings, **kwargs):
+    """A development run of the small scene (``kwargs``: restitution, seed, ...)."""
+    run = settings.conveying.development
+    if "duration" in kwargs:
+        run = dataclasses.replace(run, duration=kwargs.pop("duration"))
+    return development.develop(settings.dem.scene, settings.gas, run, **kwargs)
+
+
+def scene_of(settings, **kwargs):
+    return development.coupled_scene(settings.dem.scene, settings.gas, **kwargs)
+
+
 def data_only(ds):
     return ds.drop_attrs()
 
 
-def test_same_seed_same_contents(config):
-    runs = [
-        conveying.develop(
-            config, restitution=0.3, seed=7, settings=settings(config), progress=quiet
-        )
-        for _ in range(2)
-    ]
+def test_same_seed_same_contents(settings):
+    runs = [develop(settings, restitution=0.3, seed=7, progress=quiet) for _ in range(2)]
     assert data_only(runs[0]).identical(data_only(runs[1]))
-    other = conveying.develop(
-        config, restitution=0.3, seed=8, settings=settings(config), progress=quiet
-    )
+    other = develop(settings, restitution=0.3, seed=8, progress=quiet)
     assert not np.array_equal(other.state_position.values, runs[0].state_position.values)
 
 
-def test_resumed_run_equals_the_uninterrupted_one(config, tmp_path):
-    full = conveying.develop(
-        config, restitution=0.3, seed=3, settings=settings(config), progress=quiet
-    )
+def test_resumed_run_equals_the_uninterrupted_one(settings, tmp_path):
+    full = develop(settings, restitution=0.3, seed=3, progress=quiet)
     checkpoint = tmp_path / "run.checkpoint.nc"
-    half = settings(config).__class__(**{**settings(config).__dict__, "duration": 0.02})
-    conveying.develop(
-        config, restitution=0.3, seed=3, settings=half, checkpoint=checkpoint, progress=quiet
-    )
+    develop(settings, restitution=0.3, seed=3, duration=0.02, checkpoint=checkpoint, progress=quiet)
     assert checkpoint.is_file()
     lines = []
-    resumed = conveying.develop(
-        config,
-        restitution=0.3,
-        seed=3,
-        settings=settings(config),
-        checkpoint=checkpoint,
-        progress=lines.append,
+    resumed = develop(
+        settings, restitution=0.3, seed=3, checkpoint=checkpoint, progress=lines.append
     )
     assert any("resuming" in line for line in lines)
     for name in ("state_position", "state_velocity", "state_angular_velocity", "gas_u_z"):
@@ -61,35 +53,40 @@ def test_resumed_run_equals_the_uninterrupted_one(config, tmp_path):
     np.testing.assert_array_equal(resumed.solids_velocity.values, full.solids_velocity.values)
 
 
-def test_checkpoint_of_other_parameters_is_not_resumed(config, tmp_path):
+def test_checkpoint_of_other_parameters_is_not_resumed(settings, tmp_path):
     checkpoint = tmp_path / "run.checkpoint.nc"
-    conveying.develop(
-        config,
-        restitution=0.3,
-        seed=3,
-        settings=settings(config),
-        checkpoint=checkpoint,
-        progress=quiet,
-    )
+    develop(settings, restitution=0.3, seed=3, checkpoint=checkpoint, progress=quiet)
     lines = []
-    conveying.develop(
-        config,
-        restitution=0.4,
-        seed=3,
-        settings=settings(config),
-        checkpoint=checkpoint,
-        progress=lines.append,
-    )
+    develop(settings, restitution=0.4, seed=3, checkpoint=checkpoint, progress=lines.append)
     assert not any("resuming" in line for line in lines)
 
 
-def test_written_state_continues_exactly(config, tmp_path):
+def test_run_identity_leaves_out_the_duration_and_the_gas_benchmark(settings):
+    """A longer run continues a shorter one, and the identity is the same whether the gas
+    settings came with their benchmark part (--config) or without (--settings of the rule)."""
+    scene, gas, run = settings.dem.scene, settings.gas, settings.conveying.development
+    assert gas.benchmark is not None
+
+    def identity(gas, run, **kwargs):
+        return development.run_identity(
+            scene, gas, run, **{"restitution": 0.3, "seed": 1, "time_step": 1e-5, **kwargs}
+        )
+
+    reference = identity(gas, run)
+    assert identity(dataclasses.replace(gas, benchmark=None), run) == reference
+    assert identity(gas, dataclasses.replace(run, duration=99.0)) == reference
+    assert identity(gas, dataclasses.replace(run, radial_bins=3)) != reference
+    assert identity(gas, run, seed=2) != reference
+    assert identity(dataclasses.replace(gas, viscosity=2e-5), run) != reference
+
+
+def test_written_state_continues_exactly(settings, tmp_path):
     """The file holds everything needed: a run continued from it equals one that never stopped."""
-    scene = conveying.coupled_scene(config, restitution=0.3)
-    state = conveying.initial_state(config, scene, seed=11)
+    scene = scene_of(settings, restitution=0.3)
+    state = development.initial_state(settings.dem.scene, scene, seed=11)
     state = cfd_dem.advance(state, scene, n_steps=2 * scene.interval)
-    ds = conveying._assemble(scene, state, [0.0], [conveying.flow_diagnostics(scene, state)],
-                             settings(config))  # fmt: skip
+    ds = development._assemble(scene, state, [0.0], [development.flow_diagnostics(scene, state)],
+                               settings.conveying.development)  # fmt: skip
     path = write_dataset(ds, tmp_path / "state.nc", title="test")
     restored = coupled_state_from_dataset(read_dataset(path))
     a = cfd_dem.advance(state, scene, n_steps=3 * scene.interval)
@@ -99,10 +96,10 @@ def test_written_state_continues_exactly(config, tmp_path):
     np.testing.assert_array_equal(a.drag, b.drag)
 
 
-def test_without_gas_no_gas_work_is_done(config, monkeypatch):
-    scene = conveying.coupled_scene(config, restitution=0.3)
+def test_without_gas_no_gas_work_is_done(settings, monkeypatch):
+    scene = scene_of(settings, restitution=0.3)
     particles_only = cfd_dem.CoupledScene(scene.particles, None, scene.interval)
-    state = conveying.initial_state(config, particles_only, seed=2)
+    state = development.initial_state(settings.dem.scene, particles_only, seed=2)
     assert state.gas is None
     reference = state.particles.copy()
 
@@ -116,17 +113,23 @@ def test_without_gas_no_gas_work_is_done(config, monkeypatch):
     np.testing.assert_array_equal(state.particles.position, reference.position)
 
 
-def test_steps_must_fill_whole_gas_intervals(config):
-    scene = conveying.coupled_scene(config, restitution=0.3)
-    state = conveying.initial_state(config, scene, seed=2)
+def test_steps_must_fill_whole_gas_intervals(settings):
+    scene = scene_of(settings, restitution=0.3)
+    state = development.initial_state(settings.dem.scene, scene, seed=2)
     with pytest.raises(ValueError, match="multiple of the coupling interval"):
         cfd_dem.advance(state, scene, n_steps=scene.interval + 1)
 
 
-def test_half_time_step_keeps_the_gas_step(config):
-    base = conveying.coupled_scene(config, restitution=0.3)
-    half = conveying.coupled_scene(
-        config, restitution=0.3, time_step=config["dem"]["scene"]["time_step"] / 2
-    )
+def test_half_time_step_keeps_the_gas_step(settings):
+    base = scene_of(settings, restitution=0.3)
+    half = scene_of(settings, restitution=0.3, time_step=settings.dem.scene.time_step / 2)
     assert half.interval == 2 * base.interval
     assert half.gas_time_step == pytest.approx(base.gas_time_step)
+
+
+def test_the_raw_config_mapping_still_builds_the_same_scene(config, settings):
+    """Transitional: coupled_scene(config mapping) equals coupled_scene(settings)."""
+    a = development.coupled_scene(config, restitution=0.3, bend=True)
+    b = scene_of(settings, restitution=0.3, bend=True)
+    assert a.particles == b.particles and a.interval == b.interval
+    assert a.gas.params == b.gas.params

@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import random_particles
+from gas_scenes import random_particles
 
 from attrition.gas import GasParameters, gas_step, init_gas, make_gas_model, make_grid
 from attrition.gas import solver as gas_solver
 from attrition.gas.coupling import particle_drag, porosity_field, reaction_source
 from attrition.gas.kernels import momentum_rate
+from attrition.gas.poisson import face_porosity
 
 R, L, R_P, U = 0.02, 0.1, 1.4e-3, 12.0
 
@@ -42,8 +43,8 @@ def test_advection_leaves_the_axial_momentum_unchanged():
         gas, _ = gas_step(model, gas, dt, porosity=porosity_field(grid, pos, radius),
                           source=reaction_source(grid, pos, drag))  # fmt: skip
     pos[:, 2] = (pos[:, 2] + velocity[:, 2] * dt) % L
-    faces = gas_solver._face_porosity(gas.porosity)
-    ez, ez_new = faces[2], gas_solver._face_porosity(porosity_field(grid, pos, radius))[2]
+    faces = face_porosity(gas.porosity)
+    ez, ez_new = faces[2], face_porosity(porosity_field(grid, pos, radius))[2]
     fluxes = gas_solver._advecting_fluxes(gas.u_x, gas.u_y, gas.u_z, *faces)[2]
     fluid = np.broadcast_to(grid.cell_fluid[:, :, None], grid.shape)
     assert np.ptp(ez[fluid]) > 0.05 and np.ptp(ez_new - ez) > 1e-3  # porosity varies

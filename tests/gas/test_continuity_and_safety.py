@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import random_particles
+from gas_scenes import random_particles
 
 from attrition.gas import (
     GasParameters,
@@ -102,12 +102,13 @@ def test_bad_parameters_name_themselves():
         make_grid(0.02, 0.1, 2, 4)
 
 
-def test_parameters_from_the_study_config():
+def test_parameters_from_the_study_settings():
     from pathlib import Path
 
     from attrition.io.config import load_config
+    from attrition.io.settings import GasSettings, section
 
     config = load_config(Path(__file__).resolve().parents[2] / "config" / "config.yaml")
-    params = GasParameters.from_config(config["gas"])
+    params = GasParameters.from_settings(section(config, "gas", GasSettings))
     assert params.fluid_density == 1.205 and params.viscosity == 1.81e-5
     assert params.gravity[2] < 0.0

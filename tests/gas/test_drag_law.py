@@ -1,4 +1,5 @@
-"""Eqs. 10-14 (Di Felice drag) against values worked by hand, and the Numba kernels against them."""
+"""Eqs. 10-14 (Di Felice drag) against values worked by hand; the coupled step's loop and the array
+functions apply the one scalar law."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import warnings
 import numpy as np
 import pytest
 
-from attrition.gas import drag, drag_kernels
+from attrition.gas import coupling_kernels, drag
 
 RHO, MU, RADIUS = 1.2, 1.8e-5, 1.0e-3  # kg/m^3, Pa s, m
 
@@ -65,7 +66,7 @@ def test_zero_slip_gives_zero_drag_and_the_stokes_like_limit():
     assert float(drag.drag_per_slip(tiny, RADIUS, 1.0, RHO, MU)) == pytest.approx(beta0, rel=1e-5)
 
 
-def test_numba_kernels_equal_numpy_versions():
+def test_the_particle_loop_and_the_array_functions_apply_the_one_scalar_law():
     rng = np.random.default_rng(3)
     n = 200
     gas = rng.normal(0.0, 5.0, (n, 3))
@@ -75,14 +76,26 @@ def test_numba_kernels_equal_numpy_versions():
     eps = rng.uniform(0.35, 1.0, n)
     out = np.empty((n, 3))
     beta = np.empty(n)
-    drag_kernels.di_felice_drag_loop(gas, vel, radius, eps, RHO, MU, out, beta)
-    np.testing.assert_allclose(
-        out, drag.di_felice_drag(gas - vel, radius, eps, RHO, MU), rtol=1e-13
-    )
-    speed = np.linalg.norm(gas - vel, axis=1)
+    coupling_kernels.di_felice_drag_loop(gas, vel, radius, eps, RHO, MU, out, beta)
+    slip = gas - vel
+    speed = np.sqrt(slip[:, 0] * slip[:, 0] + slip[:, 1] * slip[:, 1] + slip[:, 2] * slip[:, 2])
+    scalar = [
+        drag.di_felice_beta(w, r, e, RHO, MU) for w, r, e in zip(speed, radius, eps, strict=True)
+    ]
+    np.testing.assert_array_equal(beta, scalar)  # bit for bit: the same function
+    np.testing.assert_array_equal(drag.drag_per_slip(speed, radius, eps, RHO, MU), scalar)
+    np.testing.assert_allclose(out, drag.di_felice_drag(slip, radius, eps, RHO, MU), rtol=1e-14)
     re = drag.particle_reynolds(speed, radius, RHO, MU)
-    chi = np.array([drag_kernels.voidage_exponent_scalar(x) for x in re])
-    np.testing.assert_allclose(chi, drag.voidage_exponent(re), rtol=1e-14)
+    chi = [drag.voidage_exponent_scalar(x) for x in re]
+    np.testing.assert_array_equal(drag.voidage_exponent(re), chi)
+    cd = [drag.drag_coefficient_scalar(x) for x in re[5:]]
+    np.testing.assert_array_equal(drag.drag_coefficient(re[5:]), cd)
+
+
+def test_array_functions_broadcast_like_numpy():
+    beta = drag.drag_per_slip(np.ones((2, 3)), np.array([1e-3, 2e-3, 3e-3]), 0.5, RHO, MU)
+    assert beta.shape == (2, 3)
+    assert beta[0, 2] == drag.di_felice_beta(1.0, 3e-3, 0.5, RHO, MU)
 
 
 @pytest.mark.parametrize(

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import random_particles
+from gas_scenes import random_particles
 
 from attrition.gas import GasParameters, init_gas, make_gas_model, make_grid
 from attrition.gas.coupling import gas_at_particles, porosity_field, reaction_source

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from conftest import random_particles
+from gas_scenes import random_particles
 
 from attrition.gas import GasParameters, gas_step, init_gas, make_gas_model, make_grid
 from attrition.gas.coupling import porosity_field

@@ -4,7 +4,7 @@ A coupled step is ``interval`` DEM steps with the drag on each particle held (Eq
 external force of :func:`attrition.dem.engine.advance`), then one gas step of ``interval * dt``
 with the porosity and the particles' reaction F of that instant (Eqs. 15-16), then the Di Felice
 drag (Eqs. 10-14) evaluated afresh from the new gas. Holding the drag is the "drag" option of
-:class:`attrition.coupling.CouplingParameters`: the particles' drag response time
+:class:`attrition.gas.coupling.CouplingParameters`: the particles' drag response time
 (m / beta, about 0.5 s for the paper's 2.8 mm spheres in air) is thousands of gas steps.
 
 A scene without gas (``gas=None``) runs the DEM alone and does no coupling work at all.

@@ -31,7 +31,6 @@ def continuity_residual(
     return float(np.max(np.abs(div.ravel()[grid.fluid_cells])) / (grid.h * grid.h))
 
 
-
 def wall_shear_force(model: GasModel, state: GasState) -> float:
     """Axial force of the wall on the gas (N, negative when it holds the gas back).
 

@@ -115,26 +115,25 @@ def di_felice_beta(
 
 # --- the same functions over arrays (broadcasting, compiled) ----------------------------------
 
-_F4 = ["float64(float64, float64, float64, float64)"]
-_F5 = ["float64(float64, float64, float64, float64, float64)"]
+# Compiled on first use (a DUFunc), for the float64 arrays the checks below hand them.
 
 
-@numba.vectorize(_F4, cache=True)
+@numba.vectorize(cache=True)
 def _reynolds_ufunc(slip_speed, radius, fluid_density, viscosity):
     return reynolds_scalar(slip_speed, radius, fluid_density, viscosity)
 
 
-@numba.vectorize(["float64(float64)"], cache=True)
+@numba.vectorize(cache=True)
 def _drag_coefficient_ufunc(reynolds):
     return drag_coefficient_scalar(reynolds)
 
 
-@numba.vectorize(["float64(float64)"], cache=True)
+@numba.vectorize(cache=True)
 def _voidage_exponent_ufunc(reynolds):
     return voidage_exponent_scalar(reynolds)
 
 
-@numba.vectorize(_F5, cache=True)
+@numba.vectorize(cache=True)
 def _beta_ufunc(slip_speed, radius, porosity, fluid_density, viscosity):
     return di_felice_beta(slip_speed, radius, porosity, fluid_density, viscosity)
 

@@ -41,6 +41,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from attrition.io.checks import positive
+
 __all__ = ["THETA_MIN", "PipeGrid", "make_grid"]
 
 THETA_MIN = 0.02
@@ -152,10 +154,8 @@ class PipeGrid:
 def make_grid(radius: float, length: float, cells_across: int, nz: int) -> PipeGrid:
     """Build the grid of a pipe of ``radius`` and ``length`` (m), ``cells_across`` cells over
     its diameter and ``nz`` along its axis."""
-    if not (math.isfinite(radius) and radius > 0.0):
-        raise ValueError(f"radius must be finite and > 0, got {radius!r}")
-    if not (math.isfinite(length) and length > 0.0):
-        raise ValueError(f"length must be finite and > 0, got {length!r}")
+    positive("radius", radius)
+    positive("length", length)
     if int(cells_across) != cells_across or cells_across < 3:
         raise ValueError(f"cells_across must be an integer >= 3, got {cells_across!r}")
     if int(nz) != nz or nz < 1:

@@ -79,7 +79,6 @@ class SpectralPoisson:
         return scipy.fft.irfft(parts.view(np.complex128), n=self.nz, axis=1).ravel()
 
 
-
 @dataclass(frozen=True)
 class GasModel:
     """The grid, the parameters and the exact eps = 1 pressure solver (built once)."""
@@ -100,7 +99,6 @@ def make_gas_model(grid: PipeGrid, params: GasParameters) -> GasModel:
     )
 
 
-
 def face_porosity(eps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     nx, ny, nz = eps.shape
     ex = np.ones((nx + 1, ny, nz))
@@ -109,7 +107,6 @@ def face_porosity(eps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ey[:, 1:-1] = 0.5 * (eps[:, :-1] + eps[:, 1:])
     ez = 0.5 * (eps + np.roll(eps, 1, axis=2))
     return ex, ey, ez
-
 
 
 def divergence(grid: PipeGrid, ux, uy, uz, ex, ey, ez) -> np.ndarray:
@@ -195,4 +192,3 @@ def project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cell
     cells = np.zeros(grid.shape)
     cells.ravel()[grid.fluid_cells] = phi
     return cells, iterations
-

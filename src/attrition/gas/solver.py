@@ -70,14 +70,14 @@ from attrition.gas.diagnostics import continuity_residual, superficial_velocity
 from attrition.gas.grid import PipeGrid
 from attrition.gas.kernels import momentum_rate
 from attrition.gas.poisson import GasModel, face_porosity, project
-from attrition.io.checks import positive
 from attrition.gas.state import (
-    GasState,
     GasStabilityError,
+    GasState,
     GasStepInfo,
     PorosityError,
     StabilityLimits,
 )
+from attrition.io.checks import positive
 
 __all__ = ["gas_step", "init_gas", "stability_limits"]
 
@@ -120,7 +120,6 @@ def _node_forces(source: np.ndarray):
     fy[:, 1:-1] = 0.5 * (source[:, :-1, :, 1] + source[:, 1:, :, 1])
     fz = 0.5 * (source[..., 2] + np.roll(source[..., 2], 1, axis=2))
     return fx, fy, fz
-
 
 
 def _rates(
@@ -189,7 +188,6 @@ def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) ->
         )
 
 
-
 def _validate_porosity(grid: PipeGrid, porosity: np.ndarray, state: GasState) -> np.ndarray:
     eps = np.array(porosity, dtype=np.float64)
     if eps.shape != grid.shape:
@@ -218,7 +216,6 @@ def _validate_source(grid: PipeGrid, source: np.ndarray | None) -> np.ndarray | 
     if not np.all(np.isfinite(force)):
         raise ValueError("source must be finite")
     return force
-
 
 
 # -------------------------------------------------------------------------------- init and step
@@ -323,4 +320,3 @@ def gas_step(
         viscous_rate=float(rates[1]),
     )
     return new, info
-
