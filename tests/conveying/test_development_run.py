@@ -125,11 +125,3 @@ def test_half_time_step_keeps_the_gas_step(settings):
     half = scene_of(settings, restitution=0.3, time_step=settings.dem.scene.time_step / 2)
     assert half.interval == 2 * base.interval
     assert half.gas_time_step == pytest.approx(base.gas_time_step)
-
-
-def test_the_raw_config_mapping_still_builds_the_same_scene(config, settings):
-    """Transitional: coupled_scene(config mapping) equals coupled_scene(settings)."""
-    a = development.coupled_scene(config, restitution=0.3, bend=True)
-    b = scene_of(settings, restitution=0.3, bend=True)
-    assert a.particles == b.particles and a.interval == b.interval
-    assert a.gas.params == b.gas.params

@@ -121,10 +121,18 @@ def test_shipped_benchmark_scene_is_valid_and_its_time_step_allowed():
     assert t_c / scene.time_step > 20  # the contact is resolved by > 20 steps
 
 
-def test_scene_from_config_takes_known_keys_and_overrides():
-    section = {"friction": 0.2, "gravity": [0.0, 0.0, -1.0], "seed": 3, "time_step": 2e-6}
-    scene = Scene.from_config(section, periodic=False, top_wall=True)
+def test_scene_from_settings_takes_the_scene_fields_and_overrides():
+    import dataclasses
+
+    from attrition.io.config import default_config_path, load_config
+    from attrition.io.settings import DemSceneSettings, section
+
+    shipped = section(load_config(default_config_path()), "dem.scene", DemSceneSettings)
+    settings = dataclasses.replace(
+        shipped, friction=0.2, gravity=(0.0, 0.0, -1.0), seed=3, time_step=2e-6
+    )
+    scene = Scene.from_settings(settings, periodic=False, top_wall=True)
     assert scene.friction == 0.2 and scene.gravity == (0.0, 0.0, -1.0)
     assert scene.time_step == 2e-6 and scene.top_wall and not scene.periodic
     with pytest.raises(ValueError, match="friction"):
-        Scene.from_config({"friction": -1.0})
+        Scene.from_settings(dataclasses.replace(shipped, friction=-1.0))

@@ -74,7 +74,7 @@ from attrition.conveying.development import DEVELOPMENT_EQUATIONS, coupled_scene
 from attrition.dem.scene import rebuild_neighbours
 from attrition.io.checks import positive
 from attrition.io.progress import Progress, Reporter, reporter
-from attrition.io.settings import BendSettings, DemSceneSettings, GasSettings, as_config
+from attrition.io.settings import BendSettings, DemSceneSettings, GasSettings
 
 __all__ = [
     "BEND_EQUATIONS",
@@ -165,11 +165,6 @@ def time_step_variant(time_step: float, configured: float) -> str:
     return f"_dt{time_step:g}"
 
 
-def _conveying_config(scene: DemSceneSettings, gas: GasSettings) -> dict[str, Any]:
-    # until conveying takes settings: its scene builders still read the raw config mapping
-    return {"dem": {"scene": as_config(scene)}, "gas": as_config(gas)}
-
-
 def bend_scene(
     scene: DemSceneSettings,
     gas: GasSettings,
@@ -186,9 +181,7 @@ def bend_scene(
     k_n = 1000 N/m, so the bend runs with its own ``overlap_limit``. The particles pile up at the
     wall and the gas speeds up through the pile, so the gas step is shorter than in development
     (``gas_time_step``, rounded to a whole number of DEM steps) to keep within its CFL limit."""
-    conveying = coupled_scene(
-        _conveying_config(scene, gas), restitution=restitution, time_step=time_step, bend=True
-    )
+    conveying = coupled_scene(scene, gas, restitution=restitution, time_step=time_step, bend=True)
     particles = dataclasses.replace(conveying.particles, overlap_limit=settings.overlap_limit)
     interval = max(1, round(settings.gas_time_step / time_step))
     return cfd_dem.CoupledScene(particles, conveying.gas, interval)

@@ -14,31 +14,15 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
-from typing import TypeVar
 
 from attrition.bend.fits import fit_bend_runs
 from attrition.bend.run import BEND_EQUATIONS, VARIANTS, run_bend
-from attrition.cli.common import add_config_source, settings_from_args
+from attrition.cli.common import add_config_source, section_from_args, settings_from_args
 from attrition.fitting.models import MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import FigureSettings, FitSettings, section
-
-T = TypeVar("T")
-
-
-def _bend_part(args: argparse.Namespace, name: str, cls: type[T]) -> T:
-    """``bend.<name>`` of the configuration source. A partial ``--settings`` such as
-    ``{"bend": {"fit": ...}}`` is read at that path only: :class:`BendSettings` needs its run
-    fields, so it cannot go through the whole-study settings."""
-    if args.settings:
-        return section(json.loads(args.settings), f"bend.{name}", cls, source="--settings")
-    part = getattr(settings_from_args(args).bend, name)
-    if part is None:
-        raise ValueError(f"the configuration has no bend.{name} section")
-    return part
+from attrition.io.settings import FigureSettings, FitSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
@@ -124,7 +108,7 @@ def fit_table(fits) -> str:
 
 
 def _fit_bend(args: argparse.Namespace) -> int:
-    settings = _bend_part(args, "fit", FitSettings)
+    settings = section_from_args(args, "bend.fit", FitSettings)
     models = tuple(args.model if args.model is not None else settings.models)
     options = {
         "confidence": settings.confidence if args.confidence is None else args.confidence,
@@ -155,7 +139,11 @@ def _plot_bend(args: argparse.Namespace) -> int:
         if args.literature is None:
             raise ValueError("gwyn-comparison-all needs --literature results/fits/literature.nc")
         figure = figures.gwyn_comparison_all(read_dataset(args.literature), fits)
-    dpi = args.dpi if args.dpi is not None else _bend_part(args, "figures", FigureSettings).dpi
+    dpi = (
+        args.dpi
+        if args.dpi is not None
+        else section_from_args(args, "bend.figures", FigureSettings).dpi
+    )
     args.out.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(args.out, dpi=dpi)
     return 0

@@ -13,14 +13,16 @@ import argparse
 import json
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import xarray as xr
 from matplotlib.figure import Figure
 
 from attrition.io.config import default_config_path, load_config
 from attrition.io.netcdf import read_dataset
-from attrition.io.settings import StudySettings, study_settings
+from attrition.io.settings import StudySettings, section, study_settings
+
+T = TypeVar("T")
 
 FigureFunction = Callable[[xr.Dataset], Figure]
 
@@ -38,17 +40,26 @@ def add_config_source(parser: argparse.ArgumentParser, sections: str) -> None:
     )
 
 
-def config_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    """The configuration mapping named by :func:`add_config_source`'s options."""
+def _config_source(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
+    """The configuration mapping named by :func:`add_config_source`'s options, and its name."""
     if args.settings:
-        return json.loads(args.settings)
-    return load_config(args.config or default_config_path())
+        return json.loads(args.settings), "--settings"
+    path = args.config or default_config_path()
+    return load_config(path), str(path)
 
 
 def settings_from_args(args: argparse.Namespace) -> StudySettings:
     """The typed settings named by :func:`add_config_source`'s options."""
-    source = "--settings" if args.settings else str(args.config or default_config_path())
-    return study_settings(config_from_args(args), source=source)
+    config, source = _config_source(args)
+    return study_settings(config, source=source)
+
+
+def section_from_args(args: argparse.Namespace, path: str, cls: type[T]) -> T:
+    """One section (dotted ``path``, such as ``bend.fit``) of the configuration source, as
+    ``cls``: for a verb that depends on that section only, where the rule passes nothing else
+    (so that editing a fit option reruns the fits, not the runs)."""
+    config, source = _config_source(args)
+    return section(config, path, cls, source=source)
 
 
 def add_plot_verb(

@@ -23,7 +23,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time as _time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -42,7 +42,6 @@ from attrition.io.settings import (
     DevelopmentSettings,
     GasSettings,
     as_config,
-    section,
 )
 
 __all__ = [
@@ -99,30 +98,19 @@ def particle_scene(
         overrides["time_step"] = time_step
     if bend:
         overrides.update(periodic=False, top_wall=True, bottom_wall=False)
-    return Scene.from_config(as_config(scene), **overrides)
+    return Scene.from_settings(scene, **overrides)
 
 
 def coupled_scene(
-    scene: DemSceneSettings | Mapping[str, Any],
-    gas: GasSettings | None = None,
+    scene: DemSceneSettings,
+    gas: GasSettings,
     *,
     restitution: float,
     time_step: float | None = None,
     bend: bool = False,
 ) -> cfd_dem.CoupledScene:
     """The paper's pipe (``dem.scene`` settings) with its gas (``gas`` settings); the coupling
-    interval keeps the gas step fixed when ``time_step`` differs from the configured one.
-
-    Transitional: a whole configuration mapping in place of ``scene`` (and no ``gas``) is read
-    into both settings, for callers that still hold the raw mapping.
-    """
-    if isinstance(scene, Mapping):
-        scene, gas = (
-            section(scene, "dem.scene", DemSceneSettings),
-            section(scene, "gas", GasSettings),
-        )
-    if gas is None:
-        raise ValueError("coupled_scene needs the gas settings")
+    interval keeps the gas step fixed when ``time_step`` differs from the configured one."""
     particles = particle_scene(scene, restitution=restitution, time_step=time_step, bend=bend)
     base_dt = float(scene.time_step)
     interval = int(gas.coupling.interval)

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -33,7 +32,7 @@ from attrition.dem.neighbours import build_neighbour_list
 from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState
 from attrition.io.checks import positive
-from attrition.io.settings import DemSceneSettings, as_config
+from attrition.io.settings import DemSceneSettings
 
 __all__ = [
     "Scene",
@@ -129,18 +128,13 @@ class Scene:
         """A scene from the typed ``dem.scene`` settings: the fields that are a scene's (the
         others, such as ``n_particles`` or ``pipe_length``, describe the insertion and the
         benchmark), plus ``overrides`` (``length``, walls...)."""
-        return cls.from_config(as_config(settings), **overrides)
-
-    @classmethod
-    def from_config(cls, section: Mapping[str, Any] | DemSceneSettings, **overrides: Any) -> Scene:
-        """A scene from a ``dem.scene`` mapping (or its settings, as :meth:`from_settings`),
-        plus overrides."""
-        if dataclasses.is_dataclass(section):
-            section = as_config(section)
-        keys = {f.name for f in cls.__dataclass_fields__.values()}
-        values = {k: v for k, v in section.items() if k in keys}
-        if "gravity" in values:
-            values["gravity"] = tuple(float(g) for g in values["gravity"])
+        keys = {f.name for f in dataclasses.fields(cls)}
+        values = {
+            f.name: getattr(settings, f.name)
+            for f in dataclasses.fields(settings)
+            if f.name in keys
+        }
+        values["gravity"] = tuple(float(g) for g in settings.gravity)
         values.update(overrides)
         return cls(**values)
 
