@@ -1,6 +1,6 @@
 """The ``attrition`` command line: ``attrition <verb> ...``, one verb per pipeline step.
 
-Each verb lives in a module of :mod:`attrition.commands` that defines ``register(subparsers)``;
+Each verb lives in a module of :mod:`attrition.cli` that defines ``register(subparsers)``;
 the verb's handler adapts its arguments to one package function. The Snakemake rules call these
 verbs, and so can a user by hand.
 """
@@ -19,6 +19,7 @@ COMMAND_MODULES = (
     "attrition.cli.dem",
     "attrition.cli.conveying",
     "attrition.cli.bend",
+    "attrition.cli.compare",
 )
 
 
