@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -164,16 +165,55 @@ def test_cli_fit_refuses_too_few_points_and_bad_rows(tmp_path, capsys):
     assert f"{csv}, line 3: attrited_fraction = 'x' is not a number" in capsys.readouterr().err
 
 
-def test_cli_digitise_then_fit_then_plot(tmp_path, capsys):
+def settings(**literature) -> str:
+    """The --settings JSON a rule passes: only the literature keys a verb depends on."""
+    return json.dumps({"literature": literature}, sort_keys=True)
+
+
+def test_cli_digitise_then_fit_then_plot_as_the_rules_call_them(tmp_path):
     series = tmp_path / "silica_shear_25kpa.nc"
     record = LITERATURE / "silica_shear_25kpa.yaml"
-    assert cli.main(["digitise", str(record), "--out", str(series), "--reported-points", "20"]) == 0
-    assert read_dataset(series).attrs["kind"] == "reported_curve"
+    points = settings(reported_points=20)
+    assert cli.main(["digitise", str(record), "--settings", points, "--out", str(series)]) == 0
+    digitised = read_dataset(series)
+    assert digitised.attrs["kind"] == "reported_curve"
+    assert digitised.sizes["point"] == 20
     fits = tmp_path / "fits.nc"
-    assert cli.main(["fit", str(series), "--out", str(fits)]) == 0
+    fit = settings(fit={"models": ["gwyn"], "confidence": 0.9, "profile_threshold": 0.25})
+    assert cli.main(["fit", str(series), "--settings", fit, "--out", str(fits)]) == 0
+    fitted = read_dataset(fits)
+    assert fitted.model.values.tolist() == ["gwyn"]  # the settings decide, not a default
+    assert float(fitted.attrs["confidence_level"]) == 0.9
     png = tmp_path / "fig1.png"
-    assert cli.main(["plot-literature", "fig1", str(fits), "--out", str(png), "--dpi", "40"]) == 0
+    dpi = settings(figures={"dpi": 40})
+    assert (
+        cli.main(["plot-literature", "fig1", str(fits), "--settings", dpi, "--out", str(png)]) == 0
+    )
     assert png.stat().st_size > 0
+
+
+def test_cli_options_given_by_hand_override_the_settings(tmp_path):
+    series = tmp_path / "silica_shear_25kpa.nc"
+    record = LITERATURE / "silica_shear_25kpa.yaml"
+    points = settings(reported_points=20)
+    arguments = ["digitise", str(record), "--settings", points, "--reported-points", "12"]
+    assert cli.main([*arguments, "--out", str(series)]) == 0
+    assert read_dataset(series).sizes["point"] == 12
+    fits = tmp_path / "fits.nc"
+    fit = settings(fit={"models": ["gwyn"], "confidence": 0.9, "profile_threshold": 0.25})
+    arguments = ["fit", str(series), "--settings", fit, "--model", "diffusion", "--out", str(fits)]
+    assert cli.main(arguments) == 0
+    fitted = read_dataset(fits)
+    assert fitted.model.values.tolist() == ["diffusion"]
+    assert float(fitted.attrs["confidence_level"]) == 0.9  # the rest still from the settings
+
+
+def test_cli_without_its_section_is_a_clean_error(tmp_path, capsys):
+    record = LITERATURE / "silica_shear_25kpa.yaml"
+    empty = json.dumps({"literature": {}})
+    out = str(tmp_path / "x.nc")
+    assert cli.main(["digitise", str(record), "--settings", empty, "--out", out]) == 2
+    assert "literature.reported_points" in capsys.readouterr().err
 
 
 def test_user_dataset_kind(tmp_path):

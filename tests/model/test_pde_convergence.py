@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from attrition import model
+from attrition.io.settings import PdeVerificationSettings
 from attrition.model import pde, studies
 
 POINTS = [41, 81, 161, 321]
@@ -12,7 +13,13 @@ POINTS = [41, 81, 161, 321]
 @pytest.fixture(scope="module")
 def verification():
     return studies.pde_verification(
-        tau_end=0.1, space_points=POINTS, courant_cn=0.25, lambda_ftcs=0.4, rannacher_steps=4
+        PdeVerificationSettings(
+            tau_end=0.1,
+            space_points=tuple(POINTS),
+            courant_cn=0.25,
+            lambda_ftcs=0.4,
+            rannacher_steps=4,
+        )
     )
 
 

@@ -1,27 +1,39 @@
 """Verbs of the literature stage: ``digitise``, ``fit`` and ``plot-literature``.
 
-``attrition digitise data/literature/<id>.yaml --out results/literature/<id>.nc``
+Each takes its part of the configuration as ``--settings JSON`` (as the rules pass it) or
+``--config FILE`` (default ``config/config.yaml``):
+
+``attrition digitise data/literature/<id>.yaml --settings '{"literature": {"reported_points": 60}}'
+--out results/literature/<id>.nc``
     one series: its digitised CSV, checked, or (with no points yet) the paper's reported curve.
-``attrition fit <csv or nc> ... [--model diffusion gwyn first-order] [--out fits.nc]``
+``attrition fit <csv or nc> ... --settings '{"literature": {"fit": {...}}}' [--out fits.nc]``
     fits each input (a series file from ``digitise``, or a user's own CSV with columns
     ``time,attrited_fraction[,sigma]``), prints a table and writes one netCDF of every fit.
-``attrition plot-literature fig1|fig2|gwyn-comparison <fits.nc> --out <png>``
+    ``--model``, ``--confidence`` and ``--profile-threshold`` override ``literature.fit`` by hand.
+``attrition plot-literature fig1|fig2|gwyn-comparison <fits.nc> --settings '{"literature":
+{"figures": {"dpi": 150}}}' --out <png>``
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
 
-from attrition.cli.common import add_fit_options, add_plot_verb
-from attrition.fitting import fit as fitting
+from attrition.cli.common import (
+    add_config_source,
+    add_fit_options,
+    add_plot_verb,
+    settings_from_args,
+)
+from attrition.fitting import fit
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.literature import digitise
-from attrition.literature import records as literature
+from attrition.io.settings import FitSettings, LiteratureSettings
+from attrition.literature import digitise, records
 
 EQUATIONS = (
     "Eq. 3 (attrited fraction W', exact)",
@@ -30,9 +42,21 @@ EQUATIONS = (
 )
 
 
+def _literature(args: argparse.Namespace) -> LiteratureSettings:
+    settings = settings_from_args(args).literature
+    if settings is None:
+        raise ValueError("the settings hold no literature section")
+    return settings
+
+
 def _digitise(args: argparse.Namespace) -> int:
-    record = literature.load_record(args.metadata)
-    series = digitise.series_dataset(record, n_points=args.reported_points)
+    reported_points = args.reported_points
+    if reported_points is None:
+        reported_points = _literature(args).reported_points
+    if reported_points is None:
+        raise ValueError("the settings hold no literature.reported_points")
+    record = records.load_record(args.metadata)
+    series = digitise.series_dataset(record, n_points=reported_points)
     kind = series.attrs["kind"]
     print(
         f"{record.id}: {series.sizes['point']} points, kind = {kind}"
@@ -46,7 +70,7 @@ def _digitise(args: argparse.Namespace) -> int:
         series,
         args.out,
         title=title,
-        config={"metadata": str(args.metadata), "reported_points": args.reported_points},
+        config={"metadata": str(args.metadata), "reported_points": reported_points},
         equations=("Eq. 3 (attrited fraction W', exact)",),
     )
     return 0
@@ -85,7 +109,7 @@ def fit_table(fits: xr.Dataset) -> str:
     for series in fits.dataset.values:
         for model in fits.model.values:
             row = fits.sel(dataset=series, model=model)
-            names = fitting.MODEL_PARAMETERS[str(model)]
+            names = fit.MODEL_PARAMETERS[str(model)]
             parameters = ", ".join(_format(row, name) for name in names)
             status = "ok" if int(row.converged) else str(row.message.values)
             if str(row.warning.values):
@@ -98,11 +122,27 @@ def fit_table(fits: xr.Dataset) -> str:
     return "\n".join(lines)
 
 
+def _fit_settings(args: argparse.Namespace) -> FitSettings:
+    """``literature.fit`` of the settings, with the options given by hand in its place."""
+    given = {
+        "models": tuple(args.model) if args.model is not None else None,
+        "confidence": args.confidence,
+        "profile_threshold": args.profile_threshold,
+    }
+    if all(value is not None for value in given.values()):
+        return FitSettings(**given)
+    settings = _literature(args).fit
+    if settings is None:
+        raise ValueError("the settings hold no literature.fit section")
+    return dataclasses.replace(settings, **{k: v for k, v in given.items() if v is not None})
+
+
 def _fit(args: argparse.Namespace) -> int:
+    settings = _fit_settings(args)
     series = [_load_input(Path(p), args) for p in args.inputs]
-    options = {"confidence": args.confidence, "profile_threshold": args.profile_threshold}
-    results = [fitting.fit_series(s, args.model, **options) for s in series]
-    fits = fitting.fits_dataset(series, results, confidence=args.confidence)
+    options = {"confidence": settings.confidence, "profile_threshold": settings.profile_threshold}
+    results = [fit.fit_series(s, settings.models, **options) for s in series]
+    fits = fit.fits_dataset(series, results, confidence=settings.confidence)
     print(fit_table(fits))
     out = args.out or Path(f"{Path(args.inputs[0]).stem}_fit.nc")
     write_dataset(
@@ -111,7 +151,7 @@ def _fit(args: argparse.Namespace) -> int:
         title="Fits of Eq. 3 (D), Gwyn (K, m) and first-order kinetics to attrition curves",
         config={
             "inputs": [str(p) for p in args.inputs],
-            "models": list(args.model),
+            "models": list(settings.models),
             "time_units_of_csv": args.time_units,
             "fraction_units_of_csv": args.fraction_units,
             **options,
@@ -136,46 +176,51 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="one literature series: its digitised CSV (checked) or, with none, its reported curve",
     )
     dig.add_argument("metadata", type=Path, help="data/literature/<id>.yaml")
+    add_config_source(dig, "literature.reported_points")
     dig.add_argument("--out", **out)
     dig.add_argument(
         "--reported-points",
         type=int,
-        required=True,
-        help="times at which a series without points samples the paper's reported curve",
+        default=None,
+        help="times at which a series without points samples the paper's reported curve "
+        "(overrides literature.reported_points)",
     )
     dig.set_defaults(handler=_digitise)
 
-    fit = subparsers.add_parser(
+    fit_parser = subparsers.add_parser(
         "fit", help="fit Eq. 3 (D), Gwyn (K, m) and/or first-order kinetics; table and netCDF"
     )
-    fit.add_argument(
+    fit_parser.add_argument(
         "inputs",
         type=Path,
         nargs="+",
         help="series .nc files from `attrition digitise`, or CSVs time,attrited_fraction[,sigma]",
     )
+    add_config_source(fit_parser, "literature.fit")
     add_fit_options(
-        fit,
-        models=fitting.MODEL_NAMES,
-        default=fitting.MODEL_NAMES,
-        help="models to fit (default: all)",
+        fit_parser,
+        models=fit.MODEL_NAMES,
+        default=fit.MODEL_NAMES,
+        help="models to fit (default: literature.fit.models)",
     )
-    fit.add_argument(
+    # given by hand they override literature.fit; left out, the settings decide
+    fit_parser.set_defaults(model=None, confidence=None, profile_threshold=None)
+    fit_parser.add_argument(
         "--out", type=Path, default=None, help="netCDF to write (default: <first input>_fit.nc)"
     )
-    fit.add_argument(
+    fit_parser.add_argument(
         "--time-units",
-        choices=sorted(literature.TIME_UNITS),
+        choices=sorted(records.TIME_UNITS),
         default="s",
         help="time units of a CSV input (default s)",
     )
-    fit.add_argument(
+    fit_parser.add_argument(
         "--fraction-units",
-        choices=sorted(literature.FRACTION_UNITS),
+        choices=sorted(records.FRACTION_UNITS),
         default="1",
         help="units of the attrited fraction of a CSV input: 1 or %% (default 1)",
     )
-    fit.set_defaults(handler=_fit)
+    fit_parser.set_defaults(handler=_fit)
 
     add_plot_verb(
         subparsers,
@@ -186,5 +231,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "fig2": lambda: _figures().figure_2,
             "gwyn-comparison": lambda: _figures().gwyn_comparison_figure,
         },
+        dpi=lambda s: s.literature.figures.dpi,
         input_help="results/fits/literature.nc",
     )

@@ -1,32 +1,47 @@
 """Verbs of the model stage: ``series-benchmark``, ``pde-verification``, ``model-limits``,
-``plot-model`` and ``evaluate``."""
+``plot-model`` and ``evaluate``.
+
+``attrition series-benchmark --settings '{"model": {"series_benchmark": {...}}}' --out F.nc``
+    (likewise ``pde-verification`` and ``model-limits``, each with its own ``model`` section; or
+    ``--config FILE``, default ``config/config.yaml``).
+``attrition plot-model series-benchmark|pde-verification|model-limits F.nc --out F.png``
+``attrition evaluate T... --D D``: W'(t) and dW'/dt of Eq. 3 printed.
+"""
 
 from __future__ import annotations
 
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 from attrition import model
-from attrition.cli.common import add_plot_verb
+from attrition.cli.common import add_config_source, add_plot_verb, settings_from_args
 from attrition.io.netcdf import write_dataset
+from attrition.io.settings import ModelSettings, StudySettings
 from attrition.model import studies
 
 EQUATIONS_3 = ("Eq. 3 (attrited fraction W', exact: Fourier and image forms)",)
 
 
+def _study_settings(args: argparse.Namespace, name: str) -> Any:
+    """The ``model.<name>`` settings of the verb's configuration source (an error if absent)."""
+    settings = settings_from_args(args).model
+    part = getattr(settings, name) if settings is not None else None
+    if part is None:
+        raise ValueError(f"the settings hold no model.{name} section")
+    return part
+
+
+def _provenance(name: str, part: Any) -> StudySettings:
+    """What a model study's file records: the one section it was made from, nesting kept."""
+    return StudySettings(model=ModelSettings(**{name: part}))
+
+
 def _series_benchmark(args: argparse.Namespace) -> int:
-    settings = {
-        "tau_min": args.tau_min,
-        "tau_max": args.tau_max,
-        "n_error_points": args.n_error_points,
-        "timing_array_size": args.timing_array_size,
-        "naive_terms": args.naive_terms,
-        "repeats": args.repeats,
-        "max_timing_seconds": args.max_timing_seconds,
-    }
+    settings = _study_settings(args, "series_benchmark")
     print(f"series benchmark: {settings}", file=sys.stderr)
-    ds = studies.series_benchmark(**settings)
+    ds = studies.series_benchmark(settings)
     for method in ds.evaluator.values:
         row = ds.sel(evaluator=method)
         print(
@@ -39,22 +54,16 @@ def _series_benchmark(args: argparse.Namespace) -> int:
         ds,
         args.out,
         title="Run time against error: truncated Eq. 3 against the exact evaluator",
-        config=settings,
+        config=_provenance("series_benchmark", settings),
         equations=(*EQUATIONS_3, "Eq. 3 truncated as printed (baseline)"),
     )
     return 0
 
 
 def _pde_verification(args: argparse.Namespace) -> int:
-    settings = {
-        "tau_end": args.tau_end,
-        "space_points": args.space_points,
-        "courant_cn": args.courant_cn,
-        "lambda_ftcs": args.lambda_ftcs,
-        "rannacher_steps": args.rannacher_steps,
-    }
+    settings = _study_settings(args, "pde_verification")
     print(f"pde verification: {settings}", file=sys.stderr)
-    ds = studies.pde_verification(**settings)
+    ds = studies.pde_verification(settings)
     for scheme in ds.scheme.values:
         orders = ", ".join(f"{v:.3f}" for v in ds.order_max_error.sel(scheme=scheme).values)
         print(f"{scheme:>22}: observed orders of max error {orders}", file=sys.stderr)
@@ -62,19 +71,19 @@ def _pde_verification(args: argparse.Namespace) -> int:
         ds,
         args.out,
         title="Finite-difference solution of Eq. 1 against the exact Eqs. 2-3",
-        config=settings,
+        config=_provenance("pde_verification", settings),
         equations=("Eq. 1 (diffusion in size space)", "Eq. 2 (W(x, t))", *EQUATIONS_3),
     )
     return 0
 
 
 def _model_limits(args: argparse.Namespace) -> int:
-    settings = {"tau_min": args.tau_min, "tau_max": args.tau_max}
+    settings = _study_settings(args, "model_limits")
     write_dataset(
-        studies.model_limits(**settings),
+        studies.model_limits(settings),
         args.out,
         title="W'(D t) with its short-time limit 2 sqrt(D t / pi) and its plateau 1/2",
-        config=settings,
+        config=_provenance("model_limits", settings),
         equations=EQUATIONS_3,
     )
     return 0
@@ -101,31 +110,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     bench = subparsers.add_parser(
         "series-benchmark", help="run time against error of the truncated and exact Eq. 3"
     )
+    add_config_source(bench, "model.series_benchmark")
     bench.add_argument("--out", **out)
-    bench.add_argument("--tau-min", type=float, required=True, help="smallest D t")
-    bench.add_argument("--tau-max", type=float, required=True, help="largest D t")
-    bench.add_argument("--n-error-points", type=int, required=True)
-    bench.add_argument("--timing-array-size", type=int, required=True)
-    bench.add_argument("--naive-terms", type=int, nargs="+", required=True)
-    bench.add_argument("--repeats", type=int, required=True)
-    bench.add_argument("--max-timing-seconds", type=float, required=True)
     bench.set_defaults(handler=_series_benchmark)
 
     verify = subparsers.add_parser(
         "pde-verification", help="Crank-Nicolson and FTCS solutions of Eq. 1 against Eqs. 2-3"
     )
+    add_config_source(verify, "model.pde_verification")
     verify.add_argument("--out", **out)
-    verify.add_argument("--tau-end", type=float, required=True)
-    verify.add_argument("--space-points", type=int, nargs="+", required=True)
-    verify.add_argument("--courant-cn", type=float, required=True)
-    verify.add_argument("--lambda-ftcs", type=float, required=True)
-    verify.add_argument("--rannacher-steps", type=int, required=True)
     verify.set_defaults(handler=_pde_verification)
 
     limits = subparsers.add_parser("model-limits", help="W'(D t) with its two limits")
+    add_config_source(limits, "model.model_limits")
     limits.add_argument("--out", **out)
-    limits.add_argument("--tau-min", type=float, required=True)
-    limits.add_argument("--tau-max", type=float, required=True)
     limits.set_defaults(handler=_model_limits)
 
     add_plot_verb(

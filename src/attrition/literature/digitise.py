@@ -35,6 +35,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
+from attrition.io.netcdf import variable
 from attrition.literature.records import FRACTION_UNITS, TIME_UNITS, Record, points_path
 from attrition.model import PLATEAU, attrited_fraction
 
@@ -252,23 +253,15 @@ def _series(
     attrs: Mapping[str, Any],
 ) -> xr.Dataset:
     data_vars: dict[str, Any] = {
-        "attrited_fraction": (
-            "point",
-            fraction,
-            {"units": "1", "long_name": "attrited weight fraction W'"},
-        ),
+        "attrited_fraction": variable("point", fraction, "1", "attrited weight fraction W'"),
     }
     if sigma is not None:
-        data_vars["sigma"] = (
-            "point",
-            sigma,
-            {"units": "1", "long_name": "standard uncertainty of the attrited fraction"},
+        data_vars["sigma"] = variable(
+            "point", sigma, "1", "standard uncertainty of the attrited fraction"
         )
     return xr.Dataset(
         data_vars,
-        coords={
-            "time": ("point", time, {"units": "s", "long_name": "attrition time"}),
-        },
+        coords={"time": variable("point", time, "s", "attrition time")},
         attrs=dict(attrs),
     )
 

@@ -30,6 +30,8 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.linalg import cho_solve_banded, cholesky_banded
 
+from attrition.io.checks import positive
+
 __all__ = ["FTCS_STABILITY_LIMIT", "PdeSolution", "Scheme", "solve"]
 
 Scheme = Literal["crank_nicolson", "ftcs"]
@@ -58,12 +60,6 @@ class PdeSolution:
     dt: float
     n_steps: int
     diffusion_number: float
-
-
-def _check_positive(name: str, value: float) -> float:
-    if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
 
 
 def _implicit_factor(n_interior: int, theta_lambda: float) -> NDArray[np.float64]:
@@ -108,9 +104,9 @@ def solve(
         raise ValueError(f"n_points must be an integer >= 3, got {n_points!r}")
     if not isinstance(rannacher_steps, int) or rannacher_steps < 0:
         raise ValueError(f"rannacher_steps must be an integer >= 0, got {rannacher_steps!r}")
-    dt = _check_positive("dt", dt)
-    t_end = _check_positive("t_end", t_end)
-    D = _check_positive("D", D)
+    dt = positive("dt", dt)
+    t_end = positive("t_end", t_end)
+    D = positive("D", D)
 
     dx = 1.0 / (n_points - 1)
     startup = rannacher_steps if scheme == "crank_nicolson" else 0

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from functools import partial
 
 import numpy as np
@@ -19,6 +19,12 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from attrition import model
+from attrition.io.netcdf import variable
+from attrition.io.settings import (
+    ModelLimitsSettings,
+    PdeVerificationSettings,
+    SeriesBenchmarkSettings,
+)
 from attrition.model import pde
 from attrition.model.reference import reference_attrited_fraction
 
@@ -43,23 +49,19 @@ def _best_time(function: Callable[[], object], repeats: int) -> float:
     return best
 
 
-def series_benchmark(
-    *,
-    tau_min: float,
-    tau_max: float,
-    n_error_points: int,
-    timing_array_size: int,
-    naive_terms: Sequence[int],
-    repeats: int,
-    max_timing_seconds: float,
-) -> xr.Dataset:
+def series_benchmark(settings: SeriesBenchmarkSettings) -> xr.Dataset:
     """Run time and maximum relative error of each way of evaluating Eq. 3 over [tau_min, tau_max].
 
     Errors are measured against a 40-digit mpmath reference at ``n_error_points`` log-spaced
     D t. Each method is timed on a log-spaced array of ``timing_array_size`` elements (the best of
     ``repeats``); a truncated sum whose estimated time exceeds ``max_timing_seconds`` is timed on
-    a leading slice of that array instead, and every time is also reported per element.
+    a leading slice of that array instead, and every time is also reported per element (all
+    fields of ``settings``, config ``model.series_benchmark``).
     """
+    tau_min, tau_max = settings.tau_min, settings.tau_max
+    n_error_points, timing_array_size = settings.n_error_points, settings.timing_array_size
+    naive_terms, repeats = settings.naive_terms, settings.repeats
+    max_timing_seconds = settings.max_timing_seconds
     if not 0 < tau_min < tau_max:
         raise ValueError(f"need 0 < tau_min < tau_max, got {tau_min!r}, {tau_max!r}")
     tau_errors = np.logspace(math.log10(tau_min), math.log10(tau_max), n_error_points)
@@ -95,49 +97,38 @@ def series_benchmark(
     per_element = seconds / elements
     ds = xr.Dataset(
         {
-            "relative_error": (
+            "relative_error": variable(
                 ("evaluator", "tau"),
                 relative_error,
-                {"units": "1", "long_name": "relative error of W' against the mpmath reference"},
+                "1",
+                "relative error of W' against the mpmath reference",
             ),
-            "max_relative_error": (
+            "max_relative_error": variable(
                 "evaluator",
                 relative_error.max(axis=1),
-                {"units": "1", "long_name": "maximum relative error over the D t range"},
+                "1",
+                "maximum relative error over the D t range",
             ),
-            "seconds_per_element": (
-                "evaluator",
-                per_element,
-                {"units": "s", "long_name": "run time per evaluated element (best of repeats)"},
+            "seconds_per_element": variable(
+                "evaluator", per_element, "s", "run time per evaluated element (best of repeats)"
             ),
-            "seconds_per_array": (
+            "seconds_per_array": variable(
                 "evaluator",
                 per_element * timing_array_size,
-                {
-                    "units": "s",
-                    "long_name": f"run time for the {timing_array_size}-element array "
-                    "(measured, or scaled from the timed slice)",
-                },
+                "s",
+                f"run time for the {timing_array_size}-element array "
+                "(measured, or scaled from the timed slice)",
             ),
-            "timed_elements": (
-                "evaluator",
-                elements,
-                {"units": "1", "long_name": "elements in the timed array"},
-            ),
-            "reference": (
-                "tau",
-                reference,
-                {"units": "1", "long_name": "W' from the 40-digit mpmath reference"},
-            ),
+            "timed_elements": variable("evaluator", elements, "1", "elements in the timed array"),
+            "reference": variable("tau", reference, "1", "W' from the 40-digit mpmath reference"),
         },
         coords={
-            "evaluator": ("evaluator", methods, {"long_name": "evaluation of Eq. 3"}),
-            "n_terms": (
-                "evaluator",
-                np.array(terms),
-                {"units": "1", "long_name": "terms n = 1..N of the truncated sum (0: exact)"},
+            # labels, not numbers: a long_name and no units
+            "evaluator": xr.Variable("evaluator", methods, {"long_name": "evaluation of Eq. 3"}),
+            "n_terms": variable(
+                "evaluator", np.array(terms), "1", "terms n = 1..N of the truncated sum (0: exact)"
             ),
-            "tau": ("tau", tau_errors, {"units": "1", "long_name": "dimensionless time D t"}),
+            "tau": variable("tau", tau_errors, "1", "dimensionless time D t"),
         },
         attrs={
             "timing_array_size": timing_array_size,
@@ -154,26 +145,22 @@ def observed_order(step: NDArray[np.float64], error: NDArray[np.float64]) -> NDA
     return np.log(error[:-1] / error[1:]) / np.log(step[:-1] / step[1:])
 
 
-def pde_verification(
-    *,
-    tau_end: float,
-    space_points: Sequence[int],
-    courant_cn: float,
-    lambda_ftcs: float,
-    rannacher_steps: int,
-) -> xr.Dataset:
+def pde_verification(settings: PdeVerificationSettings) -> xr.Dataset:
     """Errors of the Eq. 1 solver against Eqs. 2-3 at D t = tau_end as dx and dt shrink together.
 
-    Three schemes: Crank-Nicolson with D dt = c dx and ``rannacher_steps`` backward-Euler half
-    steps at the start; the same without them (to show the loss of convergence that the
-    discontinuous start causes); FTCS at a fixed D dt / dx^2 = ``lambda_ftcs``.
+    Three schemes: Crank-Nicolson with D dt = c dx (c = ``courant_cn``) and ``rannacher_steps``
+    backward-Euler half steps at the start; the same without them (to show the loss of
+    convergence that the discontinuous start causes); FTCS at a fixed D dt / dx^2 =
+    ``lambda_ftcs``, on grids of ``space_points`` nodes (config ``model.pde_verification``).
     """
+    tau_end, courant_cn, lambda_ftcs = settings.tau_end, settings.courant_cn, settings.lambda_ftcs
+    rannacher_steps = settings.rannacher_steps
     schemes = {
         "crank_nicolson": ("crank_nicolson", rannacher_steps),
         "crank_nicolson_plain": ("crank_nicolson", 0),
         "ftcs": ("ftcs", 0),
     }
-    points = np.asarray(space_points, dtype=np.int64)
+    points = np.asarray(settings.space_points, dtype=np.int64)
     dx = 1.0 / (points - 1)
     shape = (len(schemes), points.size)
     max_error, fraction_error, dt_used, seconds = (np.empty(shape) for _ in range(4))
@@ -200,74 +187,65 @@ def pde_verification(
     order_f = np.array([observed_order(dx, e) for e in fraction_error])
     return xr.Dataset(
         {
-            "max_error": (
+            "max_error": variable(
                 ("scheme", "grid"),
                 max_error,
-                {"units": "1", "long_name": "maximum nodal error of W(x, t_end) against Eq. 2"},
+                "1",
+                "maximum nodal error of W(x, t_end) against Eq. 2",
             ),
-            "attrited_fraction_error": (
-                ("scheme", "grid"),
-                fraction_error,
-                {"units": "1", "long_name": "absolute error of W'(t_end) against Eq. 3"},
+            "attrited_fraction_error": variable(
+                ("scheme", "grid"), fraction_error, "1", "absolute error of W'(t_end) against Eq. 3"
             ),
-            "dt": (
-                ("scheme", "grid"),
-                dt_used,
-                {"units": "1", "long_name": "time step D dt (dimensionless)"},
+            "dt": variable(("scheme", "grid"), dt_used, "1", "time step D dt (dimensionless)"),
+            "run_time": variable(
+                ("scheme", "grid"), seconds, "s", "wall-clock time of the solve (best of 3)"
             ),
-            "run_time": (
-                ("scheme", "grid"),
-                seconds,
-                {"units": "s", "long_name": "wall-clock time of the solve (best of 3)"},
+            "order_max_error": variable(
+                ("scheme", "refinement"), order_w, "1", "observed order of max_error between grids"
             ),
-            "order_max_error": (
-                ("scheme", "refinement"),
-                order_w,
-                {"units": "1", "long_name": "observed order of max_error between grids"},
-            ),
-            "order_attrited_fraction": (
-                ("scheme", "refinement"),
-                order_f,
-                {"units": "1", "long_name": "observed order of attrited_fraction_error"},
+            "order_attrited_fraction": variable(
+                ("scheme", "refinement"), order_f, "1", "observed order of attrited_fraction_error"
             ),
         },
         coords={
-            "scheme": ("scheme", list(schemes), {"long_name": "time-stepping scheme"}),
-            "grid": ("grid", np.arange(points.size), {"units": "1", "long_name": "grid index"}),
-            "n_points": ("grid", points, {"units": "1", "long_name": "grid nodes"}),
-            "dx": ("grid", dx, {"units": "1", "long_name": "grid spacing in x = d / d_o"}),
-            "refinement": (
+            # labels, not numbers: a long_name and no units
+            "scheme": xr.Variable("scheme", list(schemes), {"long_name": "time-stepping scheme"}),
+            "grid": variable("grid", np.arange(points.size), "1", "grid index"),
+            "n_points": variable("grid", points, "1", "grid nodes"),
+            "dx": variable("grid", dx, "1", "grid spacing in x = d / d_o"),
+            "refinement": variable(
                 "refinement",
                 np.arange(points.size - 1),
-                {"units": "1", "long_name": "refinement from grid i to grid i + 1"},
+                "1",
+                "refinement from grid i to grid i + 1",
             ),
         },
         attrs={"tau_end": tau_end, "courant_cn": courant_cn, "lambda_ftcs": lambda_ftcs},
     )
 
 
-def model_limits(*, tau_min: float, tau_max: float, n_points: int = 400) -> xr.Dataset:
-    """W'(D t) with its two limits, and the paper's truncated sum for contrast."""
-    tau = np.logspace(math.log10(tau_min), math.log10(tau_max), n_points)
-    attrs = {"units": "1"}
+def model_limits(settings: ModelLimitsSettings, *, n_points: int = 400) -> xr.Dataset:
+    """W'(D t) with its two limits, and the paper's truncated sum for contrast, at ``n_points``
+    log-spaced D t from ``tau_min`` to ``tau_max`` (config ``model.model_limits``)."""
+    tau = np.logspace(math.log10(settings.tau_min), math.log10(settings.tau_max), n_points)
     return xr.Dataset(
         {
-            "attrited_fraction": (
-                "tau",
-                model.attrited_fraction_of_tau(tau),
-                {**attrs, "long_name": "W'(D t), Eq. 3 evaluated exactly"},
+            "attrited_fraction": variable(
+                "tau", model.attrited_fraction_of_tau(tau), "1", "W'(D t), Eq. 3 evaluated exactly"
             ),
-            "short_time_limit": (
+            "short_time_limit": variable(
                 "tau",
                 model.short_time_limit(tau, 1.0),
-                {**attrs, "long_name": "short-time limit 2 sqrt(D t / pi) (Gwyn law, m = 1/2)"},
+                "1",
+                "short-time limit 2 sqrt(D t / pi) (Gwyn law, m = 1/2)",
             ),
-            "naive_series_100": (
+            "naive_series_100": variable(
                 "tau",
                 model.naive_series(tau, 1.0, 100),
-                {**attrs, "long_name": "Eq. 3 as printed, truncated after n = 100"},
+                "1",
+                "Eq. 3 as printed, truncated after n = 100",
             ),
-            "plateau": ((), model.PLATEAU, {**attrs, "long_name": "limit of W' as D t -> inf"}),
+            "plateau": variable((), model.PLATEAU, "1", "limit of W' as D t -> inf"),
         },
-        coords={"tau": ("tau", tau, {"units": "1", "long_name": "dimensionless time D t"})},
+        coords={"tau": variable("tau", tau, "1", "dimensionless time D t")},
     )
