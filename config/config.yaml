@@ -1,4 +1,5 @@
-# The study: what the pipeline computes. Threads and resources come from the command line.
+# The study: what the pipeline computes. Threads and resources come from the workflow profile
+# (workflow/profiles/default/config.yaml) or the command line.
 # Every key is described in config/schema.yaml.
 
 model:

@@ -627,8 +627,8 @@ properties:
     description: >-
       The bend experiment (attrition.bend): from each developed state a solid wall is imposed at
       the top of the pipe for the particles (the gas stays periodic), impacts chip or fragment
-      particles by Eqs. 19-20, and W'(t) is fitted with Eq. 3 (results/dem/bend_*.nc,
-      results/fits/dem.nc, Fig. 3).
+      particles by Eqs. 19-20, and W'(t) is fitted with Eq. 3 (results/bend/bend_*.nc,
+      results/fits/bend.nc, Fig. 3).
     type: object
     additionalProperties: false
     required: [duration, record_interval, chunk_interval, gas_time_step, overlap_limit, impacts,
@@ -676,7 +676,7 @@ properties:
       pair_comparison:
         description: >-
           Bend developed states once more counting particle-particle impacts too (impacts =
-          walls_and_particles; files results/dem/bend_e{e}_s{seed}_pairs.nc), to show what the
+          walls_and_particles; files results/bend/bend_e{e}_s{seed}_pairs.nc), to show what the
           choice of impacts does to D: none, first_seed (of each restitution coefficient; the
           default, keeping the pipeline under 15 minutes) or all_seeds (adds about 90 s).
         enum: [none, first_seed, all_seeds]

@@ -47,12 +47,8 @@ def dry_run(workdir: Path) -> dict[str, int]:
 @pytest.fixture
 def workflow_copy(tmp_path):
     """The workflow, config and literature records in a scratch folder, all results up to date."""
-    for name in ("Snakefile", "workflow", "config"):
-        source = ROOT / name
-        if source.is_dir():
-            shutil.copytree(source, tmp_path / name)
-        else:
-            shutil.copy(source, tmp_path / name)
+    for name in ("workflow", "config"):
+        shutil.copytree(ROOT / name, tmp_path / name)
     shutil.copytree(
         ROOT / "data" / "literature",
         tmp_path / "data" / "literature",

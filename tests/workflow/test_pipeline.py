@@ -1,9 +1,18 @@
-"""The Snakemake workflow end to end, on a copy of the project with a tiny configuration.
+"""The Snakemake workflow, on copies of the project.
 
-The copy holds the Snakefile, workflow/, config/ and data/; the shipped config.yaml is loaded and
-shrunk by TINY (so every stage added to the config runs here too, at a size CI can afford).
+Two copies:
+
+* ``rules``: the shipped configuration with a stand-in ``attrition`` on PATH that records its
+  command line and writes its ``--out`` file. It runs the whole DAG in seconds, so it checks what
+  the rules do: the command line each verb receives (parsed by the real ``attrition`` parser), the
+  ``--settings`` each passes (exactly its part of the config), and that a changed key reruns
+  exactly the rules that pass it, and what follows them.
+* ``project``: the real pipeline end to end, the shipped config.yaml shrunk by TINY (so every
+  stage added to the config runs here too, at a size CI can afford).
 """
 
+import json
+import os
 import shutil
 import subprocess
 import sys
@@ -12,6 +21,8 @@ from pathlib import Path
 import pytest
 import yaml
 
+from attrition import cli
+from attrition.cli.common import settings_from_args
 from attrition.io.netcdf import read_dataset
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -74,26 +85,265 @@ def merged(base: dict, override: dict) -> dict:
     return out
 
 
-def snakemake(workdir: Path, *arguments: str) -> subprocess.CompletedProcess:
+def snakemake(workdir: Path, *arguments: str, path: str = "") -> subprocess.CompletedProcess:
     executable = Path(sys.executable).with_name("snakemake")
+    env = {"PATH": f"{path}{executable.parent}:/usr/bin:/bin", "HOME": str(workdir)}
+    if "PYTHONPATH" in os.environ:  # the checkout under test, for the workflow's own imports
+        env["PYTHONPATH"] = os.environ["PYTHONPATH"]
     return subprocess.run(
         [str(executable), "--cores", "2", *arguments],
         cwd=workdir,
         capture_output=True,
         text=True,
-        env={"PATH": f"{executable.parent}:/usr/bin:/bin", "HOME": str(workdir)},
+        env=env,
     )
+
+
+def copy_project(workdir: Path, config: dict) -> Path:
+    for folder in ("workflow", "config", "data"):
+        if (ROOT / folder).exists():
+            shutil.copytree(ROOT / folder, workdir / folder)
+    (workdir / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    return workdir
+
+
+def shipped_config() -> dict:
+    return yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def jobs(result: subprocess.CompletedProcess) -> dict[str, int]:
+    """Jobs per rule of a `snakemake --dry-run` (without the target rule `all`)."""
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    text = result.stdout + result.stderr
+    if "Nothing to be done" in text:
+        return {}
+    table = text[text.index("Job stats") :].split("\n\n")[0]
+    counts = {}
+    for line in table.splitlines()[3:]:
+        rule, _, count = line.rpartition(" ")
+        if rule.strip() not in ("all", "total", ""):
+            counts[rule.strip()] = int(count)
+    return counts
+
+
+# --- the rules, with a stand-in attrition ------------------------------------------------------
+
+STAND_IN = """#!{python}
+# Stand-in for `attrition` in the rule tests: records the command line, writes the --out file.
+import json, sys
+from pathlib import Path
+
+arguments = sys.argv[1:]
+with open("calls.jsonl", "a") as calls:
+    calls.write(json.dumps(arguments) + "\\n")
+out = Path(arguments[arguments.index("--out") + 1])
+out.parent.mkdir(parents=True, exist_ok=True)
+out.write_text("stand-in\\n")
+"""
+
+# Small enough to stay quick, large enough for every kind of bend (seed ensemble, _halfdt, _pairs).
+RULES_CONFIG = {"conveying": {"restitutions": [0.3, 0.4], "seeds": [1, 2]}}
+
+# What each verb receives as --settings: the config at these dotted paths, less these.
+SETTINGS = {
+    "series-benchmark": (["model.series_benchmark"], []),
+    "pde-verification": (["model.pde_verification"], []),
+    "model-limits": (["model.model_limits"], []),
+    "digitise": (["literature.reported_points"], []),
+    "fit": (["literature.fit"], []),
+    "plot-literature": (["literature.figures"], []),
+    "gas-benchmark": (["gas"], []),
+    "dem-benchmark": (["dem"], []),
+    "develop": (["dem.scene", "gas", "conveying.development"], ["gas.benchmark"]),
+    "coupled-benchmark": (["dem.scene", "gas", "conveying.benchmark"], ["gas.benchmark"]),
+    "bend": (
+        ["dem.scene", "gas", "bend"],
+        ["gas.benchmark", "bend.fit", "bend.figures", "bend.pair_comparison"],
+    ),
+    "fit-bend": (["bend.fit"], []),
+    "plot-bend": (["bend.figures"], []),
+}
+VERBS_WITHOUT_SETTINGS = {"plot-model"}
+
+
+def expected_settings(config: dict, paths: list[str], without: list[str]) -> dict:
+    chosen: dict = {}
+    for path in paths:
+        *parents, last = path.split(".")
+        node, source = chosen, config
+        for key in parents:
+            node, source = node.setdefault(key, {}), source[key]
+        node[last] = source[last]
+    for path in without:
+        *parents, last = path.split(".")
+        node = chosen
+        for key in parents:
+            node = node[key]
+        node = {k: v for k, v in node.items() if k != last}
+        parent = chosen
+        for key in parents[:-1]:
+            parent = parent[key]
+        parent[parents[-1]] = node
+    return chosen
+
+
+@pytest.fixture(scope="module")
+def rules_project(tmp_path_factory):
+    workdir = copy_project(tmp_path_factory.mktemp("rules"), merged(shipped_config(), RULES_CONFIG))
+    bin_dir = workdir / "bin"
+    bin_dir.mkdir()
+    stand_in = bin_dir / "attrition"
+    stand_in.write_text(STAND_IN.replace("{python}", sys.executable))
+    stand_in.chmod(0o755)
+    result = snakemake(workdir, path=f"{bin_dir}:")
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    return workdir
+
+
+@pytest.fixture(scope="module")
+def calls(rules_project) -> dict[str, list[list[str]]]:
+    """Every command line the rules issued, per verb."""
+    by_verb: dict[str, list[list[str]]] = {}
+    for line in (rules_project / "calls.jsonl").read_text().splitlines():
+        arguments = json.loads(line)
+        by_verb.setdefault(arguments[0], []).append(arguments)
+    return by_verb
+
+
+def test_the_rules_call_every_verb(calls):
+    assert set(calls) == set(SETTINGS) | VERBS_WITHOUT_SETTINGS
+    assert len(calls["develop"]) == 4
+    variants = sorted(c[c.index("--variant") + 1] for c in calls["bend"])
+    assert variants == ["", "", "", "", "_halfdt", "_halfdt", "_pairs", "_pairs"]
+
+
+@pytest.mark.parametrize("verb", sorted(SETTINGS))
+def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
+    config = merged(shipped_config(), RULES_CONFIG)
+    paths, without = SETTINGS[verb]
+    expected = expected_settings(config, paths, without)
+    for arguments in calls[verb]:
+        given = json.loads(arguments[arguments.index("--settings") + 1])
+        if verb == "bend" and arguments[arguments.index("--variant") + 1] == "_pairs":
+            assert given["bend"].pop("impacts") == "walls_and_particles"
+            given["bend"]["impacts"] = config["bend"]["impacts"]
+        assert given == expected
+
+
+@pytest.mark.parametrize("verb", sorted(set(SETTINGS) | VERBS_WITHOUT_SETTINGS))
+def test_each_command_line_is_one_the_attrition_cli_accepts(calls, verb):
+    """The contract between the rules and the verbs: every call parses, and its settings become
+    the typed settings (fails for a verb whose options do not yet follow the contract)."""
+    parser = cli.build_parser()
+    for arguments in calls[verb]:
+        try:
+            args = parser.parse_args(arguments)
+        except SystemExit:
+            pytest.fail(f"attrition does not accept: {' '.join(arguments)[:300]}")
+        if verb in SETTINGS:
+            settings_from_args(args)
+
+
+def test_the_checkpoint_is_a_hidden_file_beside_the_developed_state(calls):
+    for arguments in calls["develop"]:
+        out = Path(arguments[arguments.index("--out") + 1])
+        checkpoint = Path(arguments[arguments.index("--checkpoint") + 1])
+        assert checkpoint == out.with_name(f".{out.stem}.checkpoint.nc")
+
+
+def test_every_simulation_and_timing_rule_writes_a_benchmark_file(rules_project):
+    benchmarks = rules_project / "results" / "benchmarks" / "rules"
+    for name in (
+        "series_benchmark.tsv",
+        "pde_verification.tsv",
+        "gas_benchmark.tsv",
+        "dem_benchmark.tsv",
+        "coupled_benchmark.tsv",
+        "literature_fit.tsv",
+        "fit_bend.tsv",
+        "develop/e0.3_s1.tsv",
+        "bend/e0.4_s1_pairs.tsv",
+    ):
+        assert (benchmarks / name).is_file(), name
+
+
+def test_second_run_of_the_rules_does_nothing(rules_project):
+    assert jobs(snakemake(rules_project, "--dry-run")) == {}
+
+
+BEND_AND_AFTER = {"bend", "fit_bend", "bend_fig3", "bend_gwyn_comparison_all"}
+LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_comparison"}
+# (the bend's Gwyn figure also draws the literature fits)
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "rerun"),
+    [
+        ("model.model_limits.tau_max", 50.0, {"model_limits", "plot_model"}),
+        ("model.series_benchmark.repeats", 2, {"series_benchmark", "plot_model"}),
+        (
+            "literature.reported_points",
+            30,
+            {
+                "literature_digitise",
+                "literature_fit",
+                *LITERATURE_FIGURES,
+                "bend_gwyn_comparison_all",
+            },
+        ),
+        (
+            "literature.fit.confidence",
+            0.9,
+            {"literature_fit", *LITERATURE_FIGURES, "bend_gwyn_comparison_all"},
+        ),
+        ("literature.figures.dpi", 100, LITERATURE_FIGURES),
+        ("gas.benchmark.coupled.steps", 10, {"gas_benchmark"}),
+        (
+            "gas.viscosity",
+            1.8e-5,
+            {"gas_benchmark", "develop", "coupled_benchmark", *BEND_AND_AFTER},
+        ),
+        ("dem.benchmark.steps", 100, {"dem_benchmark"}),
+        (
+            "dem.scene.friction",
+            0.4,
+            {"dem_benchmark", "develop", "coupled_benchmark", *BEND_AND_AFTER},
+        ),
+        ("conveying.development.duration", 4.0, {"develop", *BEND_AND_AFTER}),
+        ("conveying.benchmark.cost_duration", 0.1, {"coupled_benchmark"}),
+        ("bend.duration", 0.4, BEND_AND_AFTER),
+        ("bend.impacts", "walls_and_particles", BEND_AND_AFTER),
+        ("bend.fit.confidence", 0.9, {"fit_bend", "bend_fig3", "bend_gwyn_comparison_all"}),
+        ("bend.figures.dpi", 100, {"bend_fig3", "bend_gwyn_comparison_all"}),
+    ],
+)
+def test_changing_a_key_reruns_exactly_the_rules_that_pass_it(rules_project, key, value, rerun):
+    config = merged(shipped_config(), RULES_CONFIG)
+    *parents, last = key.split(".")
+    node = config
+    for name in parents:
+        node = node[name]
+    node[last] = value
+    changed = rules_project / "changed.yaml"
+    changed.write_text(yaml.safe_dump(config))
+    assert set(jobs(snakemake(rules_project, "--dry-run", "--configfile", str(changed)))) == rerun
+
+
+def test_more_pair_bends_add_bends_and_rerun_none_of_the_others(rules_project):
+    config = merged(shipped_config(), RULES_CONFIG)
+    config["bend"]["pair_comparison"] = "all_seeds"
+    changed = rules_project / "changed.yaml"
+    changed.write_text(yaml.safe_dump(config))
+    result = snakemake(rules_project, "--dry-run", "--configfile", str(changed))
+    assert jobs(result) == {"bend": 2, "fit_bend": 1, "bend_fig3": 1, "bend_gwyn_comparison_all": 1}
+
+
+# --- the real pipeline, end to end, at a tiny size ---------------------------------------------
 
 
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
-    workdir = tmp_path_factory.mktemp("project")
-    shutil.copy(ROOT / "Snakefile", workdir)
-    for folder in ("workflow", "config", "data"):
-        if (ROOT / folder).exists():
-            shutil.copytree(ROOT / folder, workdir / folder)
-    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    (workdir / "config" / "config.yaml").write_text(yaml.safe_dump(merged(config, TINY)))
+    workdir = copy_project(tmp_path_factory.mktemp("project"), merged(shipped_config(), TINY))
     result = snakemake(workdir)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return workdir
@@ -114,37 +364,29 @@ def test_model_stage_builds_its_targets(project):
 
 
 def test_conveying_stage_builds_a_developed_state(project):
-    developed = read_dataset(project / "results/dem/developed_e0.3_s1.nc")
+    developed = read_dataset(project / "results/conveying/developed_e0.3_s1.nc")
     assert developed.attrs["developed"] in ("true", "false")
     assert developed.state_position.shape == (100, 3)
     assert float(developed.time[-1]) == pytest.approx(0.02)
-    assert not list((project / "results/dem").glob(".*checkpoint*"))  # removed once complete
+    assert not list((project / "results/conveying").glob(".*checkpoint*"))  # removed when done
     assert (project / "results/benchmarks/coupled.nc").is_file()
 
 
+def test_bend_stage_builds_its_fits_and_figures(project):
+    assert read_dataset(project / "results/bend/bend_e0.3_s1.nc").attrs["variant"] == ""
+    assert (project / "results/fits/bend.nc").is_file()
+    assert (project / "results/figures/fig3.png").is_file()
+
+
 def test_second_run_does_nothing(project):
-    result = snakemake(project, "--dry-run")
-    assert result.returncode == 0
-    assert "Nothing to be done" in result.stdout + result.stderr
+    assert jobs(snakemake(project, "--dry-run")) == {}
 
 
-def test_changing_a_parameter_reruns_only_what_depends_on_it(project):
-    config_path = project / "config" / "config.yaml"
-    config = yaml.safe_load(config_path.read_text())
-    config["model"]["model_limits"]["tau_max"] = 50.0
-    config_path.write_text(yaml.safe_dump(config))
-    result = snakemake(project, "--dry-run", "--quiet", "rules")
-    summary = result.stdout + result.stderr
-    assert "model_limits" in summary
-    assert "series_benchmark" not in summary
-    assert "pde_verification" not in summary
-
-
-def test_invalid_config_is_refused_before_anything_runs(project, tmp_path):
-    config = yaml.safe_load((project / "config" / "config.yaml").read_text())
+def test_invalid_config_is_refused_before_anything_runs(rules_project, tmp_path):
+    config = yaml.safe_load((rules_project / "config" / "config.yaml").read_text())
     config["model"]["pde_verification"]["lambda_ftcs"] = 0.9
     bad = tmp_path / "bad.yaml"
     bad.write_text(yaml.safe_dump(config))
-    result = snakemake(project, "--dry-run", "--configfile", str(bad))
+    result = snakemake(rules_project, "--dry-run", "--configfile", str(bad))
     assert result.returncode != 0
     assert "lambda_ftcs" in result.stdout + result.stderr

@@ -5,73 +5,86 @@
 include: "bend_inputs.smk"
 
 
+# A bend depends on the scene and gas it continues and on the bend section less its fit and
+# figure keys (and pair_comparison, which only chooses which bends run): changing a bend
+# parameter reruns the bends and what follows, never the development.
 rule bend:
     input:
-        bend_developed,
+        developed=rules.develop.output.nc,
     output:
-        "results/dem/bend_e{e}_s{seed}{variant}.nc",
+        nc="results/bend/bend_e{e}_s{seed}{variant}.nc",
     log:
-        "results/logs/dem/bend_e{e}_s{seed}{variant}.log",
-    wildcard_constraints:
-        e=r"[0-9.]+",
-        seed=r"[0-9]+",
-        variant="|_halfdt|_pairs",
+        "results/logs/bend/bend_e{e}_s{seed}{variant}.log",
+    benchmark:
+        "results/benchmarks/rules/bend/e{e}_s{seed}{variant}.tsv"
     conda:
         "../envs/attrition.yaml"
     params:
-        settings=bend_settings,
+        settings=config_settings(
+            "dem.scene",
+            "gas",
+            "bend",
+            without=[
+                "gas.benchmark",
+                "bend.fit",
+                "bend.figures",
+                "bend.pair_comparison",
+            ],
+            overrides=bend_variant_settings,
+        ),
         time_step=bend_time_step,
     shell:
-        "attrition bend --developed {input} --settings '{params.settings}' "
-        "--time-step {params.time_step} --variant '{wildcards.variant}' --out {output} "
+        "attrition bend --developed {input.developed} --settings '{params.settings}' "
+        "--time-step {params.time_step} --variant '{wildcards.variant}' --out {output.nc} "
         "> {log} 2>&1"
 
 
-rule fit_dem:
+rule fit_bend:
     input:
-        bend_files,
+        runs=bend_files,
     output:
-        "results/fits/dem.nc",
+        nc="results/fits/bend.nc",
     log:
-        "results/logs/dem/fit_dem.log",
+        "results/logs/bend/fit_bend.log",
+    benchmark:
+        "results/benchmarks/rules/fit_bend.tsv"
     conda:
         "../envs/attrition.yaml"
     params:
-        models=" ".join(config["bend"]["fit"]["models"]),
-        fit=config["bend"]["fit"],
+        settings=config_settings("bend.fit"),
     shell:
-        "attrition fit-dem {input} --model {params.models} "
-        "--confidence {params.fit[confidence]} "
-        "--profile-threshold {params.fit[profile_threshold]} --out {output} > {log} 2>&1"
+        "attrition fit-bend {input.runs} --settings '{params.settings}' --out {output.nc} "
+        "> {log} 2>&1"
 
 
-rule dem_fig3:
+rule bend_fig3:
     input:
-        "results/fits/dem.nc",
+        fits=rules.fit_bend.output.nc,
     output:
-        "results/figures/fig3.png",
+        png="results/figures/fig3.png",
     log:
-        "results/logs/dem/fig3.log",
+        "results/logs/bend/fig3.log",
     conda:
         "../envs/attrition.yaml"
     params:
-        dpi=config["bend"]["figures"]["dpi"],
+        settings=config_settings("bend.figures"),
     shell:
-        "attrition plot-dem fig3 {input} --out {output} --dpi {params.dpi} > {log} 2>&1"
+        "attrition plot-bend fig3 {input.fits} --settings '{params.settings}' "
+        "--out {output.png} > {log} 2>&1"
 
 
-rule dem_gwyn_comparison_all:
+rule bend_gwyn_comparison_all:
     input:
-        dem="results/fits/dem.nc",
-        literature="results/fits/literature.nc",
+        fits=rules.fit_bend.output.nc,
+        literature=rules.literature_fit.output.nc,
     output:
-        "results/figures/gwyn_comparison_all.png",
+        png="results/figures/gwyn_comparison_all.png",
     log:
-        "results/logs/dem/gwyn_comparison_all.log",
+        "results/logs/bend/gwyn_comparison_all.log",
     conda:
         "../envs/attrition.yaml"
     params:
-        dpi=config["bend"]["figures"]["dpi"],
+        settings=config_settings("bend.figures"),
     shell:
-        "attrition plot-dem gwyn-comparison-all {input.dem} --literature {input.literature} "
-        "--out {output} --dpi {params.dpi} > {log} 2>&1"
+        "attrition plot-bend gwyn-comparison-all {input.fits} --literature {input.literature} "
+        "--settings '{params.settings}' --out {output.png} > {log} 2>&1"

@@ -1,20 +1,59 @@
-# Shared by all stages: config validation and the named input functions.
+# Shared by all stages: config validation, the wildcards' forms, and the one way a rule passes
+# configuration to a verb (config_settings).
+import copy
+import json
+
 from snakemake.utils import validate
 
 validate(config, schema="../../config/schema.yaml")
 
-
-def model_targets(wildcards):
-    """Results of the model stage (Eqs. 1-3): benchmark, PDE verification, figures."""
-    return [
-        "results/model/series_benchmark.nc",
-        "results/figures/series_benchmark.png",
-        "results/model/pde_verification.nc",
-        "results/figures/pde_verification.png",
-        "results/figures/model_limits.png",
-    ]
+# The model stage's studies: one rule each (model.smk), named as the study, and one figure each.
+MODEL_STUDIES = ["series_benchmark", "pde_verification", "model_limits"]
 
 
-def model_figure_name(wildcards):
-    """The `attrition plot-model` figure for a model study: series_benchmark -> series-benchmark."""
-    return wildcards.study.replace("_", "-")
+wildcard_constraints:
+    e=r"[0-9.]+",
+    seed=r"[0-9]+",
+    variant="|_halfdt|_pairs",
+    series="[a-z0-9_]+",
+    study="|".join(MODEL_STUDIES),
+
+
+def _config_at(mapping, path):
+    """The value at a dotted path ("dem.scene") of a nested mapping."""
+    node = mapping
+    for key in path.split("."):
+        node = node[key]
+    return node
+
+
+def _set_at(mapping, path, value):
+    *parents, last = path.split(".")
+    node = mapping
+    for key in parents:
+        node = node.setdefault(key, {})
+    node[last] = value
+
+
+def config_settings(*paths, without=(), overrides=None):
+    """The input function of a rule's `params.settings`: the parts of the config at the dotted
+    `paths` (nesting kept: "dem.scene" gives {"dem": {"scene": ...}}), less the dotted paths in
+    `without`, with `overrides(wildcards)` ({dotted path: value}) set, as JSON with sorted keys.
+
+    Every rule passes its configuration this one way, `--settings '{params.settings}'`, and
+    Snakemake reruns a job when its params change: so a rule reruns exactly when one of the keys
+    it passes changes, and never for an edit elsewhere in the config.
+    """
+
+    def settings(wildcards):
+        chosen = {}
+        for path in paths:
+            _set_at(chosen, path, copy.deepcopy(_config_at(config, path)))
+        for path in without:
+            parent, _, last = path.rpartition(".")
+            (_config_at(chosen, parent) if parent else chosen).pop(last)
+        for path, value in (overrides(wildcards) if overrides else {}).items():
+            _set_at(chosen, path, value)
+        return json.dumps(chosen, sort_keys=True)
+
+    return settings

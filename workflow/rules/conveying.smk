@@ -7,33 +7,39 @@ include: "conveying_inputs.smk"
 
 rule develop:
     output:
-        "results/dem/developed_e{e}_s{seed}.nc",
+        nc="results/conveying/developed_e{e}_s{seed}.nc",
     log:
-        "results/logs/dem/develop_e{e}_s{seed}.log",
-    wildcard_constraints:
-        e=r"[0-9.]+",
-        seed=r"[0-9]+",
+        "results/logs/conveying/develop_e{e}_s{seed}.log",
+    benchmark:
+        "results/benchmarks/rules/develop/e{e}_s{seed}.tsv"
     conda:
         "../envs/attrition.yaml"
     params:
-        settings=develop_settings,
+        settings=config_settings(
+            "dem.scene", "gas", "conveying.development", without=["gas.benchmark"]
+        ),
+        checkpoint=develop_checkpoint,
     shell:
         "OMP_NUM_THREADS=1 attrition develop --settings '{params.settings}' "
         "--restitution {wildcards.e} --seed {wildcards.seed} "
-        "--checkpoint results/dem/.developed_e{wildcards.e}_s{wildcards.seed}.checkpoint.nc "
-        "--out {output} > {log} 2>&1"
+        "--checkpoint {params.checkpoint} --out {output.nc} > {log} 2>&1"
 
 
+# It times 1 and 2 threads (conveying.benchmark.threads): the workflow profile gives the rule
+# both cores, so that no other job runs beside the timings.
 rule coupled_benchmark:
     output:
-        "results/benchmarks/coupled.nc",
+        nc="results/benchmarks/coupled.nc",
     log:
-        "results/logs/dem/coupled_benchmark.log",
+        "results/logs/conveying/coupled_benchmark.log",
+    benchmark:
+        "results/benchmarks/rules/coupled_benchmark.tsv"
     conda:
         "../envs/attrition.yaml"
-    threads: 2
     params:
-        settings=coupled_benchmark_settings,
+        settings=config_settings(
+            "dem.scene", "gas", "conveying.benchmark", without=["gas.benchmark"]
+        ),
     shell:
         "OMP_NUM_THREADS=1 attrition coupled-benchmark --settings '{params.settings}' "
-        "--out {output} > {log} 2>&1"
+        "--out {output.nc} > {log} 2>&1"

@@ -1,5 +1,5 @@
 # Named input functions of the conveying stage (functions only; rules in conveying.smk).
-import json
+from pathlib import Path
 
 
 def conveying_runs():
@@ -8,32 +8,26 @@ def conveying_runs():
     return [(e, seed) for e in section["restitutions"] for seed in section["seeds"]]
 
 
-def conveying_targets(wildcards):
-    """Every developed state results/dem/developed_e{e}_s{seed}.nc, and the coupled benchmark."""
+def developed_files(wildcards):
+    """Every developed state results/conveying/developed_e{e}_s{seed}.nc."""
     return [
-        f"results/dem/developed_e{e}_s{seed}.nc" for e, seed in conveying_runs()
-    ] + ["results/benchmarks/coupled.nc"]
+        expand(rules.develop.output.nc, e=e, seed=seed)[0]
+        for e, seed in conveying_runs()
+    ]
 
 
-def develop_settings(wildcards):
-    """The config sections a development run depends on, as JSON for `attrition develop`."""
-    return json.dumps(
-        {
-            "dem": {"scene": config["dem"]["scene"]},
-            "gas": config["gas"],
-            "conveying": {"development": config["conveying"]["development"]},
-        },
-        sort_keys=True,
-    )
+def conveying_targets(wildcards):
+    """Every developed state and the coupled benchmark."""
+    return [*developed_files(wildcards), rules.coupled_benchmark.output.nc]
 
 
-def coupled_benchmark_settings(wildcards):
-    """The config sections the coupled benchmark depends on, as JSON."""
-    return json.dumps(
-        {
-            "dem": {"scene": config["dem"]["scene"]},
-            "gas": config["gas"],
-            "conveying": {"benchmark": config["conveying"]["benchmark"]},
-        },
-        sort_keys=True,
-    )
+def develop_checkpoint(wildcards, output):
+    """The development run's checkpoint: a hidden file beside its output, written every
+    conveying.development.checkpoint_interval, that a killed run resumes from and that
+    `attrition develop` deletes once the run is complete.
+
+    A parameter, not an output: Snakemake deletes the outputs of a failed job, and this file must
+    outlive one; nor is it left behind by a complete run, as an output would have to be.
+    """
+    out = Path(output.nc)
+    return str(out.with_name(f".{out.stem}.checkpoint.nc"))

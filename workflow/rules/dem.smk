@@ -1,5 +1,6 @@
 # The DEM stage (Eqs. 4-9): throughput, split and cost against accuracy of the engine on the
-# paper's pipe (no gas).
+# paper's pipe (no gas). It times 1 and 2 threads (dem.benchmark.threads): the workflow profile
+# gives the rule both cores, so that no other job runs beside the timings.
 
 
 include: "dem_inputs.smk"
@@ -7,19 +8,14 @@ include: "dem_inputs.smk"
 
 rule dem_benchmark:
     output:
-        "results/benchmarks/dem_throughput.nc",
+        nc="results/benchmarks/dem_throughput.nc",
     log:
         "results/logs/dem/dem_benchmark.log",
+    benchmark:
+        "results/benchmarks/rules/dem_benchmark.tsv"
     conda:
         "../envs/attrition.yaml"
-    threads: 2
     params:
-        dem=config["dem"],  # reruns when the dem section changes, not on any config edit
-        config_file="config/config.yaml",
-        particles=" ".join(str(n) for n in config["dem"]["benchmark"]["particles"]),
-        threads=" ".join(str(n) for n in config["dem"]["benchmark"]["threads"]),
-        steps=config["dem"]["benchmark"]["steps"],
+        settings=config_settings("dem"),
     shell:
-        "attrition dem-benchmark --config {params.config_file} --out {output} "
-        "--particles {params.particles} --threads {params.threads} "
-        "--steps {params.steps} > {log} 2>&1"
+        "attrition dem-benchmark --settings '{params.settings}' --out {output.nc} > {log} 2>&1"

@@ -3,4 +3,4 @@
 
 def dem_targets(wildcards):
     """Results of the DEM stage (Eqs. 4-9): the engine's throughput and accuracy."""
-    return ["results/benchmarks/dem_throughput.nc"]
+    return [rules.dem_benchmark.output.nc]

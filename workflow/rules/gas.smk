@@ -7,28 +7,14 @@ include: "gas_inputs.smk"
 
 rule gas_benchmark:
     output:
-        "results/benchmarks/gas_poiseuille.nc",
+        nc="results/benchmarks/gas_poiseuille.nc",
     log:
         "results/logs/gas/gas_benchmark.log",
+    benchmark:
+        "results/benchmarks/rules/gas_benchmark.tsv"
     conda:
         "../envs/attrition.yaml"
     params:
-        gas=config["gas"],
-        p=config["gas"]["benchmark"]["poiseuille"],
-        c=config["gas"]["benchmark"]["coupled"],
-        cells=" ".join(
-            str(n) for n in config["gas"]["benchmark"]["poiseuille"]["cells_across"]
-        ),
+        settings=config_settings("gas"),
     shell:
-        "attrition gas-benchmark --out {output} "
-        "--fluid-density {params.gas[fluid_density]} --viscosity {params.gas[viscosity]} "
-        "--pipe-diameter {params.p[pipe_diameter]} --cells-across {params.cells} "
-        "--poiseuille-velocity {params.p[superficial_velocity]} "
-        "--steady-tolerance {params.p[steady_tolerance]} "
-        "--pipe-length {params.c[pipe_length]} "
-        "--grid-cells-across {params.gas[grid][cells_across]} "
-        "--axial-cells {params.gas[grid][axial_cells]} "
-        "--superficial-velocity {params.gas[superficial_velocity]} "
-        "--particles {params.c[particles]} --particle-diameter {params.c[particle_diameter]} "
-        "--particle-density {params.c[particle_density]} "
-        "--particle-speed {params.c[particle_speed]} --steps {params.c[steps]} > {log} 2>&1"
+        "attrition gas-benchmark --settings '{params.settings}' --out {output.nc} > {log} 2>&1"

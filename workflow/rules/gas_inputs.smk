@@ -4,4 +4,4 @@
 
 def gas_targets(wildcards):
     """Results of the gas stage: the gas solver's verification and cost benchmark."""
-    return ["results/benchmarks/gas_poiseuille.nc"]
+    return [rules.gas_benchmark.output.nc]

@@ -16,15 +16,15 @@ def literature_series_input(wildcards):
 def literature_series_files(wildcards):
     """Every series file, in the order of config literature.series."""
     return expand(
-        "results/literature/{series}.nc", series=config["literature"]["series"]
+        rules.literature_digitise.output.nc, series=config["literature"]["series"]
     )
 
 
 def literature_targets(wildcards):
     """Results of the literature stage: the fits of every series and the three figures."""
     return [
-        "results/fits/literature.nc",
-        "results/figures/fig1.png",
-        "results/figures/fig2.png",
-        "results/figures/gwyn_comparison.png",
+        rules.literature_fit.output.nc,
+        rules.literature_fig1.output.png,
+        rules.literature_fig2.output.png,
+        rules.literature_gwyn_comparison.output.png,
     ]
