@@ -1,12 +1,18 @@
-"""The study configuration validates against its schema; bad values are named."""
+"""The study configuration validates against its schema; bad values are named; every key reaches
+the code through the typed settings (attrition.io.settings), and nothing else reads it by key."""
 
+import ast
 import copy
+import dataclasses
+import functools
+import typing
 from pathlib import Path
 
 import pytest
 import yaml
 
 from attrition.io.config import ConfigError, load_config, validate_config
+from attrition.io.settings import StudySettings, as_config, study_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -56,3 +62,131 @@ def test_unknown_key_is_refused():
 def test_missing_file_is_named(tmp_path):
     with pytest.raises(ConfigError, match=r"nothing\.yaml: file not found"):
         load_config(tmp_path / "nothing.yaml")
+
+
+# --- every key reaches the code through the settings objects ----------------------------------
+
+
+def _key_paths(node, where=()):
+    """Dotted paths of every key of a nested mapping (lists are values, not further keys)."""
+    paths = set()
+    if isinstance(node, dict):
+        for key, value in node.items():
+            paths.add(".".join((*where, key)))
+            paths |= _key_paths(value, (*where, key))
+    return paths
+
+
+def _schema_paths(node, where=()):
+    paths = set()
+    for key, child in node.get("properties", {}).items():
+        paths.add(".".join((*where, key)))
+        paths |= _schema_paths(child, (*where, key))
+    return paths
+
+
+def _field_paths(cls, where=()):
+    """Dotted paths of every field of a settings dataclass, into nested settings dataclasses."""
+    paths = set()
+    hints = typing.get_type_hints(cls)
+    for field in dataclasses.fields(cls):
+        paths.add(".".join((*where, field.name)))
+        inner = [a for a in typing.get_args(hints[field.name]) if a is not type(None)]
+        for candidate in [hints[field.name], *inner]:
+            if dataclasses.is_dataclass(candidate):
+                paths |= _field_paths(candidate, (*where, field.name))
+    return paths
+
+
+def test_every_config_key_is_a_settings_field_and_every_field_a_described_key():
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    schema = yaml.safe_load((ROOT / "config" / "schema.yaml").read_text())
+    fields = _field_paths(StudySettings)
+    assert _key_paths(config) - fields == set(), "config keys no settings field reads"
+    assert _schema_paths(schema) - fields == set(), "schema properties no settings field reads"
+    assert fields - _schema_paths(schema) == set(), "settings fields the schema does not describe"
+
+
+def test_the_shipped_config_round_trips_through_the_settings():
+    config = load_config(ROOT / "config" / "config.yaml")
+    settings = study_settings(config, source="config/config.yaml")
+    assert as_config(settings) == config
+    assert study_settings(as_config(settings)) == settings
+
+
+# Names that hold raw configuration, as the code has called them; a name bound from one of them
+# (`bench = config["dem"]["benchmark"]`, `variant = copy.deepcopy(config)`) holds it too, and so
+# does a name that is a config section's key (`gas`, `scene`, `accuracy`...).
+_CONFIG_NAMES = {"config", "cfg", "section", "settings", "params", "bench", "b"}
+_CONFIG_CALLS = {"load_config", "validate_config", "config_from_args"}
+_EXEMPT = {ROOT / "src/attrition/io/settings.py", ROOT / "src/attrition/io/config.py"}
+
+
+def _root(node):
+    """The name at the root of ``a["x"].y(...)["z"]``: a Name's id or a called function's name."""
+    while True:
+        if isinstance(node, ast.Subscript | ast.Attribute):
+            node = node.value
+        elif isinstance(node, ast.Call):
+            if isinstance(node.func, ast.Name):
+                return node.func.id, node
+            if isinstance(node.func, ast.Attribute) and node.func.attr == "deepcopy":
+                node = node.args[0] if node.args else node.func
+                continue
+            node = node.func
+        else:
+            return (node.id if isinstance(node, ast.Name) else None), node
+
+
+def _raw_lookups(tree, keys, sections):
+    """(line, name, key) of each string-keyed subscript or .get() of a config key on raw config."""
+    found = []
+    for scope in [tree, *(n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef))]:
+        tainted = set(_CONFIG_NAMES) | sections
+        if isinstance(scope, ast.FunctionDef):
+            tainted |= {a.arg for a in scope.args.args + scope.args.kwonlyargs} & (
+                _CONFIG_NAMES | sections
+            )
+        for node in ast.walk(scope):
+            if isinstance(node, ast.Assign) and len(node.targets) == 1:
+                name, _ = _root(node.value)
+                target = node.targets[0]
+                if isinstance(target, ast.Name) and (name in tainted or name in _CONFIG_CALLS):
+                    tainted.add(target.id)
+        for node in ast.walk(scope):
+            if isinstance(node, ast.Subscript) and isinstance(node.ctx, ast.Load):
+                key, base = node.slice, node.value
+            elif (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Attribute)
+                and node.func.attr == "get"
+                and node.args
+            ):
+                key, base = node.args[0], node.func.value
+            else:
+                continue
+            if not (isinstance(key, ast.Constant) and key.value in keys):
+                continue
+            name, _ = _root(base)
+            if name in tainted or name in _CONFIG_CALLS:
+                found.append((node.lineno, name, key.value))
+    return sorted(set(found))
+
+
+def test_no_code_reads_the_config_by_key_outside_the_settings_module():
+    """Settings are parsed once (attrition.io.settings); physics and verbs take the dataclasses,
+    so a renamed or removed key fails in one place, not deep inside a run."""
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    keys = {path.rsplit(".", 1)[-1] for path in _key_paths(config)}
+    sections = {
+        path.rsplit(".", 1)[-1]
+        for path in _key_paths(config)
+        if isinstance(functools.reduce(lambda node, key: node[key], path.split("."), config), dict)
+    }
+    offenders = []
+    for path in sorted((ROOT / "src" / "attrition").rglob("*.py")):
+        if path in _EXEMPT:
+            continue
+        for line, name, key in _raw_lookups(ast.parse(path.read_text()), keys, sections):
+            offenders.append(f"{path.relative_to(ROOT)}:{line}: {name}[...{key!r}]")
+    assert not offenders, "raw config lookups:\n" + "\n".join(offenders)
