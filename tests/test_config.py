@@ -141,8 +141,14 @@ def _root(node):
 def _raw_lookups(tree, keys, sections):
     """(line, name, key) of each string-keyed subscript or .get() of a config key on raw config."""
     found = []
+    imported = {  # a module named like a section (`development`) holds no configuration
+        (alias.asname or alias.name).split(".")[0]
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Import | ast.ImportFrom)
+        for alias in node.names
+    }
     for scope in [tree, *(n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef))]:
-        tainted = set(_CONFIG_NAMES) | sections
+        tainted = (set(_CONFIG_NAMES) | sections) - imported
         if isinstance(scope, ast.FunctionDef):
             tainted |= {a.arg for a in scope.args.args + scope.args.kwonlyargs} & (
                 _CONFIG_NAMES | sections

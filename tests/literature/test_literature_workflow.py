@@ -47,8 +47,9 @@ def dry_run(workdir: Path) -> dict[str, int]:
 @pytest.fixture
 def workflow_copy(tmp_path):
     """The workflow, config and literature records in a scratch folder, all results up to date."""
-    for name in ("workflow", "config"):
+    for name in ("workflow", "profiles", "config"):
         shutil.copytree(ROOT / name, tmp_path / name)
+    shutil.copy(ROOT / "Snakefile", tmp_path / "Snakefile")
     shutil.copytree(
         ROOT / "data" / "literature",
         tmp_path / "data" / "literature",

@@ -25,5 +25,5 @@ def test_snakemake_lint_clean():
 
 def test_snakefmt_clean():
     rules = sorted(str(p) for p in (ROOT / "workflow" / "rules").glob("*.smk"))
-    result = run(str(BIN / "snakefmt"), "--check", "workflow/Snakefile", *rules)
+    result = run(str(BIN / "snakefmt"), "--check", "Snakefile", *rules)
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]

@@ -22,8 +22,9 @@ import pytest
 import yaml
 
 from attrition import cli
-from attrition.cli.common import settings_from_args
+from attrition.cli.common import section_from_args, settings_from_args
 from attrition.io.netcdf import read_dataset
+from attrition.io.settings import FigureSettings, FitSettings
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -100,9 +101,10 @@ def snakemake(workdir: Path, *arguments: str, path: str = "") -> subprocess.Comp
 
 
 def copy_project(workdir: Path, config: dict) -> Path:
-    for folder in ("workflow", "config", "data"):
+    for folder in ("workflow", "profiles", "config", "data"):
         if (ROOT / folder).exists():
             shutil.copytree(ROOT / folder, workdir / folder)
+    shutil.copy(ROOT / "Snakefile", workdir / "Snakefile")
     (workdir / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     return workdir
 
@@ -230,6 +232,10 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
         assert given == expected
 
 
+# Verbs that depend on one section only, and read just that one (section_from_args).
+ONE_SECTION = {"fit-bend": ("bend.fit", FitSettings), "plot-bend": ("bend.figures", FigureSettings)}
+
+
 @pytest.mark.parametrize("verb", sorted(set(SETTINGS) | VERBS_WITHOUT_SETTINGS))
 def test_each_command_line_is_one_the_attrition_cli_accepts(calls, verb):
     """The contract between the rules and the verbs: every call parses, and its settings become
@@ -240,7 +246,9 @@ def test_each_command_line_is_one_the_attrition_cli_accepts(calls, verb):
             args = parser.parse_args(arguments)
         except SystemExit:
             pytest.fail(f"attrition does not accept: {' '.join(arguments)[:300]}")
-        if verb in SETTINGS:
+        if verb in ONE_SECTION:
+            section_from_args(args, *ONE_SECTION[verb])
+        elif verb in SETTINGS:
             settings_from_args(args)
 
 

@@ -19,10 +19,16 @@ from pathlib import Path
 
 from attrition.bend.fits import fit_bend_runs
 from attrition.bend.run import BEND_EQUATIONS, VARIANTS, run_bend
-from attrition.cli.common import add_config_source, section_from_args, settings_from_args
+from attrition.cli.common import (
+    add_config_source,
+    add_fit_options,
+    fit_settings_from_args,
+    section_from_args,
+    settings_from_args,
+)
 from attrition.fitting.models import MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import FigureSettings, FitSettings
+from attrition.io.settings import FigureSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
@@ -108,14 +114,9 @@ def fit_table(fits) -> str:
 
 
 def _fit_bend(args: argparse.Namespace) -> int:
-    settings = section_from_args(args, "bend.fit", FitSettings)
-    models = tuple(args.model if args.model is not None else settings.models)
-    options = {
-        "confidence": settings.confidence if args.confidence is None else args.confidence,
-        "profile_threshold": (
-            settings.profile_threshold if args.profile_threshold is None else args.profile_threshold
-        ),
-    }
+    settings = fit_settings_from_args(args, "bend.fit")
+    models = settings.models
+    options = {"confidence": settings.confidence, "profile_threshold": settings.profile_threshold}
     runs = [read_dataset(p) for p in args.inputs]
     fits = fit_bend_runs(runs, models=models, **options)
     print(fit_table(fits))
@@ -174,23 +175,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "fit-bend", help="fit Eq. 3 to every bend run; D per restitution beside the paper's"
     )
     fit.add_argument("inputs", type=Path, nargs="+", help="bend files of `attrition bend`")
-    add_config_source(fit, "bend.fit")
-    fit.add_argument(
-        "--model",
-        nargs="+",
-        choices=list(MODEL_NAMES),
-        default=None,
-        help="models to fit, diffusion required (default: bend.fit.models)",
-    )
-    fit.add_argument(
-        "--confidence", type=float, default=None, help="confidence level (default: settings)"
-    )
-    fit.add_argument(
-        "--profile-threshold",
-        type=float,
-        default=None,
-        help="relative half-width of the covariance interval above which lmfit's "
-        "profile-likelihood conf_interval is used instead (default: settings)",
+    add_fit_options(
+        fit, models=MODEL_NAMES, section="bend.fit", help="models to fit, diffusion required"
     )
     fit.add_argument("--out", type=Path, required=True, help="netCDF file to write")
     fit.set_defaults(handler=_fit_bend)

@@ -10,6 +10,7 @@ become :class:`attrition.io.settings.StudySettings` through :func:`settings_from
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -20,7 +21,13 @@ from matplotlib.figure import Figure
 
 from attrition.io.config import default_config_path, load_config
 from attrition.io.netcdf import read_dataset
-from attrition.io.settings import StudySettings, section, study_settings
+from attrition.io.settings import (
+    FigureSettings,
+    FitSettings,
+    StudySettings,
+    section,
+    study_settings,
+)
 
 T = TypeVar("T")
 
@@ -68,14 +75,15 @@ def add_plot_verb(
     *,
     help: str,
     figures: Mapping[str, Callable[[], FigureFunction]],
-    dpi: Callable[[StudySettings], int] | None = None,
+    figure_settings: str | None = None,
     input_help: str = "netCDF result to draw",
 ) -> None:
     """Register ``attrition <verb> <figure> <input.nc> --out <png>``.
 
     ``figures`` maps each figure's name to a function returning its drawing function, so that
-    matplotlib is imported only when a figure is drawn. With ``dpi`` (the resolution, read from
-    the settings), the verb takes the configuration (:func:`add_config_source`); ``--dpi``
+    matplotlib is imported only when a figure is drawn. With ``figure_settings`` (the dotted path
+    of a :class:`FigureSettings` section, such as ``literature.figures``), the verb takes that
+    section of the configuration (:func:`add_config_source`) for the resolution; ``--dpi``
     overrides it by hand. Without, ``--dpi`` defaults to 150.
     """
 
@@ -84,8 +92,10 @@ def add_plot_verb(
         figure = draw(read_dataset(args.input))
         args.out.parent.mkdir(parents=True, exist_ok=True)
         resolution = args.dpi
-        if resolution is None:
-            resolution = dpi(settings_from_args(args)) if dpi is not None else 150
+        if resolution is None and figure_settings is not None:
+            resolution = section_from_args(args, figure_settings, FigureSettings).dpi
+        elif resolution is None:
+            resolution = 150
         figure.savefig(args.out, dpi=resolution)
         return 0
 
@@ -94,23 +104,46 @@ def add_plot_verb(
     plot.add_argument("input", type=Path, help=input_help)
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
     plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
-    if dpi is not None:
-        add_config_source(plot, "figures")
+    if figure_settings is not None:
+        add_config_source(plot, figure_settings)
     plot.set_defaults(handler=handler)
 
 
 def add_fit_options(
-    parser: argparse.ArgumentParser, *, models: Sequence[str], default: Sequence[str], help: str
+    parser: argparse.ArgumentParser, *, models: Sequence[str], section: str, help: str
 ) -> None:
-    """``--model``, ``--confidence`` and ``--profile-threshold`` of every fitting verb."""
+    """The configuration source (:func:`add_config_source`) of a fitting verb, whose fit options
+    sit at ``section`` (``literature.fit``, ``bend.fit``), and ``--model``, ``--confidence`` and
+    ``--profile-threshold`` to override them by hand (:func:`fit_settings_from_args`)."""
+    add_config_source(parser, section)
     parser.add_argument(
-        "--model", nargs="+", choices=list(models), default=list(default), help=help
+        "--model",
+        nargs="+",
+        choices=list(models),
+        default=None,
+        help=f"{help} (default: {section}.models)",
     )
-    parser.add_argument("--confidence", type=float, default=0.95, help="confidence level")
+    parser.add_argument(
+        "--confidence", type=float, default=None, help=f"confidence level (default: {section})"
+    )
     parser.add_argument(
         "--profile-threshold",
         type=float,
-        default=0.25,
+        default=None,
         help="relative half-width of the covariance interval above which lmfit's "
-        "profile-likelihood conf_interval is used instead",
+        f"profile-likelihood conf_interval is used instead (default: {section})",
     )
+
+
+def fit_settings_from_args(args: argparse.Namespace, section: str) -> FitSettings:
+    """The fit options at ``section`` of the configuration source, with those given by hand in
+    their place (when all three are given, no configuration is read)."""
+    given = {
+        "models": tuple(args.model) if args.model is not None else None,
+        "confidence": args.confidence,
+        "profile_threshold": args.profile_threshold,
+    }
+    if all(value is not None for value in given.values()):
+        return FitSettings(**given)
+    settings = section_from_args(args, section, FitSettings)
+    return dataclasses.replace(settings, **{k: v for k, v in given.items() if v is not None})

@@ -17,7 +17,6 @@ Each takes its part of the configuration as ``--settings JSON`` (as the rules pa
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 from pathlib import Path
 
@@ -28,11 +27,12 @@ from attrition.cli.common import (
     add_config_source,
     add_fit_options,
     add_plot_verb,
+    fit_settings_from_args,
     settings_from_args,
 )
 from attrition.fitting import fit
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import FitSettings, LiteratureSettings
+from attrition.io.settings import LiteratureSettings
 from attrition.literature import digitise, records
 
 EQUATIONS = (
@@ -122,23 +122,8 @@ def fit_table(fits: xr.Dataset) -> str:
     return "\n".join(lines)
 
 
-def _fit_settings(args: argparse.Namespace) -> FitSettings:
-    """``literature.fit`` of the settings, with the options given by hand in its place."""
-    given = {
-        "models": tuple(args.model) if args.model is not None else None,
-        "confidence": args.confidence,
-        "profile_threshold": args.profile_threshold,
-    }
-    if all(value is not None for value in given.values()):
-        return FitSettings(**given)
-    settings = _literature(args).fit
-    if settings is None:
-        raise ValueError("the settings hold no literature.fit section")
-    return dataclasses.replace(settings, **{k: v for k, v in given.items() if v is not None})
-
-
 def _fit(args: argparse.Namespace) -> int:
-    settings = _fit_settings(args)
+    settings = fit_settings_from_args(args, "literature.fit")
     series = [_load_input(Path(p), args) for p in args.inputs]
     options = {"confidence": settings.confidence, "profile_threshold": settings.profile_threshold}
     results = [fit.fit_series(s, settings.models, **options) for s in series]
@@ -196,15 +181,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         nargs="+",
         help="series .nc files from `attrition digitise`, or CSVs time,attrited_fraction[,sigma]",
     )
-    add_config_source(fit_parser, "literature.fit")
     add_fit_options(
         fit_parser,
         models=fit.MODEL_NAMES,
-        default=fit.MODEL_NAMES,
-        help="models to fit (default: literature.fit.models)",
+        section="literature.fit",
+        help="models to fit",
     )
-    # given by hand they override literature.fit; left out, the settings decide
-    fit_parser.set_defaults(model=None, confidence=None, profile_threshold=None)
     fit_parser.add_argument(
         "--out", type=Path, default=None, help="netCDF to write (default: <first input>_fit.nc)"
     )
@@ -231,6 +213,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "fig2": lambda: _figures().figure_2,
             "gwyn-comparison": lambda: _figures().gwyn_comparison_figure,
         },
-        dpi=lambda s: s.literature.figures.dpi,
+        figure_settings="literature.figures",
         input_help="results/fits/literature.nc",
     )

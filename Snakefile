@@ -1,0 +1,29 @@
+# The attrition study: `snakemake --cores 2` (from the project root) builds every result, figure
+# and benchmark. Threads and resources come from the workflow profile profiles/default/ (beside
+# this file; Snakemake reads it by itself); the study itself is config/config.yaml.
+from snakemake.utils import min_version
+
+min_version("8.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/model.smk"
+include: "workflow/rules/literature.smk"
+include: "workflow/rules/gas.smk"
+include: "workflow/rules/dem.smk"
+include: "workflow/rules/conveying.smk"
+include: "workflow/rules/bend.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        model_targets,
+        literature_targets,
+        gas_targets,
+        dem_targets,
+        conveying_targets,
+        bend_targets,
