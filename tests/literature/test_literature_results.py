@@ -10,9 +10,8 @@ import matplotlib
 import numpy as np
 import pytest
 
-from attrition import cli
+from attrition import cli, fitting
 from attrition.figures import literature as figures
-from attrition.fitting import fit as fitting
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.literature.digitise import (
     read_points,

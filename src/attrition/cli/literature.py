@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from attrition import fitting
 from attrition.cli.common import (
     add_config_source,
     add_fit_options,
@@ -30,7 +31,6 @@ from attrition.cli.common import (
     fit_settings_from_args,
     settings_from_args,
 )
-from attrition.fitting import fit
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.io.settings import LiteratureSettings
 from attrition.literature import digitise, records
@@ -109,7 +109,7 @@ def fit_table(fits: xr.Dataset) -> str:
     for series in fits.dataset.values:
         for model in fits.model.values:
             row = fits.sel(dataset=series, model=model)
-            names = fit.MODEL_PARAMETERS[str(model)]
+            names = fitting.MODEL_PARAMETERS[str(model)]
             parameters = ", ".join(_format(row, name) for name in names)
             status = "ok" if int(row.converged) else str(row.message.values)
             if str(row.warning.values):
@@ -126,8 +126,8 @@ def _fit(args: argparse.Namespace) -> int:
     settings = fit_settings_from_args(args, "literature.fit")
     series = [_load_input(Path(p), args) for p in args.inputs]
     options = {"confidence": settings.confidence, "profile_threshold": settings.profile_threshold}
-    results = [fit.fit_series(s, settings.models, **options) for s in series]
-    fits = fit.fits_dataset(series, results, confidence=settings.confidence)
+    results = [fitting.fit_series(s, settings.models, **options) for s in series]
+    fits = fitting.fits_dataset(series, results, confidence=settings.confidence)
     print(fit_table(fits))
     out = args.out or Path(f"{Path(args.inputs[0]).stem}_fit.nc")
     write_dataset(
@@ -183,7 +183,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     add_fit_options(
         fit_parser,
-        models=fit.MODEL_NAMES,
+        models=fitting.MODEL_NAMES,
         section="literature.fit",
         help="models to fit",
     )

@@ -40,23 +40,7 @@ def benchmark_scene(settings: DemSceneSettings, n_particles: int) -> tuple[Scene
     fraction stays the same; and the keyword arguments of its insertion."""
     b = settings
     length = b.pipe_length * n_particles / b.n_particles
-    scene = Scene(
-        geometry="pipe",
-        length=length,
-        pipe_diameter=b.pipe_diameter,
-        periodic=True,
-        stiffness_normal=b.stiffness_normal,
-        stiffness_tangential=b.stiffness_tangential,
-        friction=b.friction,
-        cohesion=b.cohesion,
-        restitution_pp=b.restitution_pp,
-        restitution_pw=b.restitution_pw,
-        tangential_damping_ratio=b.tangential_damping_ratio,
-        time_step=b.time_step,
-        gravity=tuple(b.gravity),
-        skin=b.skin,
-        overlap_limit=b.overlap_limit,
-    )
+    scene = Scene.from_settings(b, geometry="pipe", length=length, periodic=True)
     insertion = {
         "n_particles": n_particles,
         "diameter": b.diameter,

@@ -40,40 +40,17 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
-from attrition.fitting.dataset import fits_dataset
 from attrition.fitting.models import (
     LN10,
     LOG10_D_LIMIT,
-    MODEL_EQUATIONS,
     MODEL_NAMES,
     MODEL_PARAMETERS,
-    PARAMETER_UNITS,
-    PARAMETERS,
-    DiffusionModel,
-    FirstOrderModel,
-    GwynModel,
-    diffusion_of_log10_D,
     diffusivity,
     make_model,
 )
 from attrition.model import PLATEAU
 
-__all__ = [
-    "MODEL_EQUATIONS",
-    "MODEL_NAMES",
-    "MODEL_PARAMETERS",
-    "PARAMETERS",
-    "PARAMETER_UNITS",
-    "DiffusionModel",
-    "FirstOrderModel",
-    "FitResult",
-    "GwynModel",
-    "diffusion_of_log10_D",
-    "fit_curve",
-    "fit_series",
-    "fits_dataset",
-    "make_model",
-]
+__all__ = ["FitResult", "fit_curve", "fit_series"]
 
 # --------------------------------------------------------------------------------------------
 # one fit
