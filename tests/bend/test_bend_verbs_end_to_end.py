@@ -6,7 +6,6 @@ import json
 import numpy as np
 import pytest
 from bend_scenes import small_config
-from matplotlib.image import imread
 
 from attrition.cli import main
 from attrition.figures.bend import figure_3
@@ -56,19 +55,14 @@ def test_bend_file_says_what_it_holds(outputs):
     )
 
 
-def test_fits_hold_D_or_say_they_failed(outputs):
+def test_fits_hold_D_or_say_they_failed(outputs, drawn_png):
     _, fits, figure, _ = outputs
     D = float(fits.value.sel(parameter="D").values[0])
     ok = int(fits.converged.sel(model="diffusion").values[0])
     assert (ok == 1 and np.isfinite(D) and D > 0) or (ok == 0 and np.isnan(D))
     assert float(fits.paper_D.sel(restitution=0.3)) == 1.22e-2
-    assert figure.stat().st_size > 0
-    image = imread(figure)
-    width, height = figure_3(fits).get_size_inches() * DPI  # the dpi of the settings
-    assert image.shape[:2] == (round(height), round(width))
-    rgb = image[..., :3].reshape(-1, 3)
-    assert len(np.unique(rgb, axis=0)) > 10  # drawn, not one flat colour
-    assert np.mean(np.any(rgb < 0.9, axis=1)) > 0.01  # ink on more than 1 % of the pixels
+    width, height = figure_3(fits).get_size_inches()
+    drawn_png(figure, width_in=width, height_in=height, dpi=DPI)  # the dpi of the settings
 
 
 def test_pair_run_counts_particle_impacts_and_the_fits_keep_it_apart(outputs):

@@ -108,7 +108,7 @@ def test_reported_curves_are_labelled_lines_never_markers(reported_series, digit
     assert "2 of 3 series have no digitised points" in notes
 
 
-def test_figure_2_and_gwyn_comparison_draw(reported_series, tmp_path):
+def test_figure_2_and_gwyn_comparison_draw(reported_series, tmp_path, drawn_png):
     fits = fit_all(reported_series)
     empty = figures.figure_2(fits)  # no series of Fig. 2 among these
     assert all(
@@ -119,7 +119,8 @@ def test_figure_2_and_gwyn_comparison_draw(reported_series, tmp_path):
     assert any("m = 1/2" in label for label in labels)
     assert any("paper says 1" in label for label in labels)
     fig.savefig(tmp_path / "gwyn.png", dpi=50)
-    assert (tmp_path / "gwyn.png").stat().st_size > 0
+    width, height = fig.get_size_inches()
+    drawn_png(tmp_path / "gwyn.png", width_in=width, height_in=height, dpi=50)
 
 
 def test_cli_fit_on_a_users_csv(tmp_path, capsys):
@@ -169,7 +170,7 @@ def settings(**literature) -> str:
     return json.dumps({"literature": literature}, sort_keys=True)
 
 
-def test_cli_digitise_then_fit_then_plot_as_the_rules_call_them(tmp_path):
+def test_cli_digitise_then_fit_then_plot_as_the_rules_call_them(tmp_path, drawn_png):
     series = tmp_path / "silica_shear_25kpa.nc"
     record = LITERATURE / "silica_shear_25kpa.yaml"
     points = settings(reported_points=20)
@@ -188,7 +189,8 @@ def test_cli_digitise_then_fit_then_plot_as_the_rules_call_them(tmp_path):
     assert (
         cli.main(["plot-literature", "fig1", str(fits), "--settings", dpi, "--out", str(png)]) == 0
     )
-    assert png.stat().st_size > 0
+    width, height = figures.figure_1(fitted).get_size_inches()
+    drawn_png(png, width_in=width, height_in=height, dpi=40)  # the dpi of the settings
 
 
 def test_cli_options_given_by_hand_override_the_settings(tmp_path):

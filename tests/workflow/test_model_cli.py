@@ -44,13 +44,16 @@ def test_series_benchmark_writes_a_described_file(tmp_path):
     assert parameters(ds) == {"model": {"series_benchmark": bench}}
 
 
-def test_plot_writes_a_png(tmp_path):
+def test_plot_writes_a_png(tmp_path, drawn_png):
     data, figure = tmp_path / "limits.nc", tmp_path / "limits.png"
     limits = settings(model_limits={"tau_min": 1e-6, "tau_max": 10.0})
     assert cli.main(["model-limits", "--settings", limits, "--out", str(data)]) == 0
     assert float(read_dataset(data).tau[-1]) == pytest.approx(10.0)
     assert cli.main(["plot-model", "model-limits", str(data), "--out", str(figure)]) == 0
-    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    from attrition.figures.model import model_limits_figure
+
+    width, height = model_limits_figure(read_dataset(data)).get_size_inches()
+    drawn_png(figure, width_in=width, height_in=height, dpi=150)
 
 
 def test_a_verb_reads_the_config_file_when_given_no_settings(tmp_path):
