@@ -20,7 +20,7 @@ from attrition.bend.run import paper_D
 from attrition.fitting.dataset import fit_coords, fit_variables, padded
 from attrition.fitting.fit import fit_curve
 from attrition.fitting.models import MODEL_PARAMETERS
-from attrition.io.netcdf import variable
+from attrition.io.netcdf import text_variable, variable
 
 __all__ = ["fit_bend_runs"]
 
@@ -178,13 +178,11 @@ def fit_bend_runs(
     coords = {
         "run_restitution": variable("run", e, "1", "coefficient of restitution"),
         "run_seed": variable("run", seed, "1", "seed of the development run"),
-        "run_variant": xr.Variable(
+        "run_variant": text_variable(
             "run",
             variant,
-            {
-                "long_name": "'' seed ensemble, '_halfdt' half the DEM time step, '_pairs' "
-                "particle-particle impacts counted too"
-            },
+            "'' seed ensemble, '_halfdt' half the DEM time step, '_pairs' "
+            "particle-particle impacts counted too",
         ),
         "restitution": variable("restitution", restitutions, "1", "coefficient of restitution"),
         **fit_coords(models, par_names),

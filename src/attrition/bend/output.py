@@ -22,7 +22,7 @@ from attrition.bend.fragments import (
     attrited_fraction_series,
 )
 from attrition.bend.state import SERIES, TARGET_NAMES, BendRun, ImpactRecord
-from attrition.io.netcdf import variable
+from attrition.io.netcdf import text_variable, variable
 
 __all__ = ["PAIR_IMPACT_SPEED", "bend_dataset"]
 
@@ -209,9 +209,7 @@ def _series(rows, w, tally, pieces_ds, times, impacts: ImpactRecord) -> xr.Datas
     time_units, time_name = SERIES["time"]
     coords = {
         "time": variable("time", times, time_units, time_name, axis="T"),
-        "target": xr.Variable(
-            "target", list(TARGET_NAMES), {"long_name": "what the particle struck"}
-        ),
+        "target": text_variable("target", list(TARGET_NAMES), "what the particle struck"),
         "speed_bin": variable(
             "speed_bin",
             centres,

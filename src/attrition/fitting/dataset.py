@@ -20,7 +20,7 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
 from attrition.fitting.models import MODEL_EQUATIONS, PARAMETER_UNITS, PARAMETERS
-from attrition.io.netcdf import variable
+from attrition.io.netcdf import text_variable, variable
 
 if TYPE_CHECKING:
     from attrition.fitting.fit import FitResult
@@ -46,19 +46,19 @@ def padded(rows: Sequence[ArrayLike | None], n_point: int) -> NDArray[np.float64
 def fit_coords(models: Sequence[str], parameters: Sequence[str]) -> dict[str, xr.Variable]:
     """The ``model``, ``parameter`` and ``parameter_units`` coordinates of a fit file."""
     return {
-        "model": xr.Variable("model", list(models), {"long_name": "fitted model"}),
-        "parameter": xr.Variable("parameter", list(parameters), {"long_name": "model parameter"}),
-        "parameter_units": xr.Variable(
+        "model": text_variable("model", list(models), "fitted model"),
+        "parameter": text_variable("parameter", list(parameters), "model parameter"),
+        "parameter_units": text_variable(
             "parameter",
             [PARAMETER_UNITS[p] for p in parameters],
-            {"long_name": "units of each parameter (times in s)"},
+            "units of each parameter (times in s)",
         ),
     }
 
 
 def model_equations(models: Sequence[str]) -> xr.Variable:
     """The ``model_equation`` coordinate: each model's equation."""
-    return xr.Variable("model", [MODEL_EQUATIONS[m] for m in models], {"long_name": "model"})
+    return text_variable("model", [MODEL_EQUATIONS[m] for m in models], "model")
 
 
 def fit_variables(
@@ -133,10 +133,8 @@ def fit_variables(
         "stderr": variable(par_dims, stderr, MIXED_UNITS, "standard error"),
         "ci_lower": variable(par_dims, lower, MIXED_UNITS, f"lower {level} bound"),
         "ci_upper": variable(par_dims, upper, MIXED_UNITS, f"upper {level} bound"),
-        "ci_method": xr.Variable(
-            par_dims,
-            ci_method,
-            {"long_name": "how the confidence interval was found (covariance or profile)"},
+        "ci_method": text_variable(
+            par_dims, ci_method, "how the confidence interval was found (covariance or profile)"
         ),
         "chisqr": variable(fit_dims, scalars["chisqr"], "1", "chi-square"),
         "redchi": variable(fit_dims, scalars["redchi"], "1", "reduced chi-square"),
@@ -147,22 +145,16 @@ def fit_variables(
         "converged": variable(
             fit_dims, converged, "1", "fit converged (1) or not (0)", flag_values=[0, 1]
         ),
-        "message": xr.Variable(
+        "message": text_variable(
             fit_dims,
             message,
-            {
-                "long_name": "optimiser message and warnings"
-                if warnings_in_message
-                else "optimiser message"
-            },
+            "optimiser message and warnings" if warnings_in_message else "optimiser message",
         ),
         "best_fit": variable(curve_dims, best_fit, "1", "best-fit W'"),
         "residual": variable(curve_dims, residual, "1", "observed minus best-fit W'"),
     }
     if not warnings_in_message:
-        out["warning"] = xr.Variable(
-            fit_dims, warning, {"long_name": "warnings about the fit (empty if none)"}
-        )
+        out["warning"] = text_variable(fit_dims, warning, "warnings about the fit (empty if none)")
     return out
 
 
@@ -230,16 +222,14 @@ def fits_dataset(
 
     reported = np.array([float(s.attrs.get("reported_D", math.nan)) for s in series])
     coords: dict[str, Any] = {
-        "dataset": xr.Variable("dataset", ids, {"long_name": "literature series id"}),
+        "dataset": text_variable("dataset", ids, "literature series id"),
         **fit_coords(models, PARAMETERS),
         "model_equation": model_equations(models),
     }
     for key, (long_name, units) in _SERIES_COORDS.items():
         if units is None:
             column = [str(s.attrs.get(key, "not given")) for s in series]
-            coords[key] = xr.Variable(
-                "dataset", np.array(column, dtype=object), {"long_name": long_name}
-            )
+            coords[key] = text_variable("dataset", np.array(column, dtype=object), long_name)
         else:
             column = [float(s.attrs.get(key, math.nan)) for s in series]
             coords[key] = variable("dataset", np.array(column, dtype=float), units, long_name)

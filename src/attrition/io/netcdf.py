@@ -39,6 +39,7 @@ __all__ = [
     "parameters",
     "provenance_attributes",
     "read_dataset",
+    "text_variable",
     "variable",
     "write_dataset",
 ]
@@ -90,6 +91,15 @@ def variable(
     """
     names = (dims,) if isinstance(dims, str) else tuple(dims)
     return xr.Variable(names, values, {"units": units, "long_name": long_name, **attrs})
+
+
+def text_variable(
+    dims: str | Sequence[str], values: ArrayLike, long_name: str, **attrs: Any
+) -> xr.Variable:
+    """One described variable of text (labels, messages): ``dims``, ``values`` and a
+    ``long_name`` (text has no units), and any further attributes."""
+    names = (dims,) if isinstance(dims, str) else tuple(dims)
+    return xr.Variable(names, values, {"long_name": long_name, **attrs})
 
 
 def _jsonable(value: Any) -> Any:

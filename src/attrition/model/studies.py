@@ -19,7 +19,7 @@ import xarray as xr
 from numpy.typing import NDArray
 
 from attrition import model
-from attrition.io.netcdf import variable
+from attrition.io.netcdf import text_variable, variable
 from attrition.io.settings import (
     ModelLimitsSettings,
     PdeVerificationSettings,
@@ -124,7 +124,7 @@ def series_benchmark(settings: SeriesBenchmarkSettings) -> xr.Dataset:
         },
         coords={
             # labels, not numbers: a long_name and no units
-            "evaluator": xr.Variable("evaluator", methods, {"long_name": "evaluation of Eq. 3"}),
+            "evaluator": text_variable("evaluator", methods, "evaluation of Eq. 3"),
             "n_terms": variable(
                 "evaluator", np.array(terms), "1", "terms n = 1..N of the truncated sum (0: exact)"
             ),
@@ -209,7 +209,7 @@ def pde_verification(settings: PdeVerificationSettings) -> xr.Dataset:
         },
         coords={
             # labels, not numbers: a long_name and no units
-            "scheme": xr.Variable("scheme", list(schemes), {"long_name": "time-stepping scheme"}),
+            "scheme": text_variable("scheme", list(schemes), "time-stepping scheme"),
             "grid": variable("grid", np.arange(points.size), "1", "grid index"),
             "n_points": variable("grid", points, "1", "grid nodes"),
             "dx": variable("grid", dx, "1", "grid spacing in x = d / d_o"),
