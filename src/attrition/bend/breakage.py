@@ -73,7 +73,11 @@ class GhadiriParameters:
 
 
 def sphere_mass(diameter: ArrayLike, density: ArrayLike) -> NDArray[np.float64]:
-    """Mass of a sphere, kg, from its diameter (m) and density (kg/m^3)."""
+    """Mass of a sphere, kg, from its diameter (m) and density (kg/m^3), as Eqs. 19-20 speak.
+
+    Not :func:`attrition.dem.spheres.sphere_mass` (from the radius): the two products round
+    differently in the last bit, and the pieces' masses set the mothers' radii in a chaotic
+    flow, so each path keeps the form its results were made with."""
     return np.pi / 6.0 * np.asarray(density, dtype=float) * np.asarray(diameter, dtype=float) ** 3
 
 

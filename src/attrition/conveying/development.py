@@ -34,6 +34,7 @@ from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_dataset, coupled_state_from_dataset
 from attrition.dem import engine
 from attrition.dem.scene import Scene, insert_particles
+from attrition.dem.spheres import sphere_volume
 from attrition.gas import GasParameters, coupling, make_gas_model, make_grid, superficial_velocity
 from attrition.io.netcdf import config_digest, read_dataset, variable, write_dataset
 from attrition.io.progress import Progress, reporter
@@ -148,7 +149,7 @@ def flow_diagnostics(scene: cfd_dem.CoupledScene, state: cfd_dem.CoupledState) -
     """The whole-pipe quantities of :data:`_DIAGNOSTICS` at this instant (SI units)."""
     particles = state.particles
     base = engine.diagnostics(particles, scene.particles)
-    volume = float(np.sum(4.0 / 3.0 * math.pi * particles.radius**3))
+    volume = float(np.sum(sphere_volume(particles.radius)))
     out = {
         "solids_velocity": base["solids_velocity_z"],
         "solids_volume_fraction": volume / scene.particles.volume(),
@@ -188,7 +189,7 @@ def radial_profiles(
     r_p = np.hypot(particles.position[:, 0], particles.position[:, 1])
     which = np.clip(np.searchsorted(edges, r_p, side="right") - 1, 0, n_bins - 1)
     annulus = math.pi * np.diff(edges**2) * scene.particles.length
-    volume = np.bincount(which, 4.0 / 3.0 * math.pi * particles.radius**3, n_bins)
+    volume = np.bincount(which, sphere_volume(particles.radius), n_bins)
     count = np.bincount(which, minlength=n_bins)
     solids_v = np.bincount(which, particles.velocity[:, 2], n_bins)
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -1,4 +1,4 @@
-"""Solid spheres: mass and moment of inertia (SI units), the one place these formulas live.
+"""Solid spheres: volume, mass and moment of inertia (SI units), the one place these formulas live.
 
 Both are written in the exact floating-point form the DEM has always used (``density * 4.0 /
 3.0 * math.pi * radius**3``, ``0.4 * mass * radius**2``, evaluated left to right): the DEM is
@@ -17,13 +17,20 @@ import math
 
 from numba.extending import register_jitable
 
-__all__ = ["sphere_inertia", "sphere_mass"]
+__all__ = ["sphere_inertia", "sphere_mass", "sphere_volume"]
 
 
 @register_jitable
 def sphere_mass(radius, density):
     """Mass (kg) of a solid sphere of ``radius`` (m) and ``density`` (kg/m^3)."""
     return density * 4.0 / 3.0 * math.pi * radius**3
+
+
+@register_jitable
+def sphere_volume(radius):
+    """Volume (m^3) of a sphere of ``radius`` (m), ``4/3 pi r^3`` (the form the porosity and the
+    flow diagnostics of the coupled runs have always used)."""
+    return 4.0 / 3.0 * math.pi * radius**3
 
 
 @register_jitable

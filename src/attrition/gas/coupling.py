@@ -31,6 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from attrition.dem.spheres import sphere_volume
 from attrition.gas.coupling_kernels import (
     deposit,
     di_felice_drag_loop,
@@ -100,7 +101,7 @@ def porosity_field(grid: PipeGrid, position: np.ndarray, radius: np.ndarray) -> 
     """
     pos = _positions(grid, position)
     r = _per_particle("radius", radius, pos.shape[0])
-    volume = (4.0 / 3.0 * np.pi * r**3)[:, None]
+    volume = sphere_volume(r)[:, None]
     solid = np.zeros((*grid.shape, 1))
     deposit(pos, volume, _x0(grid), grid.h, grid.hz, grid.cell_fluid, grid.nearest_fluid, solid)
     eps = 1.0 - solid[..., 0] / grid.cell_weight
