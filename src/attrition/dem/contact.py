@@ -44,6 +44,8 @@ import math
 
 import numba
 
+from attrition.io.checks import positive
+
 __all__ = [
     "contact_time",
     "damping_coefficient",
@@ -85,10 +87,8 @@ def damping_from_restitution(e: float, m_eff: float, k: float) -> float:
     """
     if not 0.0 < e <= 1.0:
         raise ValueError(f"coefficient of restitution e must be in (0, 1], got {e!r}")
-    if not m_eff > 0.0:
-        raise ValueError(f"effective mass m_eff must be positive, got {m_eff!r} kg")
-    if not k > 0.0:
-        raise ValueError(f"spring stiffness k must be positive, got {k!r} N/m")
+    positive("effective mass m_eff", m_eff, units="kg")
+    positive("spring stiffness k", k, units="N/m")
     return damping_coefficient(restitution_damping_factor(e), m_eff, k)
 
 
@@ -97,10 +97,8 @@ def contact_time(k: float, m_eff: float, eta: float = 0.0) -> float:
 
     ``gamma = eta / (2 m*)``; an overdamped contact (``gamma^2 >= k/m*``) is refused.
     """
-    if not k > 0.0:
-        raise ValueError(f"spring stiffness k must be positive, got {k!r} N/m")
-    if not m_eff > 0.0:
-        raise ValueError(f"effective mass m_eff must be positive, got {m_eff!r} kg")
+    positive("spring stiffness k", k, units="N/m")
+    positive("effective mass m_eff", m_eff, units="kg")
     gamma = eta / (2.0 * m_eff)
     omega2 = k / m_eff - gamma**2
     if not omega2 > 0.0:

@@ -30,6 +30,7 @@ from attrition.dem.impacts import PARTICLE, ImpactLog
 from attrition.dem.scene import Scene, check_time_step, rebuild_neighbours
 from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState, save_checkpoint
+from attrition.io.checks import positive, positive_array
 
 __all__ = [
     "PARTICLE",
@@ -370,18 +371,12 @@ def set_radius(
     A particle that grows triggers a neighbour-list rebuild; shrinking keeps the list (and contact
     histories) valid."""
     index = np.atleast_1d(np.asarray(index))
-    radius = np.broadcast_to(np.asarray(radius, dtype=np.float64), index.shape)
-    if not np.all(radius > 0):
-        raise ValueError(f"radius must be positive, got {radius[radius <= 0][:3]!r}")
+    radius = np.broadcast_to(positive_array("radius", radius), index.shape)
     if (density is None) == (mass is None):
         raise ValueError("give exactly one of density and mass")
     if mass is None:
-        if not density > 0:
-            raise ValueError(f"density must be positive, got {density!r}")
-        mass = sphere_mass(radius, density)
-    mass = np.broadcast_to(np.asarray(mass, dtype=np.float64), index.shape)
-    if not np.all(mass > 0):
-        raise ValueError("mass must be positive")
+        mass = sphere_mass(radius, positive("density", density))
+    mass = np.broadcast_to(positive_array("mass", mass), index.shape)
     grew = bool(np.any(radius > state.radius[index]))
     state.radius[index] = radius
     state.mass[index] = mass

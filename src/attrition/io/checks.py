@@ -14,13 +14,14 @@ from numpy.typing import ArrayLike, NDArray
 __all__ = ["positive", "positive_array"]
 
 
-def positive(name: str, value: float, *, allow_zero: bool = False) -> float:
-    """``value`` as a float, if finite and > 0 (>= 0 with ``allow_zero``); else ValueError."""
+def positive(name: str, value: float, *, allow_zero: bool = False, units: str = "") -> float:
+    """``value`` as a float, if finite and > 0 (>= 0 with ``allow_zero``); else ValueError
+    (naming ``units`` after the value, where given)."""
     number = float(value)
     ok = math.isfinite(number) and (number >= 0.0 if allow_zero else number > 0.0)
     if not ok:
         bound = "finite and >= 0" if allow_zero else "finite and > 0"
-        raise ValueError(f"{name} must be {bound}, got {value!r}")
+        raise ValueError(f"{name} must be {bound}, got {value!r}" + (f" {units}" if units else ""))
     return number
 
 
