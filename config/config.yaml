@@ -10,7 +10,7 @@ model:
     timing_array_size: 1000000
     naive_terms: [10, 100, 1000, 10000, 100000]
     repeats: 3
-    max_timing_seconds: 5.0
+    max_timing_seconds: 1.0
   pde_verification:
     tau_end: 0.1
     space_points: [41, 81, 161, 321, 641]
