@@ -9,7 +9,7 @@ import warnings
 import numpy as np
 import pytest
 
-from attrition.gas import coupling_kernels, drag
+from attrition.gas import GasParameters, coupling, drag, init_gas, make_gas_model, make_grid
 
 RHO, MU, RADIUS = 1.2, 1.8e-5, 1.0e-3  # kg/m^3, Pa s, m
 
@@ -69,14 +69,19 @@ def test_zero_slip_gives_zero_drag_and_the_stokes_like_limit():
 def test_the_particle_loop_and_the_array_functions_apply_the_one_scalar_law():
     rng = np.random.default_rng(3)
     n = 200
-    gas = rng.normal(0.0, 5.0, (n, 3))
+    grid = make_grid(0.02, 0.2, 8, 10)
+    model = make_gas_model(grid, GasParameters(RHO, MU, 3.0))
+    state = init_gas(model, rng.uniform(0.35, 1.0, grid.shape))
+    for name in ("u_x", "u_y", "u_z"):
+        setattr(state, name, rng.normal(0.0, 5.0, getattr(state, name).shape))
+    r = np.sqrt(rng.uniform(0.0, 0.019**2, n))
+    angle = rng.uniform(0.0, 2.0 * np.pi, n)
+    pos = np.column_stack([r * np.cos(angle), r * np.sin(angle), rng.uniform(0.0, 0.2, n)])
+    gas, eps = coupling.gas_at_particles(grid, state, pos)
     vel = rng.normal(0.0, 5.0, (n, 3))
     vel[:5] = gas[:5]  # zero slip included
     radius = rng.uniform(0.5e-3, 2e-3, n)
-    eps = rng.uniform(0.35, 1.0, n)
-    out = np.empty((n, 3))
-    beta = np.empty(n)
-    coupling_kernels.di_felice_drag_loop(gas, vel, radius, eps, RHO, MU, out, beta)
+    out, beta = coupling.particle_drag(model, state, pos, vel, radius)  # the coupled step's loop
     slip = gas - vel
     speed = np.sqrt(slip[:, 0] * slip[:, 0] + slip[:, 1] * slip[:, 1] + slip[:, 2] * slip[:, 2])
     scalar = [

@@ -71,13 +71,19 @@ class CoupledState:
     gas_info: GasStepInfo | None = field(default=None)
 
 
-def fresh_drag(scene: CoupledScene, gas: GasState | None, particles: ParticleState) -> np.ndarray:
+def fresh_drag(
+    scene: CoupledScene,
+    gas: GasState | None,
+    particles: ParticleState,
+    cells: coupling.ParticleCells | None = None,
+) -> np.ndarray:
     """Drag of the gas on every particle now, N, shape (N, 3); zero without gas (also after
-    particles were added or changed between chunks)."""
+    particles were added or changed between chunks). ``cells``: the particles' cells at their
+    present positions (:func:`attrition.gas.coupling.cell_fields`), if known."""
     if gas is None or scene.gas is None:
         return np.zeros_like(particles.position)
     drag, _ = coupling.particle_drag(
-        scene.gas, gas, particles.position, particles.velocity, particles.radius
+        scene.gas, gas, particles.position, particles.velocity, particles.radius, cells
     )
     return drag
 
@@ -136,12 +142,15 @@ def advance(
             parallel=parallel,
         )
         clock.lap("particles")
-        porosity = coupling.porosity_field(grid, particles.position, particles.radius)
-        source = coupling.reaction_source(grid, particles.position, drag)  # F of Eq. 16
+        # eps and F of Eq. 16 of this instant in one pass; the particles' cells are kept for
+        # the drag below (they do not move during the gas step)
+        porosity, source, cells = coupling.cell_fields(
+            grid, particles.position, particles.radius, drag
+        )
         clock.lap("coupling")
         gas, info = gas_step(scene.gas, gas, scene.gas_time_step, porosity=porosity, source=source)
         clock.lap("gas")
-        drag = fresh_drag(scene, gas, particles)
+        drag = fresh_drag(scene, gas, particles, cells)
         clock.lap("coupling")
     return CoupledState(particles, gas, drag, info)
 

@@ -23,6 +23,11 @@ F (N/m^3) uses the same weights: ``sum(F V_c) = sum(drag)`` exactly, and the gas
 particle are read back with them (the gas velocity by trilinear interpolation of each staggered
 component). Numba kernels: :mod:`attrition.gas.coupling_kernels` (the drag law itself:
 :mod:`attrition.gas.drag`).
+
+A coupled step does the exchange in two compiled passes over the particles, each one call:
+:func:`cell_fields` (eps and F together, the weights computed once per particle and returned as
+:class:`ParticleCells`) before the gas step, and :func:`particle_drag` with those cells after it
+(the gas velocity and eps read at the particles, then Eq. 10), the particles not having moved.
 """
 
 from __future__ import annotations
@@ -32,12 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from attrition.dem.spheres import sphere_volume
-from attrition.gas.coupling_kernels import (
-    deposit,
-    di_felice_drag_loop,
-    gather_cells,
-    interpolate_staggered,
-)
+from attrition.gas.coupling_kernels import deposit_pass, drag_pass, finish_deposit
 from attrition.gas.grid import PipeGrid
 from attrition.gas.poisson import GasModel
 from attrition.gas.state import GasState, PorosityError
@@ -45,12 +45,17 @@ from attrition.io.checks import positive_array
 
 __all__ = [
     "CouplingParameters",
+    "ParticleCells",
+    "cell_fields",
     "gas_at_particles",
     "held_drag",
     "particle_drag",
     "porosity_field",
     "reaction_source",
 ]
+
+_NO_VALUES = np.empty(0)
+_NO_VECTORS = np.empty((0, 3))
 
 
 @dataclass(frozen=True)
@@ -69,10 +74,25 @@ class CouplingParameters:
             raise ValueError(f"hold must be 'drag' or 'beta', got {self.hold!r}")
 
 
+@dataclass(frozen=True)
+class ParticleCells:
+    """The fluid cells each of N particles is shared among, at the positions they were computed
+    for: flat cell indices ``cells[N, 8]`` (into ``[nx, ny, nz]``), their weights
+    ``weights[N, 8]`` (summing to 1) and the slots used, ``used[N]``."""
+
+    cells: np.ndarray
+    weights: np.ndarray
+    used: np.ndarray
+
+
 def _positions(grid: PipeGrid, position: np.ndarray) -> np.ndarray:
     pos = np.ascontiguousarray(position, dtype=np.float64)
     if pos.ndim != 2 or pos.shape[1] != 3:
         raise ValueError(f"position must have shape [N, 3], got {pos.shape}")
+    return pos
+
+
+def _explain_positions(grid: PipeGrid, pos: np.ndarray) -> None:
     if not np.all(np.isfinite(pos)):
         raise ValueError("position must be finite")
     r2 = pos[:, 0] ** 2 + pos[:, 1] ** 2
@@ -83,15 +103,76 @@ def _positions(grid: PipeGrid, position: np.ndarray) -> np.ndarray:
             f"position: particle {p} at r = {np.sqrt(r2[p]):.6g} m lies outside the pipe "
             f"(radius {grid.radius:.6g} m)"
         )
-    return pos
 
 
 def _per_particle(name: str, value: np.ndarray, n: int) -> np.ndarray:
-    return np.ascontiguousarray(np.broadcast_to(positive_array(name, value), (n,)))
+    array = np.asarray(value, dtype=np.float64)
+    if array.shape != (n,):
+        array = np.broadcast_to(positive_array(name, array), (n,))
+    return np.ascontiguousarray(array)
+
+
+def _vectors(name: str, value: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    array = np.ascontiguousarray(value, dtype=np.float64)
+    if array.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {array.shape}")
+    return array
 
 
 def _x0(grid: PipeGrid) -> float:
     return -grid.radius - grid.h
+
+
+def _deposit(
+    grid: PipeGrid, position: np.ndarray, radius, drag
+) -> tuple[ParticleCells, np.ndarray, np.ndarray]:
+    """The one pass of :func:`deposit_pass`: weights, and the volume and drag sums per cell
+    (``radius`` or ``drag`` None: not deposited)."""
+    pos = _positions(grid, position)
+    n = pos.shape[0]
+    r = _NO_VALUES if radius is None else _per_particle("radius", radius, n)
+    force = _NO_VECTORS if drag is None else _vectors("drag", drag, pos.shape)
+    cells = ParticleCells(np.empty((n, 8), np.int64), np.empty((n, 8)), np.empty(n, np.int64))
+    solid = np.zeros(grid.shape) if radius is not None else _NO_VALUES
+    source = np.zeros((*grid.shape, 3)) if drag is not None else _NO_VECTORS
+    bad = deposit_pass(
+        pos, r, sphere_volume(r), force.reshape(-1, 3), grid.radius, _x0(grid), grid.h, grid.hz,
+        grid.cell_fluid, grid.nearest_fluid, grid.nz, cells.cells, cells.weights, cells.used,
+        solid.reshape(-1), source.reshape(-1, 3),
+    )  # fmt: skip
+    if bad >= 0:
+        _explain_positions(grid, pos)
+        if radius is not None:
+            positive_array("radius", r)
+        raise ValueError("drag must be finite")
+    return cells, solid, source
+
+
+def _finish(grid: PipeGrid, solid: np.ndarray, source: np.ndarray) -> np.ndarray:
+    """eps from the deposited volume (F divided by V_c in place); PorosityError if eps <= 0."""
+    eps = np.empty(grid.shape) if solid.size else _NO_VALUES
+    where = finish_deposit(
+        solid.reshape(-1), source.reshape(-1, 3), grid.cell_weight, grid.cell_fluid,
+        eps.reshape(-1),
+    )  # fmt: skip
+    if where >= 0:
+        cell = np.unravel_index(where, grid.shape)
+        raise PorosityError(
+            f"porosity must stay in (0, 1]: cell {tuple(int(w) for w in cell)} holds more "
+            f"particle volume than its volume {grid.cell_weight:.6g} m^3 (eps = "
+            f"{eps[cell]:.6g}); use larger gas cells"
+        )
+    return eps
+
+
+def cell_fields(
+    grid: PipeGrid, position: np.ndarray, radius: np.ndarray, drag: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, ParticleCells]:
+    """One pass over the particles: ``(eps, F, cells)``, :func:`porosity_field` and
+    :func:`reaction_source` of the same particles and the cells they were shared among (for
+    :func:`particle_drag` and :func:`gas_at_particles` at the same positions)."""
+    cells, solid, source = _deposit(grid, position, radius, drag)
+    return _finish(grid, solid, source), source, cells
 
 
 def porosity_field(grid: PipeGrid, position: np.ndarray, radius: np.ndarray) -> np.ndarray:
@@ -99,49 +180,61 @@ def porosity_field(grid: PipeGrid, position: np.ndarray, radius: np.ndarray) -> 
 
     Raises :class:`attrition.gas.PorosityError` (a ValueError) if a cell would reach eps <= 0.
     """
-    pos = _positions(grid, position)
-    r = _per_particle("radius", radius, pos.shape[0])
-    volume = sphere_volume(r)[:, None]
-    solid = np.zeros((*grid.shape, 1))
-    deposit(pos, volume, _x0(grid), grid.h, grid.hz, grid.cell_fluid, grid.nearest_fluid, solid)
-    eps = 1.0 - solid[..., 0] / grid.cell_weight
-    eps[~grid.cell_fluid] = 1.0
-    if np.any(eps <= 0.0):
-        where = np.unravel_index(int(np.argmin(eps)), eps.shape)
-        raise PorosityError(
-            f"porosity must stay in (0, 1]: cell {tuple(int(w) for w in where)} holds more "
-            f"particle volume than its volume {grid.cell_weight:.6g} m^3 (eps = "
-            f"{eps[where]:.6g}); use larger gas cells"
-        )
-    return eps
+    _, solid, source = _deposit(grid, position, radius, None)
+    return _finish(grid, solid, source)
 
 
 def reaction_source(grid: PipeGrid, position: np.ndarray, drag: np.ndarray) -> np.ndarray:
     """F of Eq. 16, ``[nx, ny, nz, 3]`` N/m^3: the particles' drags ``drag[N, 3]`` (N, the
     force of the gas on each particle) per cell volume; ``sum(F V_c) = sum(drag)``."""
+    _, solid, source = _deposit(grid, position, None, drag)
+    _finish(grid, solid, source)
+    return source
+
+
+def _gather(
+    grid: PipeGrid,
+    state: GasState,
+    position: np.ndarray,
+    cells: ParticleCells | None,
+    velocity=None,
+    radius=None,
+    params=None,
+):
+    """The pass of :func:`drag_pass`: ``(u, eps, drag, beta)`` (drag and beta with velocity)."""
     pos = _positions(grid, position)
-    force = np.ascontiguousarray(drag, dtype=np.float64)
-    if force.shape != pos.shape:
-        raise ValueError(f"drag must have shape {pos.shape}, got {force.shape}")
-    if not np.all(np.isfinite(force)):
-        raise ValueError("drag must be finite")
-    out = np.zeros((*grid.shape, 3))
-    deposit(pos, force, _x0(grid), grid.h, grid.hz, grid.cell_fluid, grid.nearest_fluid, out)
-    return out / grid.cell_weight
+    n = pos.shape[0]
+    if cells is None:
+        cells, _, _ = _deposit(grid, pos, None, None)
+    elif cells.used.shape != (n,):
+        raise ValueError(f"cells are of {cells.used.shape[0]} particles, position of {n}")
+    if velocity is None:
+        vel, r, rho, mu = _NO_VECTORS, _NO_VALUES, 1.0, 1.0
+    else:
+        vel = _vectors("velocity", velocity, pos.shape)
+        r = _per_particle("radius", radius, n)
+        rho, mu = params.fluid_density, params.viscosity
+    u = np.empty_like(pos)
+    eps = np.empty(n)
+    drag = np.empty_like(vel)
+    beta = np.empty(vel.shape[0])
+    bad = drag_pass(
+        pos, vel, r, state.u_x, state.u_y, state.u_z, state.porosity.reshape(-1), cells.cells,
+        cells.weights, cells.used, _x0(grid), grid.h, grid.hz, rho, mu, u, eps, drag, beta,
+    )  # fmt: skip
+    if bad >= 0:
+        if not np.all(np.isfinite(vel)):
+            raise ValueError(f"velocity must be finite with shape {pos.shape}")
+        positive_array("radius", r)
+    return u, eps, drag, beta
 
 
 def gas_at_particles(
-    grid: PipeGrid, state: GasState, position: np.ndarray
+    grid: PipeGrid, state: GasState, position: np.ndarray, cells: ParticleCells | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Gas velocity ``u[N, 3]`` (m/s) and porosity ``eps[N]`` at the particle centres."""
-    pos = _positions(grid, position)
-    x0, h, hz = _x0(grid), grid.h, grid.hz
-    u = np.zeros_like(pos)
-    interpolate_staggered(pos, state.u_x, x0, x0 + 0.5 * h, 0.5 * hz, h, hz, u, 0)
-    interpolate_staggered(pos, state.u_y, x0 + 0.5 * h, x0, 0.5 * hz, h, hz, u, 1)
-    interpolate_staggered(pos, state.u_z, x0 + 0.5 * h, x0 + 0.5 * h, 0.0, h, hz, u, 2)
-    eps = np.empty(pos.shape[0])
-    gather_cells(pos, state.porosity, x0, h, hz, grid.cell_fluid, grid.nearest_fluid, eps)
+    """Gas velocity ``u[N, 3]`` (m/s) and porosity ``eps[N]`` at the particle centres
+    (``cells``: those of :func:`cell_fields` at the same positions, else computed here)."""
+    u, eps, _, _ = _gather(grid, state, position, cells)
     return u, eps
 
 
@@ -151,18 +244,11 @@ def particle_drag(
     position: np.ndarray,
     velocity: np.ndarray,
     radius: np.ndarray,
+    cells: ParticleCells | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Di Felice drag (Eq. 10) on each particle, ``drag[N, 3]`` (N), and ``beta[N]`` (kg/s)."""
-    grid, params = model.grid, model.params
-    pos = _positions(grid, position)
-    vel = np.ascontiguousarray(velocity, dtype=np.float64)
-    if vel.shape != pos.shape or not np.all(np.isfinite(vel)):
-        raise ValueError(f"velocity must be finite with shape {pos.shape}, got {vel.shape}")
-    r = _per_particle("radius", radius, pos.shape[0])
-    u, eps = gas_at_particles(grid, state, pos)
-    drag = np.empty_like(pos)
-    beta = np.empty(pos.shape[0])
-    di_felice_drag_loop(u, vel, r, eps, params.fluid_density, params.viscosity, drag, beta)
+    """Di Felice drag (Eq. 10) on each particle, ``drag[N, 3]`` (N), and ``beta[N]`` (kg/s)
+    (``cells`` as :func:`gas_at_particles`)."""
+    _, _, drag, beta = _gather(model.grid, state, position, cells, velocity, radius, model.params)
     return drag, beta
 
 
