@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from attrition.dem.spheres import sphere_volume
-from attrition.gas.coupling_kernels import deposit_pass, drag_pass, finish_deposit
+from attrition.gas.coupling_kernels import deposit_pass, drag_pass
 from attrition.gas.grid import PipeGrid
 from attrition.gas.poisson import GasModel
 from attrition.gas.state import GasState, PorosityError
@@ -125,36 +125,26 @@ def _x0(grid: PipeGrid) -> float:
 
 def _deposit(
     grid: PipeGrid, position: np.ndarray, radius, drag
-) -> tuple[ParticleCells, np.ndarray, np.ndarray]:
-    """The one pass of :func:`deposit_pass`: weights, and the volume and drag sums per cell
-    (``radius`` or ``drag`` None: not deposited)."""
+) -> tuple[np.ndarray, np.ndarray, ParticleCells]:
+    """The one call of :func:`deposit_pass`: ``(eps, F, cells)`` (``radius`` or ``drag`` None:
+    not deposited, an empty array returned)."""
     pos = _positions(grid, position)
     n = pos.shape[0]
     r = _NO_VALUES if radius is None else _per_particle("radius", radius, n)
     force = _NO_VECTORS if drag is None else _vectors("drag", drag, pos.shape)
     cells = ParticleCells(np.empty((n, 8), np.int64), np.empty((n, 8)), np.empty(n, np.int64))
-    solid = np.zeros(grid.shape) if radius is not None else _NO_VALUES
+    eps = np.zeros(grid.shape) if radius is not None else _NO_VALUES
     source = np.zeros((*grid.shape, 3)) if drag is not None else _NO_VECTORS
-    bad = deposit_pass(
-        pos, r, sphere_volume(r), force.reshape(-1, 3), grid.radius, _x0(grid), grid.h, grid.hz,
-        grid.cell_fluid, grid.nearest_fluid, grid.nz, cells.cells, cells.weights, cells.used,
-        solid.reshape(-1), source.reshape(-1, 3),
+    bad, where = deposit_pass(
+        pos, r, sphere_volume(r), force, grid.radius, _x0(grid), grid.h, grid.hz,
+        grid.cell_fluid, grid.nearest_fluid, grid.nz, grid.cell_weight, cells.cells,
+        cells.weights, cells.used, eps.reshape(-1), source.reshape(-1, 3),
     )  # fmt: skip
     if bad >= 0:
         _explain_positions(grid, pos)
         if radius is not None:
             positive_array("radius", r)
         raise ValueError("drag must be finite")
-    return cells, solid, source
-
-
-def _finish(grid: PipeGrid, solid: np.ndarray, source: np.ndarray) -> np.ndarray:
-    """eps from the deposited volume (F divided by V_c in place); PorosityError if eps <= 0."""
-    eps = np.empty(grid.shape) if solid.size else _NO_VALUES
-    where = finish_deposit(
-        solid.reshape(-1), source.reshape(-1, 3), grid.cell_weight, grid.cell_fluid,
-        eps.reshape(-1),
-    )  # fmt: skip
     if where >= 0:
         cell = np.unravel_index(where, grid.shape)
         raise PorosityError(
@@ -162,7 +152,7 @@ def _finish(grid: PipeGrid, solid: np.ndarray, source: np.ndarray) -> np.ndarray
             f"particle volume than its volume {grid.cell_weight:.6g} m^3 (eps = "
             f"{eps[cell]:.6g}); use larger gas cells"
         )
-    return eps
+    return eps, source, cells
 
 
 def cell_fields(
@@ -171,8 +161,7 @@ def cell_fields(
     """One pass over the particles: ``(eps, F, cells)``, :func:`porosity_field` and
     :func:`reaction_source` of the same particles and the cells they were shared among (for
     :func:`particle_drag` and :func:`gas_at_particles` at the same positions)."""
-    cells, solid, source = _deposit(grid, position, radius, drag)
-    return _finish(grid, solid, source), source, cells
+    return _deposit(grid, position, radius, drag)
 
 
 def porosity_field(grid: PipeGrid, position: np.ndarray, radius: np.ndarray) -> np.ndarray:
@@ -180,16 +169,13 @@ def porosity_field(grid: PipeGrid, position: np.ndarray, radius: np.ndarray) -> 
 
     Raises :class:`attrition.gas.PorosityError` (a ValueError) if a cell would reach eps <= 0.
     """
-    _, solid, source = _deposit(grid, position, radius, None)
-    return _finish(grid, solid, source)
+    return _deposit(grid, position, radius, None)[0]
 
 
 def reaction_source(grid: PipeGrid, position: np.ndarray, drag: np.ndarray) -> np.ndarray:
     """F of Eq. 16, ``[nx, ny, nz, 3]`` N/m^3: the particles' drags ``drag[N, 3]`` (N, the
     force of the gas on each particle) per cell volume; ``sum(F V_c) = sum(drag)``."""
-    _, solid, source = _deposit(grid, position, None, drag)
-    _finish(grid, solid, source)
-    return source
+    return _deposit(grid, position, None, drag)[1]
 
 
 def _gather(
@@ -205,7 +191,7 @@ def _gather(
     pos = _positions(grid, position)
     n = pos.shape[0]
     if cells is None:
-        cells, _, _ = _deposit(grid, pos, None, None)
+        cells = _deposit(grid, pos, None, None)[2]
     elif cells.used.shape != (n,):
         raise ValueError(f"cells are of {cells.used.shape[0]} particles, position of {n}")
     if velocity is None:

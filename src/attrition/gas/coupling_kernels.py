@@ -13,14 +13,14 @@ One exchange is two passes over the particles, because the gas step lies between
 
 * :func:`deposit_pass` checks each particle, computes its cell weights once and stores them
   (``cells[N, 8]`` flat cell indices, ``weights[N, 8]``, ``used[N]`` slots), and deposits its
-  volume (porosity, Eqs. 15-16) and its drag (reaction F, Eq. 16) in the same loop;
-  :func:`finish_deposit` turns the sums into eps and F per cell volume.
+  volume (porosity, Eqs. 15-16) and its drag (reaction F, Eq. 16) in the same loop, and turns
+  the sums into eps and F per cell volume.
 * :func:`drag_pass`, after the gas step, reads the porosity back with the stored weights,
   interpolates the staggered gas velocity and applies the one scalar law of
   :mod:`attrition.gas.drag` (:func:`~attrition.gas.drag.di_felice_beta`), Eq. 10.
 
-The passes return -1, or the index of the first particle (cell, for :func:`finish_deposit`)
-that failed a check, for the wrappers to explain. Thin checked wrappers:
+The passes return -1, or the index of the first particle (or cell) that failed a check, for
+the wrappers to explain. Thin checked wrappers:
 :mod:`attrition.gas.coupling`.
 """
 
@@ -33,10 +33,19 @@ import numpy as np
 
 from attrition.gas.drag import di_felice_beta
 
-__all__ = ["cell_weights", "deposit_pass", "drag_pass", "finish_deposit"]
+__all__ = ["cell_weights", "deposit_pass", "drag_pass"]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
+def _periodic(k: int, nz: int) -> tuple[int, int]:
+    """``(k % nz, (k + 1) % nz)``, the integer division only for a k outside [0, nz) (a
+    division costs tens of cycles, and k is almost always inside)."""
+    if k < 0 or k >= nz:
+        k = k % nz
+    return k, (k + 1 if k + 1 < nz else 0)
+
+
+@numba.njit(cache=True, inline="always")
 def cell_weights(
     px: float,
     py: float,
@@ -49,13 +58,17 @@ def cell_weights(
     nz: int,
     cells: np.ndarray,
     ww: np.ndarray,
+    p: int,
 ) -> int:
     """Fill the flat cell index (``(i ny + j) nz + k``) and the weight of the fluid cells a
-    point at (px, py, pz) (m) is shared among into ``cells[8]`` and ``ww[8]``.
+    point at (px, py, pz) (m) is shared among into row ``p`` of ``cells[N, 8]`` and
+    ``ww[N, 8]``.
 
     ``x0`` is the low x (and y) edge of the grid (m); ``h``, ``hz`` the cell sides (m);
     ``fluid[nx, ny]`` the cell mask; ``nearest[nx, ny, 2]`` the nearest fluid cell of each
-    column. Returns how many of the eight slots are used; the weights sum to 1.
+    column. Returns how many of the eight slots are used: 8 (the cells around the point, in a
+    fixed order, weight 0 for a solid one: no branch on the mask), or 1 for a point with no
+    fluid cell around it; the weights sum to 1.
     """
     nx, ny = fluid.shape
     fx = (px - x0) / h - 0.5
@@ -67,33 +80,30 @@ def cell_weights(
     tx = min(max(fx - i0, 0.0), 1.0)
     ty = min(max(fy - j0, 0.0), 1.0)
     tz = fz - k0
-    k0 = k0 % nz
-    k1 = (k0 + 1) % nz
-    used = 0
+    k0, k1 = _periodic(k0, nz)
     total = 0.0
+    slot = 0
     for a in range(2):
         wa = tx if a == 1 else 1.0 - tx
         for b in range(2):
+            wet = 1.0 if fluid[i0 + a, j0 + b] else 0.0
             wb = ty if b == 1 else 1.0 - ty
-            if not fluid[i0 + a, j0 + b]:
-                continue
             for c in range(2):
-                w = wa * wb * (tz if c == 1 else 1.0 - tz)
-                if w <= 0.0:
-                    continue
-                cells[used] = ((i0 + a) * ny + j0 + b) * nz + (k1 if c == 1 else k0)
-                ww[used] = w
+                w = wa * wb * (tz if c == 1 else 1.0 - tz) * wet
+                cells[p, slot] = ((i0 + a) * ny + j0 + b) * nz + (k1 if c == 1 else k0)
+                ww[p, slot] = w
                 total += w
-                used += 1
-    if used == 0 or total <= 0.0:
+                slot += 1
+    if total <= 0.0:
         i = min(max(math.floor((px - x0) / h), 0), nx - 1)
         j = min(max(math.floor((py - x0) / h), 0), ny - 1)
-        cells[0] = (nearest[i, j, 0] * ny + nearest[i, j, 1]) * nz + math.floor(pz / hz) % nz
-        ww[0] = 1.0
+        k, _ = _periodic(math.floor(pz / hz), nz)
+        cells[p, 0] = (nearest[i, j, 0] * ny + nearest[i, j, 1]) * nz + k
+        ww[p, 0] = 1.0
         return 1
-    for s in range(used):
-        ww[s] /= total
-    return used
+    for s in range(8):
+        ww[p, s] /= total
+    return 8
 
 
 @numba.njit(cache=True)
@@ -109,74 +119,78 @@ def deposit_pass(
     fluid: np.ndarray,
     nearest: np.ndarray,
     nz: int,
+    cell_weight: float,
     cells: np.ndarray,
     weights: np.ndarray,
     used: np.ndarray,
-    solid: np.ndarray,
+    porosity: np.ndarray,
     source: np.ndarray,
-) -> int:
-    """One pass over the particles: check, weigh, deposit.
+) -> tuple[int, int]:
+    """One pass over the particles (check, weigh, deposit), then eps and F per cell.
 
     ``position[N, 3]`` (m) must be finite and inside the pipe of ``pipe_radius`` (m),
     ``radius[N]`` (m) finite and > 0 (``radius`` may be empty: not checked), on a grid of ``nz``
-    cells along the pipe. Fills the weights
-    ``cells[N, 8]``, ``weights[N, 8]``, ``used[N]`` and adds ``volume[N]`` (m^3) to
-    ``solid[nx * ny * nz]`` and ``force[N, 3]`` (N, finite) to ``source[nx * ny * nz, 3]``; an
-    empty ``volume`` or ``force`` is not deposited. Returns -1, or the first bad particle.
+    cells along the pipe with cells of ``cell_weight`` V_c (m^3). Fills the weights
+    ``cells[N, 8]``, ``weights[N, 8]``, ``used[N]``; sums ``volume[N]`` (m^3) into
+    ``porosity[nx * ny * nz]`` and ``force[N, 3]`` (N, finite) into ``source[nx * ny * nz, 3]``
+    (both zero on entry), then makes them ``eps = 1 - V_s / V_c`` (1 in solid cells) and
+    ``F / V_c`` (N/m^3). An empty ``volume`` or ``force`` is not deposited. Returns
+    ``(particle, cell)``: the first particle that failed a check (then nothing is finished),
+    the first cell of the least eps if that is <= 0, each -1 if none.
     """
     r2_max = pipe_radius * pipe_radius
     for p in range(position.shape[0]):
         px, py, pz = position[p, 0], position[p, 1], position[p, 2]
         if not (math.isfinite(px) and math.isfinite(py) and math.isfinite(pz)):
-            return p
+            return p, -1
         if px * px + py * py > r2_max:
-            return p
+            return p, -1
         if radius.size and not (radius[p] > 0.0 and math.isfinite(radius[p])):
-            return p
+            return p, -1
         if force.size and not (
             math.isfinite(force[p, 0]) and math.isfinite(force[p, 1]) and math.isfinite(force[p, 2])
         ):
-            return p
-        n = cell_weights(px, py, pz, x0, h, hz, fluid, nearest, nz, cells[p], weights[p])
+            return p, -1
+        n = cell_weights(px, py, pz, x0, h, hz, fluid, nearest, nz, cells, weights, p)
         used[p] = n
         for s in range(n):
             cell, w = cells[p, s], weights[p, s]
             if volume.size:
-                solid[cell] += w * volume[p]
+                porosity[cell] += w * volume[p]
             if force.size:
                 source[cell, 0] += w * force[p, 0]
                 source[cell, 1] += w * force[p, 1]
                 source[cell, 2] += w * force[p, 2]
-    return -1
+    return -1, _per_cell_volume(porosity, source, cell_weight, fluid, nz)
 
 
 @numba.njit(cache=True)
-def finish_deposit(
-    solid: np.ndarray,
-    source: np.ndarray,
-    cell_weight: float,
-    fluid: np.ndarray,
-    porosity: np.ndarray,
+def _per_cell_volume(
+    porosity: np.ndarray, source: np.ndarray, cell_weight: float, fluid: np.ndarray, nz: int
 ) -> int:
-    """``porosity = 1 - solid / V_c`` in fluid cells, 1 elsewhere (all ``[nx * ny * nz]``), and
-    ``source /= V_c`` (N/m^3) in place, with ``cell_weight`` V_c (m^3); empty arrays are
-    skipped. Returns -1, or the first cell of the least porosity if that is <= 0."""
+    """The sums of :func:`deposit_pass` into eps and F per cell volume, in place (empty arrays
+    skipped); returns -1, or the first cell of the least eps if that is <= 0. Solid cells,
+    which nothing was deposited to, get eps = 1 and keep F = 0."""
     nx, ny = fluid.shape
-    nz = porosity.size // (nx * ny)
-    lowest, where = math.inf, -1
+    flat = source.reshape(-1)
+    overfull = False
     for i in range(nx):
         for j in range(ny):
-            wet = fluid[i, j]
-            for k in range(nz):
-                c = (i * ny + j) * nz + k
-                eps = 1.0 - solid[c] / cell_weight if wet else 1.0
-                porosity[c] = eps
-                if eps < lowest:
-                    lowest, where = eps, c
-    for c in range(source.shape[0]):
-        for m in range(3):
-            source[c, m] = source[c, m] / cell_weight
-    return where if lowest <= 0.0 else -1
+            start = (i * ny + j) * nz
+            if porosity.size:
+                eps = porosity[start : start + nz]
+                if not fluid[i, j]:
+                    eps[:] = 1.0
+                    continue
+                for k in range(nz):  # from 0: the loop vectorises
+                    eps[k] = 1.0 - eps[k] / cell_weight
+                for k in range(nz):
+                    overfull |= eps[k] <= 0.0
+            if source.size and fluid[i, j]:
+                force = flat[3 * start : 3 * (start + nz)]
+                for k in range(3 * nz):
+                    force[k] = force[k] / cell_weight
+    return int(np.argmin(porosity)) if overfull else -1
 
 
 @numba.njit(cache=True, inline="always")
@@ -196,8 +210,7 @@ def _staggered(
     tx = min(max(fx - i0, 0.0), 1.0)
     ty = min(max(fy - j0, 0.0), 1.0)
     tz = fz - k0
-    k0 = k0 % nz
-    k1 = (k0 + 1) % nz
+    k0, k1 = _periodic(k0, nz)
     value = 0.0
     for a in range(2):
         wa = tx if a == 1 else 1.0 - tx
