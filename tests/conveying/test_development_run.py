@@ -107,7 +107,8 @@ def test_without_gas_no_gas_work_is_done(settings, monkeypatch):
         raise AssertionError("gas work in a scene without gas")
 
     monkeypatch.setattr(cfd_dem, "gas_step", forbidden)
-    monkeypatch.setattr(cfd_dem.coupling, "porosity_field", forbidden)
+    for name in ("cell_fields", "porosity_field", "particle_drag"):
+        monkeypatch.setattr(cfd_dem.coupling, name, forbidden)
     cfd_dem.advance(state, particles_only, n_steps=37)
     engine.advance(reference, scene.particles, n_steps=37)
     np.testing.assert_array_equal(state.particles.position, reference.position)

@@ -1,8 +1,10 @@
 """Benchmark of the coupled CFD-DEM (a measurement, not a test): cost and error.
 
 * cost: wall seconds per simulated second of the paper's scene, split into particles (DEM),
-  gas and coupling (porosity, reaction, drag), on 1 and 2 Numba threads (the DEM's per-particle
-  pass is the only multi-threaded part; the gas solve is serial NumPy/SciPy);
+  gas and coupling (porosity, reaction, drag), on 1 and 2 Numba threads (asked for: the DEM's
+  per-particle pass takes them only where they pay,
+  :data:`attrition.conveying.cfd_dem.PARALLEL_MIN_PARTICLES`; ``particle_pass_threads`` says
+  how many it used);
 * error: the mean slip velocity and mean pressure gradient over the same simulated window from
   the same initial state, for coarser gas grids and longer coupling intervals, against the
   finest configuration (the reference), beside each one's run time.
@@ -57,7 +59,9 @@ def _run(
         gradient.append(row["pressure_gradient"])
     wall = time.perf_counter() - start
     simulated = steps * scene.particles.time_step
+    threaded = cfd_dem.threaded(state.particles.n_particles, threads > 1)
     return {
+        "particle_pass_threads": threads if threaded else 1,
         "wall_per_simulated_second": wall / simulated,
         "particles": timers.get("particles", 0.0) / simulated,
         "gas": timers.get("gas", 0.0) / simulated,
@@ -122,6 +126,13 @@ def coupled_benchmark(
             ("coupling", "coupling", "coupling (porosity, reaction, drag)"),
         )
     }
+    cost_vars["particle_pass_threads"] = variable(
+        "threads",
+        column(cost, "particle_pass_threads"),
+        "1",
+        "threads the DEM's per-particle pass ran on (1: serial, the particle count below the "
+        "threshold at which threads pay)",
+    )
     error_vars = {
         "case_run_time": variable(
             "case",

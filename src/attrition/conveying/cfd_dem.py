@@ -22,7 +22,16 @@ from attrition.dem.scene import Scene
 from attrition.dem.state import ParticleState
 from attrition.gas import GasModel, GasState, GasStepInfo, coupling, gas_step, init_gas
 
-__all__ = ["CoupledScene", "CoupledState", "advance", "start"]
+__all__ = ["PARALLEL_MIN_PARTICLES", "CoupledScene", "CoupledState", "advance", "start", "threaded"]
+
+PARALLEL_MIN_PARTICLES = 5000
+"""Fewest particles for which ``advance(..., parallel=True)`` runs the DEM's per-particle pass
+on Numba's threads; with fewer it runs serially (the same result bit for bit either way), so
+that asking for threads is never slower. Measured on the 2-core machine (the DEM benchmark
+scene, per-particle pass on 2 threads against 1, quiet machine): 0.86-0.98x at 1e3 particles,
+1.56-1.60x at 1e4, 1.6-1.8x at 1e5 (``results/benchmarks/dem_throughput.nc`` of two pipeline
+runs); the threads' start-up per step outweighs a pass of about 10 us at 1e3. Where the
+machine is busy, threads lose badly at any size (waiting on a descheduled worker)."""
 
 
 @dataclass(frozen=True)
@@ -112,9 +121,11 @@ def advance(
 
     The particle state is advanced in place; the returned state holds the new gas and drag.
     ``timers`` (benchmarks only) accumulates wall seconds under ``particles``, ``gas`` and
-    ``coupling``. ``parallel`` runs the DEM's per-particle pass on Numba's threads.
+    ``coupling``. ``parallel`` runs the DEM's per-particle pass on Numba's threads where that
+    pays (:func:`threaded`).
     """
     clock = _Clock(timers)
+    parallel = threaded(state.particles.n_particles, parallel)
     if scene.gas is None:
         engine.advance(
             state.particles,
@@ -153,6 +164,12 @@ def advance(
         drag = fresh_drag(scene, gas, particles, cells)
         clock.lap("coupling")
     return CoupledState(particles, gas, drag, info)
+
+
+def threaded(n_particles: int, parallel: bool = True) -> bool:
+    """Whether :func:`advance` runs the per-particle pass of ``n_particles`` on threads when
+    asked to (``parallel``): from :data:`PARALLEL_MIN_PARTICLES` on."""
+    return bool(parallel) and n_particles >= PARALLEL_MIN_PARTICLES
 
 
 class _Clock:
