@@ -194,16 +194,10 @@ def _per_cell_volume(
 
 
 @numba.njit(cache=True, inline="always")
-def _staggered(
-    q: np.ndarray, px: float, py: float, pz: float, ox: float, oy: float, oz: float,
-    h: float, hz: float,
-) -> float:  # fmt: skip
-    """Trilinear value at (px, py, pz) of a staggered component ``q[mx, my, nz]`` whose node
-    (0, 0, 0) lies at (ox, oy, oz); periodic in z."""
+def _trilinear(q: np.ndarray, fx: float, fy: float, fz: float) -> float:
+    """Trilinear value of a staggered component ``q[mx, my, nz]`` at the point ``(fx, fy, fz)``
+    in units of its node spacing from its node (0, 0, 0); periodic in z."""
     mx, my, nz = q.shape
-    fx = (px - ox) / h
-    fy = (py - oy) / h
-    fz = (pz - oz) / hz
     i0 = min(max(math.floor(fx), 0), mx - 2)
     j0 = min(max(math.floor(fy), 0), my - 2)
     k0 = math.floor(fz)
@@ -251,12 +245,16 @@ def drag_pass(
     gas density (kg/m^3) and viscosity (Pa s). Returns -1, or the first particle of a
     non-finite velocity or a radius not finite and > 0.
     """
-    half = 0.5 * h
+    centre, z_centre = x0 + 0.5 * h, 0.5 * hz  # the first cell centre; faces from x0 and 0
     for p in range(position.shape[0]):
         px, py, pz = position[p, 0], position[p, 1], position[p, 2]
-        ux = _staggered(u_x, px, py, pz, x0, x0 + half, 0.5 * hz, h, hz)
-        uy = _staggered(u_y, px, py, pz, x0 + half, x0, 0.5 * hz, h, hz)
-        uz = _staggered(u_z, px, py, pz, x0 + half, x0 + half, 0.0, h, hz)
+        # each node coordinate once: x and y faces and centres, z centres and faces
+        fx_face, fx_centre = (px - x0) / h, (px - centre) / h
+        fy_face, fy_centre = (py - x0) / h, (py - centre) / h
+        fz_centre, fz_face = (pz - z_centre) / hz, (pz - 0.0) / hz
+        ux = _trilinear(u_x, fx_face, fy_centre, fz_centre)
+        uy = _trilinear(u_y, fx_centre, fy_face, fz_centre)
+        uz = _trilinear(u_z, fx_centre, fy_centre, fz_face)
         gas_velocity[p, 0], gas_velocity[p, 1], gas_velocity[p, 2] = ux, uy, uz
         eps = 0.0
         for s in range(used[p]):
