@@ -6,6 +6,13 @@ with the porosity and the particles' reaction F of that instant (Eqs. 15-16), th
 drag (Eqs. 10-14) evaluated afresh from the new gas. Holding the drag is the "drag" option of
 :class:`attrition.gas.coupling.CouplingParameters`: the particles' drag response time
 (m / beta, about 0.5 s for the paper's 2.8 mm spheres in air) is thousands of gas steps.
+The exchange is two compiled passes over the particles: eps and F together before the gas step
+(:func:`attrition.gas.coupling.cell_fields`), and the drag after it with the cells the first
+pass found (the particles do not move in between); the drag cannot join the first pass, since
+it needs the new gas.
+
+Threads: ``parallel=True`` runs the DEM's per-particle pass on Numba's threads only from
+:data:`PARALLEL_MIN_PARTICLES` particles on (:func:`threaded`); results are the same bit for bit.
 
 A scene without gas (``gas=None``) runs the DEM alone and does no coupling work at all.
 """

@@ -85,7 +85,7 @@ class ParticleCells:
     used: np.ndarray
 
 
-def _positions(grid: PipeGrid, position: np.ndarray) -> np.ndarray:
+def _positions(position: np.ndarray) -> np.ndarray:
     pos = np.ascontiguousarray(position, dtype=np.float64)
     if pos.ndim != 2 or pos.shape[1] != 3:
         raise ValueError(f"position must have shape [N, 3], got {pos.shape}")
@@ -128,7 +128,7 @@ def _deposit(
 ) -> tuple[np.ndarray, np.ndarray, ParticleCells]:
     """The one call of :func:`deposit_pass`: ``(eps, F, cells)`` (``radius`` or ``drag`` None:
     not deposited, an empty array returned)."""
-    pos = _positions(grid, position)
+    pos = _positions(position)
     n = pos.shape[0]
     r = _NO_VALUES if radius is None else _per_particle("radius", radius, n)
     force = _NO_VECTORS if drag is None else _vectors("drag", drag, pos.shape)
@@ -188,7 +188,7 @@ def _gather(
     params=None,
 ):
     """The pass of :func:`drag_pass`: ``(u, eps, drag, beta)`` (drag and beta with velocity)."""
-    pos = _positions(grid, position)
+    pos = _positions(position)
     n = pos.shape[0]
     if cells is None:
         cells = _deposit(grid, pos, None, None)[2]
