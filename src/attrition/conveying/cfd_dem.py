@@ -34,11 +34,13 @@ __all__ = ["PARALLEL_MIN_PARTICLES", "CoupledScene", "CoupledState", "advance", 
 PARALLEL_MIN_PARTICLES = 5000
 """Fewest particles for which ``advance(..., parallel=True)`` runs the DEM's per-particle pass
 on Numba's threads; with fewer it runs serially (the same result bit for bit either way), so
-that asking for threads is never slower. Measured on the 2-core machine (the DEM benchmark
-scene, per-particle pass on 2 threads against 1, quiet machine): 0.86-0.98x at 1e3 particles,
-1.56-1.60x at 1e4, 1.6-1.8x at 1e5 (``results/benchmarks/dem_throughput.nc`` of two pipeline
-runs); the threads' start-up per step outweighs a pass of about 10 us at 1e3. Where the
-machine is busy, threads lose badly at any size (waiting on a descheduled worker)."""
+that asking for threads is never slower. Measured on the 2-core machine (DEM benchmark scene,
+the benchmark that ends two pipeline runs, 2 threads against 1): 0.86-0.98x at 1e3 particles,
+1.56-1.60x at 1e4, 1.62-1.76x at 1e5. Read as a fixed cost of about 8-10 us per threaded step
+against a pass of 15 ns per particle halved, threads break even near 1,500 particles; 5,000
+keeps a margin for a cheaper pass (speed-up about 1.4 there). On a busy machine threads lose
+at any size (a worker waits for a descheduled one: the coupled step of 1,000 particles took 6x
+longer on 2 threads than on 1 while other jobs ran)."""
 
 
 @dataclass(frozen=True)
