@@ -77,7 +77,7 @@ class CouplingParameters:
 @dataclass(frozen=True)
 class ParticleCells:
     """The fluid cells each of N particles is shared among, at the positions they were computed
-    for: flat cell indices ``cells[N, 8]`` (into ``[nx, ny, nz]``), their weights
+    for: flat cell indices ``cells[N, 8]`` (int32, into ``[nx, ny, nz]``), their weights
     ``weights[N, 8]`` (summing to 1) and the slots used, ``used[N]``."""
 
     cells: np.ndarray
@@ -132,7 +132,7 @@ def _deposit(
     n = pos.shape[0]
     r = _NO_VALUES if radius is None else _per_particle("radius", radius, n)
     force = _NO_VECTORS if drag is None else _vectors("drag", drag, pos.shape)
-    cells = ParticleCells(np.empty((n, 8), np.int64), np.empty((n, 8)), np.empty(n, np.int64))
+    cells = ParticleCells(np.empty((n, 8), np.int32), np.empty((n, 8)), np.empty(n, np.int32))
     eps = np.zeros(grid.shape) if radius is not None else _NO_VALUES
     source = np.zeros((*grid.shape, 3)) if drag is not None else _NO_VECTORS
     bad, where = deposit_pass(
