@@ -6,6 +6,13 @@ with the porosity and the particles' reaction F of that instant (Eqs. 15-16), th
 drag (Eqs. 10-14) evaluated afresh from the new gas. Holding the drag is the "drag" option of
 :class:`attrition.gas.coupling.CouplingParameters`: the particles' drag response time
 (m / beta, about 0.5 s for the paper's 2.8 mm spheres in air) is thousands of gas steps.
+The exchange is two compiled passes over the particles: eps and F together before the gas step
+(:func:`attrition.gas.coupling.cell_fields`), and the drag after it with the cells the first
+pass found (the particles do not move in between); the drag cannot join the first pass, since
+it needs the new gas.
+
+Threads: ``parallel=True`` runs the DEM's per-particle pass on Numba's threads only from
+:data:`PARALLEL_MIN_PARTICLES` particles on (:func:`threaded`); results are the same bit for bit.
 
 A scene without gas (``gas=None``) runs the DEM alone and does no coupling work at all.
 """
@@ -22,7 +29,18 @@ from attrition.dem.scene import Scene
 from attrition.dem.state import ParticleState
 from attrition.gas import GasModel, GasState, GasStepInfo, coupling, gas_step, init_gas
 
-__all__ = ["CoupledScene", "CoupledState", "advance", "start"]
+__all__ = ["PARALLEL_MIN_PARTICLES", "CoupledScene", "CoupledState", "advance", "start", "threaded"]
+
+PARALLEL_MIN_PARTICLES = 5000
+"""Fewest particles for which ``advance(..., parallel=True)`` runs the DEM's per-particle pass
+on Numba's threads; with fewer it runs serially (the same result bit for bit either way), so
+that asking for threads is never slower. Measured on the 2-core machine (DEM benchmark scene,
+the benchmark that ends two pipeline runs, 2 threads against 1): 0.86-0.98x at 1e3 particles,
+1.56-1.60x at 1e4, 1.62-1.76x at 1e5. Read as a fixed cost of about 8-10 us per threaded step
+against a pass of 15 ns per particle halved, threads break even near 1,500 particles; 5,000
+keeps a margin for a cheaper pass (speed-up about 1.4 there). On a busy machine threads lose
+at any size (a worker waits for a descheduled one: the coupled step of 1,000 particles took 6x
+longer on 2 threads than on 1 while other jobs ran)."""
 
 
 @dataclass(frozen=True)
@@ -71,13 +89,19 @@ class CoupledState:
     gas_info: GasStepInfo | None = field(default=None)
 
 
-def fresh_drag(scene: CoupledScene, gas: GasState | None, particles: ParticleState) -> np.ndarray:
+def fresh_drag(
+    scene: CoupledScene,
+    gas: GasState | None,
+    particles: ParticleState,
+    cells: coupling.ParticleCells | None = None,
+) -> np.ndarray:
     """Drag of the gas on every particle now, N, shape (N, 3); zero without gas (also after
-    particles were added or changed between chunks)."""
+    particles were added or changed between chunks). ``cells``: the particles' cells at their
+    present positions (:func:`attrition.gas.coupling.cell_fields`), if known."""
     if gas is None or scene.gas is None:
         return np.zeros_like(particles.position)
     drag, _ = coupling.particle_drag(
-        scene.gas, gas, particles.position, particles.velocity, particles.radius
+        scene.gas, gas, particles.position, particles.velocity, particles.radius, cells
     )
     return drag
 
@@ -106,9 +130,11 @@ def advance(
 
     The particle state is advanced in place; the returned state holds the new gas and drag.
     ``timers`` (benchmarks only) accumulates wall seconds under ``particles``, ``gas`` and
-    ``coupling``. ``parallel`` runs the DEM's per-particle pass on Numba's threads.
+    ``coupling``. ``parallel`` runs the DEM's per-particle pass on Numba's threads where that
+    pays (:func:`threaded`).
     """
     clock = _Clock(timers)
+    parallel = threaded(state.particles.n_particles, parallel)
     if scene.gas is None:
         engine.advance(
             state.particles,
@@ -136,14 +162,23 @@ def advance(
             parallel=parallel,
         )
         clock.lap("particles")
-        porosity = coupling.porosity_field(grid, particles.position, particles.radius)
-        source = coupling.reaction_source(grid, particles.position, drag)  # F of Eq. 16
+        # eps and F of Eq. 16 of this instant in one pass; the particles' cells are kept for
+        # the drag below (they do not move during the gas step)
+        porosity, source, cells = coupling.cell_fields(
+            grid, particles.position, particles.radius, drag
+        )
         clock.lap("coupling")
         gas, info = gas_step(scene.gas, gas, scene.gas_time_step, porosity=porosity, source=source)
         clock.lap("gas")
-        drag = fresh_drag(scene, gas, particles)
+        drag = fresh_drag(scene, gas, particles, cells)
         clock.lap("coupling")
     return CoupledState(particles, gas, drag, info)
+
+
+def threaded(n_particles: int, parallel: bool = True) -> bool:
+    """Whether :func:`advance` runs the per-particle pass of ``n_particles`` on threads when
+    asked to (``parallel``): from :data:`PARALLEL_MIN_PARTICLES` on."""
+    return bool(parallel) and n_particles >= PARALLEL_MIN_PARTICLES
 
 
 class _Clock:
