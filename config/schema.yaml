@@ -477,11 +477,7 @@ properties:
             type: integer
             minimum: 1
           steps:
-            description: >-
-              Time steps of the timed stepping loop (after a 50-step warm-up) at the smallest
-              particle count; a larger count N runs the same number of particle-steps,
-              steps x N_min / N steps (at least split_steps), so that each count costs about
-              the same time.
+            description: Time steps of the timed stepping loop (after a 50-step warm-up).
             type: integer
             minimum: 1
           split_steps:

@@ -9,7 +9,7 @@ import sys
 import xarray as xr
 
 from attrition.cli.common import add_config_source, settings_from_args
-from attrition.io.netcdf import variable, write_dataset
+from attrition.io.netcdf import write_dataset
 
 EQUATIONS = (
     "Eqs. 4-5 (translation and rotation of each particle)",
@@ -27,14 +27,12 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
     particles = list(args.particles if args.particles is not None else bench.particles)
     threads = list(args.threads if args.threads is not None else bench.threads)
     steps = args.steps if args.steps is not None else bench.steps
-    results, timed = {}, {}
+    results = {}
     for n in particles:
         scene, insertion = benchmark.benchmark_scene(dem.scene, n)
-        # every count runs the particle-steps of the smallest one (at least split_steps steps)
-        timed[n] = max(bench.split_steps, round(steps * min(particles) / n))
         for t in threads:
             r = benchmark.throughput(
-                scene, insertion, steps=timed[n] if t == 1 else min(timed[n], bench.parallel_steps),
+                scene, insertion, steps=steps if t == 1 else min(steps, bench.parallel_steps),
                 threads=t, split_steps=bench.split_steps, sort_every=bench.sort_every,
             )  # fmt: skip
             results[(n, t)] = r
@@ -63,12 +61,6 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
                 f"dem accuracy: dt = t_c x {f}: energy drift {drift:.2e}; {errs}", file=sys.stderr
             )
         ds = xr.merge([ds, sweep], combine_attrs="drop_conflicts")
-    ds["timed_steps"] = variable(
-        "n_particles",
-        [timed[n] for n in ds.n_particles.values],
-        "1",
-        "steps of the timed loop on one thread (steps x smallest N / N, at least split_steps)",
-    )
     ds.attrs["steps"] = steps
     ds.attrs["kernels"] = (
         "threads = 1: serial kernels; threads > 1: the per-particle pass on that many Numba "
