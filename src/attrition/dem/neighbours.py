@@ -45,11 +45,44 @@ def _cell_coordinate(x, lo, length, n, periodic):
     return c
 
 
+@numba.njit(cache=True, inline="always")
+def _wrap_cell(k, n, periodic):
+    """Cell ``k`` (one beyond the grid at most) wrapped on a periodic axis, ``-1`` if outside
+    the grid on another; ``k % n`` without an integer division (also for ``n < 3``)."""
+    if periodic:
+        if n < 2:
+            return 0
+        if k < 0:
+            return k + n
+        if k >= n:
+            return k - n
+        return k
+    if k < 0 or k >= n:
+        return -1
+    return k
+
+
+@numba.njit(cache=True, inline="always")
+def _x_segment(k, cx, nx, periodic):
+    """Cells ``[a, b]`` (along x) of segment ``k`` of the three neighbour columns of column
+    ``cx``, in the order ``cx - 1, cx, cx + 1``: one segment unless a periodic axis wraps (then
+    one cell each); ``b < a`` when the segment is empty."""
+    if periodic and (cx == 0 or cx == nx - 1 or nx < 3):
+        c = (cx + k - 1) % nx
+        return c, c
+    if k > 0:
+        return 1, 0
+    return max(cx - 1, 0), min(cx + 1, nx - 1)
+
+
 @numba.njit(cache=True)
 def build_neighbour_list(pos, radius, skin, lo, hi, period, capacity):
     """Half Verlet list of pairs within ``r_i + r_j + skin`` (minimum image on periodic axes).
 
-    Returns ``(offsets int64[N+1], index int64[M])``.
+    Returns ``(offsets int64[N+1], index int64[M])``. Each row lists its neighbours cell by cell
+    (the 27 cells around, z then y then x) and, within a cell, by increasing index: the
+    particles are sorted by cell once (counting sort), so that the neighbours of a row of three
+    cells along x are one contiguous range.
     """
     n = pos.shape[0]
     rmax = 0.0
@@ -63,18 +96,24 @@ def build_neighbour_list(pos, radius, skin, lo, hi, period, capacity):
         periodic[a] = math.isfinite(period[a])
         length[a] = hi[a] - lo[a]
     ncells = shape[0] * shape[1] * shape[2]
-    head = np.full(ncells, -1, np.int64)
-    nxt = np.empty(n, np.int64)
+    start = np.zeros(ncells + 1, np.int64)
     cx = np.empty(n, np.int64)
     cy = np.empty(n, np.int64)
     cz = np.empty(n, np.int64)
-    for i in range(n - 1, -1, -1):
+    cell = np.empty(n, np.int64)
+    for i in range(n):
         cx[i] = _cell_coordinate(pos[i, 0], lo[0], length[0], shape[0], periodic[0])
         cy[i] = _cell_coordinate(pos[i, 1], lo[1], length[1], shape[1], periodic[1])
         cz[i] = _cell_coordinate(pos[i, 2], lo[2], length[2], shape[2], periodic[2])
-        c = (cz[i] * shape[1] + cy[i]) * shape[0] + cx[i]
-        nxt[i] = head[c]
-        head[c] = i
+        cell[i] = (cz[i] * shape[1] + cy[i]) * shape[0] + cx[i]
+        start[cell[i] + 1] += 1
+    for c in range(ncells):
+        start[c + 1] += start[c]
+    fill = start[:-1].copy()
+    members = np.empty(n, np.int64)
+    for i in range(n):
+        members[fill[cell[i]]] = i
+        fill[cell[i]] += 1
     half = np.empty(3)
     for a in range(3):
         half[a] = 0.5 * period[a]
@@ -90,49 +129,44 @@ def build_neighbour_list(pos, radius, skin, lo, hi, period, capacity):
             zi = pos[i, 2]
             ri = radius[i]
             for dz in range(-1, 2):
-                kz = cz[i] + dz
-                if periodic[2]:
-                    kz %= shape[2]
-                elif kz < 0 or kz >= shape[2]:
+                kz = _wrap_cell(cz[i] + dz, shape[2], periodic[2])
+                if kz < 0:
                     continue
                 for dy in range(-1, 2):
-                    ky = cy[i] + dy
-                    if periodic[1]:
-                        ky %= shape[1]
-                    elif ky < 0 or ky >= shape[1]:
+                    ky = _wrap_cell(cy[i] + dy, shape[1], periodic[1])
+                    if ky < 0:
                         continue
-                    for dx in range(-1, 2):
-                        kx = cx[i] + dx
-                        if periodic[0]:
-                            kx %= shape[0]
-                        elif kx < 0 or kx >= shape[0]:
-                            continue
-                        j = head[(kz * shape[1] + ky) * shape[0] + kx]
-                        while j >= 0:
-                            if j > i:
-                                ddx = xi - pos[j, 0]
-                                ddy = yi - pos[j, 1]
-                                ddz = zi - pos[j, 2]
-                                if ddx > half[0]:
-                                    ddx -= period[0]
-                                elif ddx < -half[0]:
-                                    ddx += period[0]
-                                if ddy > half[1]:
-                                    ddy -= period[1]
-                                elif ddy < -half[1]:
-                                    ddy += period[1]
-                                if ddz > half[2]:
-                                    ddz -= period[2]
-                                elif ddz < -half[2]:
-                                    ddz += period[2]
-                                cut = ri + radius[j] + skin
-                                if ddx * ddx + ddy * ddy + ddz * ddz < cut * cut:
-                                    if m < index.size:
-                                        index[m] = j
-                                    else:
-                                        overflow = True
-                                    m += 1
-                            j = nxt[j]
+                    row = (kz * shape[1] + ky) * shape[0]
+                    for seg in range(3):
+                        ka, kb = _x_segment(seg, cx[i], shape[0], periodic[0])
+                        if kb < ka:
+                            break
+                        for q in range(start[row + ka], start[row + kb + 1]):
+                            j = members[q]
+                            ddx = xi - pos[j, 0]
+                            ddy = yi - pos[j, 1]
+                            ddz = zi - pos[j, 2]
+                            if ddx > half[0]:
+                                ddx -= period[0]
+                            elif ddx < -half[0]:
+                                ddx += period[0]
+                            if ddy > half[1]:
+                                ddy -= period[1]
+                            elif ddy < -half[1]:
+                                ddy += period[1]
+                            if ddz > half[2]:
+                                ddz -= period[2]
+                            elif ddz < -half[2]:
+                                ddz += period[2]
+                            cut = ri + radius[j] + skin
+                            # one rarely taken branch, not one on j > i (taken half the time,
+                            # at random) and then another
+                            if (j > i) & (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut):
+                                if m < index.size:
+                                    index[m] = j
+                                else:
+                                    overflow = True
+                                m += 1
         offsets[n] = m
         if not overflow:
             return offsets, index[:m].copy()
