@@ -23,11 +23,14 @@ Numba's on-disk cache keys each function on its own source file only: after edit
 
 Layout: flat arrays, one per quantity (vectors as ``(N, 3)``), grouped into named tuples
 (:class:`Particles`, :class:`Rotation`, :class:`Domain`, :class:`WallImpacts`,
-:class:`PairImpacts`). A step is two passes: the pair pass over the Verlet list, then one fused
-per-particle pass that adds the wall contacts, the external force and gravity, finishes the
-step's kick and, except on a chunk's last step, does the next step's kick and drift, periodic
-wrap and neighbour-list bookkeeping. Chunks of many steps run inside one compiled call
-(:func:`run_chunk`); the neighbour list is rebuilt inside it.
+:class:`PairImpacts`). The two passes index the ``(N, 3)`` arrays through flat views
+(:func:`_flat`, entry ``3 i + k``): one offset shared by all of them instead of one pointer per
+array, which the compiler otherwise keeps on the stack and advances every iteration. A step is
+two passes: the pair pass over the Verlet list, then one fused per-particle pass that adds the
+wall contacts, the external force and gravity, finishes the step's kick and, except on a chunk's
+last step, does the next step's kick and drift, periodic wrap and neighbour-list bookkeeping.
+Chunks of many steps run inside one compiled call (:func:`run_chunk`); the neighbour list is
+rebuilt inside it.
 
 Specialisation: everything a scene does not have is passed as ``None`` (no :class:`Rotation` for
 a frictionless scene, no pipe, no end walls, no external force, no impact buffers, no timers).
@@ -192,14 +195,23 @@ def _image_distance2(a, i, b, j, period):
 
 
 @numba.njit(cache=True, inline="always")
-def _predict(v, a, a_prev, i, h):
-    """Second-order Adams-Bashforth prediction of particle ``i``'s step-point velocity (or
-    angular velocity), ``v + h (2 a - a_prev)`` with ``h = dt/2``; a float triple."""
+def _predict(v, a, a_prev, q, h):
+    """Second-order Adams-Bashforth prediction of a particle's step-point velocity (or angular
+    velocity), ``v + h (2 a - a_prev)`` with ``h = dt/2``, from flat views of ``(N, 3)`` arrays
+    (:func:`_flat`) at the particle's first entry ``q = 3 i``; a float triple."""
     return (
-        v[i, 0] + h * (2.0 * a[i, 0] - a_prev[i, 0]),
-        v[i, 1] + h * (2.0 * a[i, 1] - a_prev[i, 1]),
-        v[i, 2] + h * (2.0 * a[i, 2] - a_prev[i, 2]),
+        v[q] + h * (2.0 * a[q] - a_prev[q]),
+        v[q + 1] + h * (2.0 * a[q + 1] - a_prev[q + 1]),
+        v[q + 2] + h * (2.0 * a[q + 2] - a_prev[q + 2]),
     )
+
+
+@numba.njit(cache=True, inline="always")
+def _flat(a):
+    """A flat view of a C-contiguous array: the hot loops index ``(N, 3)`` arrays as ``3 i + k``,
+    one shared offset for all of them, where 2-D indexing makes the compiler keep (and spill)
+    one pointer per array."""
+    return a.reshape(a.size)
 
 
 @numba.njit(cache=True, inline="always")
@@ -309,13 +321,18 @@ def _pair_pass(
 
     One flat loop over the list's entries (``rows[k]``, ``index[k]``), in row order: no branch
     on empty rows, which with 10^5 particles the branch predictor could not learn."""
-    pos = particles.position
-    vel = particles.velocity
-    acc = particles.acceleration
-    acc_prev = particles.acceleration_prev
-    force = particles.force
+    pos = _flat(particles.position)
+    force = _flat(particles.force)
     radius = particles.radius
     mass = particles.mass
+    vel = _flat(particles.velocity)
+    acc = _flat(particles.acceleration)
+    acc_prev = _flat(particles.acceleration_prev)
+    if rotation is not None:
+        omega = _flat(rotation.angular_velocity)
+        alpha = _flat(rotation.angular_acceleration)
+        alpha_prev = _flat(rotation.angular_acceleration_prev)
+        torque = _flat(rotation.torque)
     kn = params[P_KN]
     beta = params[P_BETA_PP]
     limit = params[P_OVERLAP_LIMIT]
@@ -325,14 +342,14 @@ def _pair_pass(
     hz_ = 0.5 * period[2]
     for k in range(index.size):
         i = rows[k]
-        xi = pos[i, 0]
-        yi = pos[i, 1]
-        zi = pos[i, 2]
+        xi = pos[3 * i]
+        yi = pos[3 * i + 1]
+        zi = pos[3 * i + 2]
         ri = radius[i]
         j = index[k]
-        dx = pos[j, 0] - xi
-        dy = pos[j, 1] - yi
-        dz = pos[j, 2] - zi
+        dx = pos[3 * j] - xi
+        dy = pos[3 * j + 1] - yi
+        dz = pos[3 * j + 2] - zi
         if dx > hx_:
             dx -= period[0]
         elif dx < -hx_:
@@ -358,8 +375,8 @@ def _pair_pass(
         ny = dy / dist
         nz = dz / dist
         delta = ri + rj - dist
-        vix, viy, viz = _predict(vel, acc, acc_prev, i, h)
-        vjx, vjy, vjz = _predict(vel, acc, acc_prev, j, h)
+        vix, viy, viz = _predict(vel, acc, acc_prev, 3 * i, h)
+        vjx, vjy, vjz = _predict(vel, acc, acc_prev, 3 * j, h)
         rvx = vix - vjx
         rvy = viy - vjy
         rvz = viz - vjz
@@ -398,11 +415,8 @@ def _pair_pass(
                         # is logged with approach speed 0
                         pair_impacts.speed[c] = max(rate, 0.0)
                     pair_impacts.count[0] = c + 1
-            omega = rotation.angular_velocity
-            alpha = rotation.angular_acceleration
-            alpha_prev = rotation.angular_acceleration_prev
-            oix, oiy, oiz = _predict(omega, alpha, alpha_prev, i, h)
-            ojx, ojy, ojz = _predict(omega, alpha, alpha_prev, j, h)
+            oix, oiy, oiz = _predict(omega, alpha, alpha_prev, 3 * i, h)
+            ojx, ojy, ojz = _predict(omega, alpha, alpha_prev, 3 * j, h)
             # v_c,i - v_c,j = v_i - v_j + (r_i w_i + r_j w_j) x n  (Eq. 9's rotation term)
             vt = _slip_velocity(
                 rvx, rvy, rvz, 1.0, ri * oix + rj * ojx, ri * oiy + rj * ojy,
@@ -419,22 +433,21 @@ def _pair_pass(
             fx += ft[0]
             fy += ft[1]
             fz += ft[2]
-            torque = rotation.torque
             cx, cy, cz = _cross(nx, ny, nz, ft[0], ft[1], ft[2])
-            torque[i, 0] += ri * cx
-            torque[i, 1] += ri * cy
-            torque[i, 2] += ri * cz
-            torque[j, 0] += rj * cx
-            torque[j, 1] += rj * cy
-            torque[j, 2] += rj * cz
+            torque[3 * i] += ri * cx
+            torque[3 * i + 1] += ri * cy
+            torque[3 * i + 2] += ri * cz
+            torque[3 * j] += rj * cx
+            torque[3 * j + 1] += rj * cy
+            torque[3 * j + 2] += rj * cz
         busy[i] |= 1
         busy[j] |= 1
-        force[i, 0] += fx
-        force[i, 1] += fy
-        force[i, 2] += fz
-        force[j, 0] -= fx
-        force[j, 1] -= fy
-        force[j, 2] -= fz
+        force[3 * i] += fx
+        force[3 * i + 1] += fy
+        force[3 * i + 2] += fz
+        force[3 * j] -= fx
+        force[3 * j + 1] -= fy
+        force[3 * j + 2] -= fz
 
 
 @numba.njit(cache=True)
@@ -457,11 +470,11 @@ def _particle_pass(
     ``wall_touch`` (None unless friction or impacts) flags each particle's wall contacts;
     ``wall_impacts`` (None unless logged) receives one entry per new wall contact.
     """
-    pos = particles.position
-    vel = particles.velocity
-    acc = particles.acceleration
-    acc_prev = particles.acceleration_prev
-    force = particles.force
+    pos = _flat(particles.position)
+    vel = _flat(particles.velocity)
+    acc = _flat(particles.acceleration)
+    acc_prev = _flat(particles.acceleration_prev)
+    force = _flat(particles.force)
     radius = particles.radius
     inv_mass = particles.inv_mass
     wall_eta = particles.wall_eta
@@ -472,13 +485,17 @@ def _particle_pass(
     if rotation is not None:
         # unpacked outside the loop: under numba.prange, writes into arrays reached through a
         # tuple inside the loop body are lost (Numba 0.6x parfor lowering)
-        omega = rotation.angular_velocity
-        alpha = rotation.angular_acceleration
-        alpha_prev = rotation.angular_acceleration_prev
-        torque = rotation.torque
+        omega = _flat(rotation.angular_velocity)
+        alpha = _flat(rotation.angular_acceleration)
+        alpha_prev = _flat(rotation.angular_acceleration_prev)
+        torque = _flat(rotation.torque)
         inv_inertia = rotation.inv_inertia
-        wall_hist = rotation.wall_history
-    n = pos.shape[0]
+        wall_hist = _flat(rotation.wall_history)
+    if wall_touch is not None:
+        touch = _flat(wall_touch)
+    if external is not None:
+        ext = _flat(external)
+    n = particles.position.shape[0]
     h = 0.5 * dt
     gx = gravity[0]
     gy = gravity[1]
@@ -497,9 +514,10 @@ def _particle_pass(
     if pipe is not None:
         inner_free = pipe[0] - radius_max - wall_margin
     for i in numba.prange(n):
-        x = pos[i, 0]
-        y = pos[i, 1]
-        z = pos[i, 2]
+        q = 3 * i
+        x = pos[q]
+        y = pos[q + 1]
+        z = pos[q + 2]
         r = 0.0
         wfx = 0.0
         wfy = 0.0
@@ -515,8 +533,8 @@ def _particle_pass(
                 rho2 = x * x + y * y
                 if inner_free > 0.0 and rho2 <= inner_free * inner_free:
                     if wall_touch is not None:
-                        if wall_touch[i, wall]:
-                            wall_touch[i, wall] = 0
+                        if touch[q + wall]:
+                            touch[q + wall] = 0
                     continue
                 r = radius[i]
                 rho = math.sqrt(rho2)
@@ -542,25 +560,25 @@ def _particle_pass(
                     nz = 1.0
                 if reach <= -wall_margin:
                     if wall_touch is not None:
-                        if wall_touch[i, wall]:
-                            wall_touch[i, wall] = 0
+                        if touch[q + wall]:
+                            touch[q + wall] = 0
                     continue
                 r = radius[i]
                 delta = reach - radius_max + r
-            vpx, vpy, vpz = _predict(vel, acc, acc_prev, i, h)
+            vpx, vpy, vpz = _predict(vel, acc, acc_prev, q, h)
             new = True
             if wall_touch is not None:
-                new = wall_touch[i, wall] == 0
+                new = touch[q + wall] == 0
             if rotation is not None:
-                opx, opy, opz = _predict(omega, alpha, alpha_prev, i, h)
+                opx, opy, opz = _predict(omega, alpha, alpha_prev, q, h)
                 if new:
                     hx = 0.0
                     hy = 0.0
                     hz = 0.0
                 else:
-                    hx = wall_hist[i, wall, 0]
-                    hy = wall_hist[i, wall, 1]
-                    hz = wall_hist[i, wall, 2]
+                    hx = wall_hist[9 * i + 3 * wall + 0]
+                    hy = wall_hist[9 * i + 3 * wall + 1]
+                    hz = wall_hist[9 * i + 3 * wall + 2]
                 wf = _wall_force(
                     delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
                     eta_t_ratio, tan_phi, cohesion, True, hx, hy, hz,
@@ -572,7 +590,7 @@ def _particle_pass(
                 )  # fmt: skip
             if wf[9] == 0.0:
                 if wall_touch is not None:
-                    wall_touch[i, wall] = 0
+                    touch[q + wall] = 0
                 continue
             touching = True
             if delta > ratio[0] * r:
@@ -581,11 +599,11 @@ def _particle_pass(
                     info[I_STATUS] = STATUS_OVERLAP
                     info[I_PARTICLE] = i
             if wall_touch is not None:
-                wall_touch[i, wall] = 1
+                touch[q + wall] = 1
             if rotation is not None:
-                wall_hist[i, wall, 0] = wf[6]
-                wall_hist[i, wall, 1] = wf[7]
-                wall_hist[i, wall, 2] = wf[8]
+                wall_hist[9 * i + 3 * wall + 0] = wf[6]
+                wall_hist[9 * i + 3 * wall + 1] = wf[7]
+                wall_hist[9 * i + 3 * wall + 2] = wf[8]
             if wall_impacts is not None:
                 if new:
                     c = wall_impacts.count[0]
@@ -612,16 +630,16 @@ def _particle_pass(
             fy = 0.0
             fz = 0.0
             if paired:
-                fx = force[i, 0]
-                fy = force[i, 1]
-                fz = force[i, 2]
-                force[i, 0] = 0.0
-                force[i, 1] = 0.0
-                force[i, 2] = 0.0
+                fx = force[q]
+                fy = force[q + 1]
+                fz = force[q + 2]
+                force[q] = 0.0
+                force[q + 1] = 0.0
+                force[q + 2] = 0.0
             if external is not None:
-                fx += external[i, 0]
-                fy += external[i, 1]
-                fz += external[i, 2]
+                fx += ext[q]
+                fy += ext[q + 1]
+                fz += ext[q + 2]
             fx += wfx
             fy += wfy
             fz += wfz
@@ -629,12 +647,12 @@ def _particle_pass(
             ax = fx * im + gx
             ay = fy * im + gy
             az = fz * im + gz
-            acc_prev[i, 0] = acc[i, 0]
-            acc_prev[i, 1] = acc[i, 1]
-            acc_prev[i, 2] = acc[i, 2]
-            acc[i, 0] = ax
-            acc[i, 1] = ay
-            acc[i, 2] = az
+            acc_prev[q] = acc[q]
+            acc_prev[q + 1] = acc[q + 1]
+            acc_prev[q + 2] = acc[q + 2]
+            acc[q] = ax
+            acc[q + 1] = ay
+            acc[q + 2] = az
             bx = 0.0
             by = 0.0
             bz = 0.0
@@ -642,30 +660,30 @@ def _particle_pass(
                 rotating = True
                 ii = inv_inertia[i]
                 if paired:
-                    wtx += torque[i, 0]
-                    wty += torque[i, 1]
-                    wtz += torque[i, 2]
-                    torque[i, 0] = 0.0
-                    torque[i, 1] = 0.0
-                    torque[i, 2] = 0.0
+                    wtx += torque[q]
+                    wty += torque[q + 1]
+                    wtz += torque[q + 2]
+                    torque[q] = 0.0
+                    torque[q + 1] = 0.0
+                    torque[q + 2] = 0.0
                 bx = wtx * ii
                 by = wty * ii
                 bz = wtz * ii
-                alpha_prev[i, 0] = alpha[i, 0]
-                alpha_prev[i, 1] = alpha[i, 1]
-                alpha_prev[i, 2] = alpha[i, 2]
-                alpha[i, 0] = bx
-                alpha[i, 1] = by
-                alpha[i, 2] = bz
+                alpha_prev[q] = alpha[q]
+                alpha_prev[q + 1] = alpha[q + 1]
+                alpha_prev[q + 2] = alpha[q + 2]
+                alpha[q] = bx
+                alpha[q + 1] = by
+                alpha[q + 2] = bz
             if full:
                 busy[i] = 2
             else:
                 busy[i] = (2 if (b & 1) or touching else 0) | ((b & 2) << 1)
         else:
             if external is not None:
-                ax = acc[i, 0]
-                ay = acc[i, 1]
-                az = acc[i, 2]
+                ax = acc[q]
+                ay = acc[q + 1]
+                az = acc[q + 2]
             else:
                 # the stored free acceleration is 0 * inv_mass + g = g exactly
                 ax = gx
@@ -675,28 +693,28 @@ def _particle_pass(
             by = 0.0
             bz = 0.0
         if last:
-            vel[i, 0] += h * ax
-            vel[i, 1] += h * ay
-            vel[i, 2] += h * az
+            vel[q] += h * ax
+            vel[q + 1] += h * ay
+            vel[q + 2] += h * az
             if rotating:
-                omega[i, 0] += h * bx
-                omega[i, 1] += h * by
-                omega[i, 2] += h * bz
+                omega[q] += h * bx
+                omega[q + 1] += h * by
+                omega[q + 2] += h * bz
         else:
             # two half kicks, not one of dt: the same arithmetic as a chunk boundary, so that
             # a run split into chunks is bit for bit the same as one call
-            vx = (vel[i, 0] + h * ax) + h * ax
-            vy = (vel[i, 1] + h * ay) + h * ay
-            vz = (vel[i, 2] + h * az) + h * az
-            vel[i, 0] = vx
-            vel[i, 1] = vy
-            vel[i, 2] = vz
+            vx = (vel[q] + h * ax) + h * ax
+            vy = (vel[q + 1] + h * ay) + h * ay
+            vz = (vel[q + 2] + h * az) + h * az
+            vel[q] = vx
+            vel[q + 1] = vy
+            vel[q + 2] = vz
             x += dt * vx
             y += dt * vy
             z += dt * vz
-            pos[i, 0] = _wrap(x, 0, lo, hi, period)
-            pos[i, 1] = _wrap(y, 1, lo, hi, period)
-            pos[i, 2] = _wrap(z, 2, lo, hi, period)
+            pos[q] = _wrap(x, 0, lo, hi, period)
+            pos[q + 1] = _wrap(y, 1, lo, hi, period)
+            pos[q + 2] = _wrap(z, 2, lo, hi, period)
             ex = vx - vrx
             ey = vy - vry
             ez = vz - vrz
@@ -704,9 +722,9 @@ def _particle_pass(
             if not _PARALLEL:
                 dev2 = max(dev2, d2)
             if rotating:
-                omega[i, 0] = (omega[i, 0] + h * bx) + h * bx
-                omega[i, 1] = (omega[i, 1] + h * by) + h * by
-                omega[i, 2] = (omega[i, 2] + h * bz) + h * bz
+                omega[q] = (omega[q] + h * bx) + h * bx
+                omega[q + 1] = (omega[q + 1] + h * by) + h * by
+                omega[q + 2] = (omega[q + 2] + h * bz) + h * bz
         if _PARALLEL:
             devbuf[i] = d2
     if _PARALLEL:
