@@ -98,11 +98,8 @@ def apply_operator(v, wx, wy, wz, xpairs, ypairs, out) -> None:
 
 @numba.njit(cache=True)
 def _dot(a, b) -> float:
-    af, bf = a.ravel(), b.ravel()
-    total = 0.0
-    for n in range(af.size):
-        total += af[n] * bf[n]
-    return total
+    """``sum a b`` over two C-contiguous arrays of one shape (BLAS)."""
+    return np.dot(a.ravel(), b.ravel())
 
 
 @numba.njit(cache=True)

@@ -51,48 +51,51 @@ def face_porosity(eps: np.ndarray):
 
 
 @numba.njit(cache=True)
-def _mean_low(f: np.ndarray, axis: int, pad: int, out: np.ndarray) -> None:
-    """``out`` (zeroed by the caller where ``pad``) = the mean of ``f`` and its neighbour one
-    back along ``axis`` (0: x, 1: y, 2: z periodic); along x and y only interior nodes, shifted
-    by ``pad`` (0 or 1)."""
+def _roll_mean(f: np.ndarray, out: np.ndarray) -> None:
+    """``out = 0.5 * (f + np.roll(f, 1, axis=2))``: the mean with the node one back along the
+    periodic z."""
+    mx, my, nz = f.shape
+    for i in range(mx):
+        for j in range(my):
+            out[i, j, 0] = 0.5 * (f[i, j, 0] + f[i, j, nz - 1])
+            for k in range(1, nz):
+                out[i, j, k] = 0.5 * (f[i, j, k] + f[i, j, k - 1])
+
+
+@numba.njit(cache=True)
+def _pair_means(f: np.ndarray, xout: np.ndarray, yout: np.ndarray) -> None:
+    """``xout[1:-1] = 0.5 * (f[:-1] + f[1:])`` and ``yout[:, 1:-1] = 0.5 * (f[:, :-1] +
+    f[:, 1:])`` (the rest of ``xout``, ``yout`` left as it is)."""
     mx, my, nz = f.shape
     for i in range(mx):
         for j in range(my):
             for k in range(nz):
-                if axis == 0:
-                    if i > 0:
-                        out[i - 1 + pad, j, k] = 0.5 * (f[i - 1, j, k] + f[i, j, k])
-                elif axis == 1:
-                    if j > 0:
-                        out[i, j - 1 + pad, k] = 0.5 * (f[i, j - 1, k] + f[i, j, k])
-                else:
-                    out[i, j, k] = 0.5 * (f[i, j, k] + f[i, j, k - 1 if k > 0 else nz - 1])
+                if i > 0:
+                    xout[i, j, k] = 0.5 * (f[i - 1, j, k] + f[i, j, k])
+                if j > 0:
+                    yout[i, j, k] = 0.5 * (f[i, j - 1, k] + f[i, j, k])
 
 
 @numba.njit(cache=True)
 def advecting_fluxes(ux, uy, uz, ex, ey, ez):
     """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
-    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside)."""
+    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside).
+
+    ``(xx, xy, xz)`` of the u_x nodes (their volume spans cells i - 1 and i), ``(yx, yy, yz)``
+    of the u_y nodes (cells j - 1 and j), ``(zx, zy, zz)`` of the u_z nodes (cells k - 1 and
+    k, periodic)."""
     nx, ny, nz = uz.shape
-    fx, fy, fz = ex * ux, ey * uy, ez * uz
-    xx = np.zeros((nx + 2, ny, nz))
-    xy = np.zeros((nx + 1, ny + 1, nz))
-    xz = np.zeros((nx + 1, ny, nz))
-    yx = np.zeros((nx + 1, ny + 1, nz))
-    yy = np.zeros((nx, ny + 2, nz))
-    yz = np.zeros((nx, ny + 1, nz))
-    zx = np.empty((nx + 1, ny, nz))
-    zy = np.empty((nx, ny + 1, nz))
-    zz = np.empty((nx, ny, nz))
-    _mean_low(fx, 0, 1, xx)  # u_x nodes: their volume spans cells i - 1 and i
-    _mean_low(fy, 0, 1, xy)
-    _mean_low(fz, 0, 1, xz)
-    _mean_low(fx, 1, 1, yx)  # u_y nodes: cells j - 1 and j
-    _mean_low(fy, 1, 1, yy)
-    _mean_low(fz, 1, 1, yz)
-    _mean_low(fx, 2, 0, zx)  # u_z nodes: cells k - 1 and k, periodic
-    _mean_low(fy, 2, 0, zy)
-    _mean_low(fz, 2, 0, zz)
+    fx, fy, fz = ex * ux, ey * uy, ez * uz  # on the grid faces
+    xx, yx = np.zeros((nx + 2, ny, nz)), np.zeros((nx + 1, ny + 1, nz))
+    xy, yy = np.zeros((nx + 1, ny + 1, nz)), np.zeros((nx, ny + 2, nz))
+    xz, yz = np.zeros((nx + 1, ny, nz)), np.zeros((nx, ny + 1, nz))
+    _pair_means(fx, xx, yx)
+    _pair_means(fy, xy, yy)
+    _pair_means(fz, xz, yz)
+    zx, zy, zz = np.empty_like(fx), np.empty_like(fy), np.empty_like(fz)
+    _roll_mean(fx, zx)
+    _roll_mean(fy, zy)
+    _roll_mean(fz, zz)
     return (xx, xy, xz), (yx, yy, yz), (zx, zy, zz)
 
 
@@ -101,11 +104,11 @@ def _node_forces(source: np.ndarray):
     """The particle force F (N/m^3) at the u_x, u_y, u_z nodes: means of the two cells."""
     nx, ny, nz, _ = source.shape
     fx = np.zeros((nx + 1, ny, nz))
+    fx[1:-1] = 0.5 * (source[:-1, :, :, 0] + source[1:, :, :, 0])
     fy = np.zeros((nx, ny + 1, nz))
+    fy[:, 1:-1] = 0.5 * (source[:, :-1, :, 1] + source[:, 1:, :, 1])
     fz = np.empty((nx, ny, nz))
-    _mean_low(np.ascontiguousarray(source[:, :, :, 0]), 0, 0, fx[1:])
-    _mean_low(np.ascontiguousarray(source[:, :, :, 1]), 1, 0, fy[:, 1:])
-    _mean_low(np.ascontiguousarray(source[:, :, :, 2]), 2, 0, fz)
+    _roll_mean(np.ascontiguousarray(source[:, :, :, 2]), fz)
     return fx, fy, fz
 
 
