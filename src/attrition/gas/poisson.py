@@ -71,9 +71,10 @@ class SpectralPoisson:
         denominator = mu[:, None] + grid.h * grid.h / grid.hz * lam[None, :]
         tiny = 1.0e-10 * float(np.max(np.abs(denominator)))
         inverse = np.where(np.abs(denominator) > tiny, 1.0 / denominator, 0.0)
-        self.spectral = tuple(
+        dense = tuple(
             np.ascontiguousarray(a) for a in (vectors, vectors.T, zbasis, zbasis.T, inverse)
         )
+        self.spectral = dense + _axial_factors(mu, grid.h * grid.h / grid.hz, nz)
         self.pattern = (self.cells, self.xpairs, self.ypairs)
         self.n2, self.nz = n2, nz
 
@@ -81,8 +82,45 @@ class SpectralPoisson:
         """``K1^+ rhs`` for ``rhs`` over the fluid cells (C order, z fastest)."""
         x = np.ascontiguousarray(rhs, dtype=np.float64).reshape(self.n2, self.nz)
         out, a, b = np.empty_like(x), np.empty_like(x), np.empty_like(x)
-        pressure_kernels.spectral_solve(x, *self.spectral, out, a, b)
+        pressure_kernels.spectral_solve(x, self.spectral, out, a, b)
         return out.ravel()
+
+
+def _axial_factors(mu: np.ndarray, c: float, nz: int):
+    """The factors of the axial solves ``(mu_i I + c Lz) z = y`` of
+    :func:`attrition.gas.pressure_kernels.spectral_solve` (empty below ``nz = 3``, where the
+    axial eigenvectors serve): Thomas factors of the periodic tridiagonal matrix with its
+    corners moved into ``u v^T`` (Sherman-Morrison, ``gamma = -(mu_i + 2 c)``), and for the
+    null mode ``mu_0 = 0`` of the cross-section those of the Dirichlet system ``z_0 = 0``."""
+    n2 = mu.size
+    if nz < 3:
+        empty = np.zeros((n2, 0))
+        return empty, empty, 0.0, empty, np.zeros(n2), np.zeros(n2)
+    diagonal = np.repeat((mu + 2.0 * c)[:, None], nz, axis=1)
+    gamma = -diagonal[:, 0]
+    ratio = -c / gamma  # v = (1, 0, ..., beta / gamma), beta = -c
+    diagonal[:, 0] -= gamma
+    diagonal[:, -1] -= c * c / gamma
+    diagonal[0] = 2.0 * c  # the null mode: Dirichlet at k = 0 (its row 0 pinned below)
+    lower = np.zeros((n2, nz))
+    pivot = diagonal.copy()
+    for k in range(1, nz):
+        lower[:, k] = -c / pivot[:, k - 1]
+        lower[0, 1] = 0.0  # the null mode: row 1 does not see the pinned z_0
+        pivot[:, k] = diagonal[:, k] + c * lower[:, k]
+    inv_pivot = 1.0 / pivot
+    inv_pivot[0, 0] = 0.0
+    corner = np.zeros((n2, nz))
+    corner[:, 0], corner[:, -1] = gamma, -c
+    spike = corner.copy()
+    for k in range(1, nz):
+        spike[:, k] -= lower[:, k] * spike[:, k - 1]
+    spike[:, -1] *= inv_pivot[:, -1]
+    for k in range(nz - 2, -1, -1):
+        spike[:, k] = (spike[:, k] + c * spike[:, k + 1]) * inv_pivot[:, k]
+    correction = 1.0 / (1.0 + spike[:, 0] + ratio * spike[:, -1])
+    correction[0] = 0.0
+    return lower, inv_pivot, -c, np.ascontiguousarray(spike), correction, ratio
 
 
 def _add_edges(matrix: np.ndarray, a: np.ndarray, b: np.ndarray, weight: float) -> None:

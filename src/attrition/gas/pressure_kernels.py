@@ -32,12 +32,62 @@ __all__ = [
 
 
 @numba.njit(cache=True)
-def spectral_solve(rhs, vectors, vectors_t, zbasis, zbasis_t, inverse, out, work_a, work_b):
+def _periodic_solves(y, lower, inv_pivot, off, spike, correction, ratio) -> None:
+    """Solve ``(mu_i I + c Lz) z_i = y_i`` for every row ``i`` of ``y`` in place (``nz >= 3``).
+
+    Rows ``i >= 1``: the periodic tridiagonal system by Sherman-Morrison around the Thomas
+    algorithm: ``lower``, ``inv_pivot`` the elimination factors and reciprocal pivots of the
+    tridiagonal matrix with modified corners, ``off`` = ``-c`` its off-diagonal, ``spike`` its
+    solution for the corner vector ``u``, ``correction`` = ``1 / (1 + v . spike)`` and
+    ``ratio`` the corner entry of ``v``. Row 0, the null mode of the cross-section (``mu_0 =
+    0``; ``correction`` 0, ``inv_pivot[0, 0]`` 0): the pseudo-inverse, the zero-mean solution
+    of the mean-free system, from the Dirichlet solve with ``z_0 = 0``.
+    """
+    n2, nz = y.shape
+    mean = np.mean(y[0])
+    for k in range(nz):
+        y[0, k] -= mean
+    for k in range(1, nz):  # forward sweeps, the rows side by side
+        for i in range(n2):
+            y[i, k] -= lower[i, k] * y[i, k - 1]
+    for i in range(n2):
+        y[i, nz - 1] *= inv_pivot[i, nz - 1]
+    for k in range(nz - 2, -1, -1):
+        for i in range(n2):
+            y[i, k] = (y[i, k] - off * y[i, k + 1]) * inv_pivot[i, k]
+    for i in range(1, n2):
+        factor = (y[i, 0] + ratio[i] * y[i, nz - 1]) * correction[i]
+        for k in range(nz):
+            y[i, k] -= factor * spike[i, k]
+    mean = np.mean(y[0])
+    for k in range(nz):
+        y[0, k] -= mean
+
+
+@numba.njit(cache=True)
+def spectral_solve(rhs, spectral, out, work_a, work_b) -> None:
     """``out = K1^+ rhs`` (both ``[n2, nz]``, C order); ``work_a``, ``work_b`` scratch of the
-    same shape."""
+    same shape; ``spectral`` the factors of :class:`attrition.gas.poisson.SpectralPoisson`."""
+    (
+        vectors,
+        vectors_t,
+        zbasis,
+        zbasis_t,
+        inverse,
+        lower,
+        inv_pivot,
+        off,
+        spike,
+        correction,
+        ratio,
+    ) = spectral
     np.dot(vectors_t, rhs, work_a)
-    np.dot(work_a, zbasis, work_b)
     n2, nz = rhs.shape
+    if lower.shape[1] == nz:  # the axial solves by the periodic Thomas algorithm
+        _periodic_solves(work_a, lower, inv_pivot, off, spike, correction, ratio)
+        np.dot(vectors, work_a, out)
+        return
+    np.dot(work_a, zbasis, work_b)  # a short grid: the axial eigenvectors
     for c in range(n2):
         for k in range(nz):
             work_b[c, k] *= inverse[c, k]
@@ -107,11 +157,10 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
     """Solve ``A phi = rhs`` (``[n2, nz]``, rhs of zero sum) by CG preconditioned with
     ``K1^+``, from ``phi = K1^+ rhs``: ``(phi, iterations, converged)``.
 
-    ``spectral``: the tuple ``(vectors, vectors_t, zbasis, zbasis_t, inverse)`` of
-    :func:`spectral_solve`. Stops when ``|r| < rtol |rhs|`` (checked before each iteration,
-    as ``scipy.sparse.linalg.cg``); not converged after ``maxiter`` iterations.
+    ``spectral``: the factors of :func:`spectral_solve`. Stops when ``|r| < rtol |rhs|``
+    (checked before each iteration, as ``scipy.sparse.linalg.cg``); not converged after
+    ``maxiter`` iterations.
     """
-    vectors, vectors_t, zbasis, zbasis_t, inverse = spectral
     work_a, work_b = np.empty_like(rhs), np.empty_like(rhs)
     x = np.empty_like(rhs)
     r = np.empty_like(rhs)
@@ -123,7 +172,7 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
     if tolerance == 0.0:  # rhs = 0: phi = 0
         x[:] = 0.0
         return x, 0, True
-    spectral_solve(rhs, vectors, vectors_t, zbasis, zbasis_t, inverse, x, work_a, work_b)
+    spectral_solve(rhs, spectral, x, work_a, work_b)
     apply_operator(x, wx, wy, wz, xpairs, ypairs, q)
     bf = rhs.ravel()
     for n in range(rf.size):
@@ -132,7 +181,7 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
     for iteration in range(maxiter):
         if np.sqrt(_dot(r, r)) < tolerance:
             return x, iteration, True
-        spectral_solve(r, vectors, vectors_t, zbasis, zbasis_t, inverse, z, work_a, work_b)
+        spectral_solve(r, spectral, z, work_a, work_b)
         rho = _dot(r, z)
         if iteration > 0:
             beta = rho / rho_prev
@@ -170,10 +219,8 @@ def project_fields(ux, uy, uz, ex, ey, ez, change, has_change, pattern, spectral
     rhs -= np.mean(rhs)  # compatibility: the rows of B^T W B sum to zero
     wx, wy, wz, uniform = face_weights(ex, ey, ez, cells, xpairs, ypairs, h * hz / h, h * h / hz)
     if uniform:
-        vectors, vectors_t, zbasis, zbasis_t, inverse = spectral
         phi = np.empty_like(rhs)
-        spectral_solve(rhs, vectors, vectors_t, zbasis, zbasis_t, inverse, phi,
-                       np.empty_like(rhs), np.empty_like(rhs))  # fmt: skip
+        spectral_solve(rhs, spectral, phi, np.empty_like(rhs), np.empty_like(rhs))
         phi /= wz[0, 0] / (h * h / hz)
         iterations, converged = 0, True
     else:
@@ -210,7 +257,7 @@ def project_step(ux, uy, uz, eps_old, eps_new, has_change, pattern, spectral, h,
                                          spectral, h, hz, rtol, maxiter)  # fmt: skip
     potential = np.zeros(uz.shape)
     if not ok:
-        return potential, 0.0, iterations, 1
+        return potential, 0.0, iterations, 1, 0.0, 0.0
     vx, vy, vz = np.zeros_like(ux), np.zeros_like(uy), np.zeros_like(uz)
     for c in range(n2):
         for k in range(nz):
@@ -226,7 +273,7 @@ def project_step(ux, uy, uz, eps_old, eps_new, has_change, pattern, spectral, h,
         psi, more, ok = project_fields(vx, vy, vz, ex, ey, ez, change, False, pattern,
                                        spectral, h, hz, rtol, maxiter)  # fmt: skip
         if not ok:
-            return potential, 0.0, more, 2
+            return potential, 0.0, more, 2, 0.0, 0.0
     alpha = (flow_target - flow_sum(eps_new, uz)) / flow_sum(eps_new, vz)
     for u, v in ((ux, vx), (uy, vy), (uz, vz)):
         uf, vf = u.ravel(), v.ravel()
@@ -235,4 +282,11 @@ def project_step(ux, uy, uz, eps_old, eps_new, has_change, pattern, spectral, h,
     for c in range(n2):
         for k in range(nz):
             potential[cells[c, 0], cells[c, 1], k] = phi[c, k] + alpha * psi[c, k]
-    return potential, alpha, iterations + more, 0
+    divergence_into(ux, uy, uz, ex, ey, ez, h, hz, vz)  # the new state's continuity residual
+    residual = 0.0
+    for c in range(n2):
+        i, j = cells[c, 0], cells[c, 1]
+        for k in range(nz):
+            d = vz[i, j, k] + change[i, j, k] if has_change else vz[i, j, k]
+            residual = max(residual, abs(d))
+    return potential, alpha, iterations + more, 0, residual, flow_sum(eps_new, uz)

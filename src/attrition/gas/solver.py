@@ -67,7 +67,7 @@ import math
 import numpy as np
 
 from attrition.gas import pressure_kernels, step_kernels
-from attrition.gas.diagnostics import continuity_residual, superficial_velocity
+from attrition.gas.diagnostics import superficial_velocity
 from attrition.gas.grid import PipeGrid
 from attrition.gas.poisson import GasModel, face_porosity, project, unconverged
 from attrition.gas.state import (
@@ -134,21 +134,18 @@ def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) ->
 
 
 def _validate_porosity(grid: PipeGrid, porosity: np.ndarray, state: GasState) -> np.ndarray:
-    eps = np.array(porosity, dtype=np.float64)
+    eps = np.asarray(porosity, dtype=np.float64)
     if eps.shape != grid.shape:
         raise ValueError(f"porosity must have shape {grid.shape}, got {eps.shape}")
-    fluid = eps.ravel()[grid.fluid_cells]
-    bad = ~(np.isfinite(fluid) & (fluid > 0.0) & (fluid <= 1.0))
-    if np.any(bad):
-        first = int(grid.fluid_cells[np.flatnonzero(bad)[0]])
+    eps, bad, first = step_kernels.checked_porosity(eps, grid.cell_fluid)  # a copy, solid 1
+    if bad:
         where = np.unravel_index(first, grid.shape)
         raise PorosityError(
-            f"porosity outside (0, 1] in {int(bad.sum())} fluid cell(s), e.g. cell "
+            f"porosity outside (0, 1] in {bad} fluid cell(s), e.g. cell "
             f"{tuple(int(w) for w in where)}: {eps.ravel()[first]!r}; the state before the "
             "step is attached",
             state,
         )
-    eps[~grid.cell_fluid] = 1.0
     return eps
 
 
@@ -158,7 +155,7 @@ def _validate_source(grid: PipeGrid, source: np.ndarray | None) -> np.ndarray | 
     force = np.asarray(source, dtype=np.float64)
     if force.shape != (*grid.shape, 3):
         raise ValueError(f"source must have shape {(*grid.shape, 3)}, got {force.shape}")
-    if not np.all(np.isfinite(force)):
+    if not step_kernels.all_finite(force):
         raise ValueError("source must be finite")
     return force
 
@@ -217,11 +214,11 @@ def gas_step(
 
     ux, uy, uz, rates = _predict(model, state, eps_new, force, dt)
     _check_dt(model, dt, rates, state)
-    flow = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
-    potential, alpha, iterations, status = pressure_kernels.project_step(
+    target = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
+    potential, alpha, iterations, status, residual, flow = pressure_kernels.project_step(
         ux, uy, uz, state.porosity, eps_new, porosity is not None, model.poisson.pattern,
         model.poisson.spectral, grid.h, grid.hz, grid.cell_weight, dt,
-        params.pressure_rtol, params.pressure_maxiter, flow,
+        params.pressure_rtol, params.pressure_maxiter, target,
     )  # fmt: skip
     if status != 0:
         raise unconverged(params, iterations, state)
@@ -236,11 +233,10 @@ def gas_step(
         time=state.time + dt,
         steps=state.steps + 1,
     )
-    residual = continuity_residual(grid, new, state.porosity if porosity is not None else None, dt)
     info = GasStepInfo(
-        continuity_residual=residual,
+        continuity_residual=residual / (grid.h * grid.h),
         pressure_iterations=iterations,
-        superficial_velocity=superficial_velocity(grid, new),
+        superficial_velocity=flow * grid.h * grid.h / grid.nz / grid.area,
         pressure_gradient=new.pressure_gradient,
         cfl_rate=float(rates[0]),
         viscous_rate=float(rates[1]),

@@ -22,6 +22,9 @@ from attrition.gas.kernels import momentum_rate
 
 __all__ = [
     "advecting_fluxes",
+    "all_finite",
+    "checked_porosity",
+    "continuity_max",
     "divergence_into",
     "face_porosity",
     "flow_sum",
@@ -223,3 +226,33 @@ def continuity_max(ux, uy, uz, eps, previous, has_previous, weight, dt, cfluid, 
                     d = d + (eps[i, j, k] - previous[i, j, k]) * weight / dt
                 worst = max(worst, abs(d))
     return worst
+
+
+@numba.njit(cache=True)
+def checked_porosity(eps: np.ndarray, cfluid: np.ndarray):
+    """``(copy of eps with 1 in the solid cells, number of fluid cells outside (0, 1] or not
+    finite, flat index of the first of them or -1)``."""
+    out = eps.copy()
+    nx, ny, nz = eps.shape
+    bad, first = 0, -1
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                if not cfluid[i, j]:
+                    out[i, j, k] = 1.0
+                    continue
+                e = eps[i, j, k]
+                if not (np.isfinite(e) and e > 0.0 and e <= 1.0):
+                    if bad == 0:
+                        first = (i * ny + j) * nz + k
+                    bad += 1
+    return out, bad, first
+
+
+@numba.njit(cache=True)
+def all_finite(a: np.ndarray) -> bool:
+    """Whether every element of ``a`` is finite."""
+    for x in a.ravel():
+        if not np.isfinite(x):
+            return False
+    return True
