@@ -18,7 +18,8 @@ node holds 0). Every interior face flux leaves one node and enters the next, and
 flux crosses the wall of a ``u_z`` volume, so advection leaves the axial gas momentum ``sum eps
 u_z V`` unchanged to rounding (the advective form ``-(u . grad) q`` used before did not; see
 :mod:`attrition.gas.solver`). Viscous term: second-order centred, with the Shortley-Weller
-unequal arms (``theta * h``) toward the circular wall, where q = 0.
+unequal arms (``theta * h``) toward the circular wall, where q = 0; the arms' coefficients
+(``2 / (h_- + h_+) / h_+-``) are taken once per column, so that a node costs two divisions.
 
 It also returns the explicit stability rates of the forward-Euler step at each node: the
 volume outflow over ``eps h_d`` summed over the faces (advection, the CFL rate; ``sum_d |u_d|

@@ -6,9 +6,13 @@ the fluid cells, held as ``[n2, nz]`` (the ``n2`` fluid cells of the cross-secti
 the ``nz`` cells along z), with the face weights ``w = eps_f A_f / h_d`` of the x- and y-face
 columns (``xpairs``, ``ypairs``: the low and high cell of each) and of the z-faces. The
 preconditioner is the exact pseudo-inverse of ``A`` at eps = 1, ``K1 = K2 (x) I + (h^2 / hz) I
-(x) Lz``: with ``K2 = V diag(mu) V^T`` and ``Lz = Q diag(lam) Q^T`` (both symmetric
-eigendecompositions, built once), ``K1^+ X = V (inv * (V^T X Q)) Q^T``, four small dense
-products (BLAS) with ``inv = 1 / (mu_i + h^2 / hz lam_j)`` (0 for the constant mode).
+(x) Lz``: with ``K2 = V diag(mu) V^T`` (a symmetric eigendecomposition, built once),
+``K1^+ X = V Z`` where each row of ``Z`` solves the periodic tridiagonal system ``(mu_i + (h^2
+/ hz) Lz) z_i = (V^T X)_i`` (Thomas with Sherman-Morrison; the pseudo-inverse for the constant
+mode): two small dense products (BLAS) and ``n2`` axial solves. Grids shorter than three cells
+use the eigenvectors of ``Lz`` instead, ``K1^+ X = V (inv * (V^T X Q)) Q^T`` with ``inv = 1 /
+(mu_i + h^2 / hz lam_j)`` (0 for the constant mode). Measured on the paper's grid (52 x 50
+cells): 14-18 us a solve against 19-20 us with the eigenvectors along z as well.
 Conjugate gradients do what ``scipy.sparse.linalg.cg`` did before (the same start, the same
 stopping rule ``|r| < rtol |b|`` checked before each iteration, the same iteration count), in
 one compiled loop without temporaries.

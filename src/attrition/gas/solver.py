@@ -26,13 +26,16 @@ the porosity of the end of the step,
 so that ``div(eps' grad p) = (rho_f / dt) (div(eps' u*) + (eps' - eps) / dt)``; the
 correction ``-(dt / rho_f) grad p`` is the ``-eps' grad p`` of Eq. 16 over ``rho_f eps'``.
 Porosity enters this pressure equation as face weights, so its matrix changes with the
-particles. It is solved by conjugate gradients (``scipy.sparse.linalg.cg``) preconditioned
-with an exact solver of the same matrix at eps = 1 (:class:`SpectralPoisson`: FFT along the
-periodic axis, a dense eigendecomposition of the small cross-section operator, built once): the
+particles. It is solved by compiled conjugate gradients preconditioned with an exact solver of
+the same matrix at eps = 1 (:class:`SpectralPoisson`: dense eigenvectors of the small
+cross-section operator, periodic tridiagonal solves along the axis, built once): the
 preconditioned matrix has its spectrum within the range of the face porosities, so CG takes a
 few iterations; with a porosity uniform over the grid the preconditioner is exact and used
 alone. The controller adds the projected response to a uniform axial velocity, scaled to hit
-the flow rate, and books it as a change of ``G``.
+the flow rate, and books it as a change of ``G``. The whole step runs in Numba kernels
+(:mod:`attrition.gas.step_kernels`, :mod:`attrition.gas.pressure_kernels`); the NumPy/SciPy
+step it replaced is kept as the reference of ``tests/gas/test_compiled_step_equals_reference.py``
+(same predictor to rounding, same CG iterates, agreement far inside ``pressure_rtol``).
 
 Discrete momentum: every interior face flux of the predictor leaves one node and enters the
 next and none crosses the wall, so advection moves the axial gas momentum ``sum eps u_z V``
@@ -54,10 +57,12 @@ in a uniform flow; the advection CFL) plus the viscous limit (:func:`stability_l
 step checks it, with the safety factor ``cfl`` of :class:`GasParameters`, before changing
 anything.
 
-Modules: this one holds the predictor (its Numba kernel in :mod:`attrition.gas.kernels`), the
-stability check, :func:`init_gas` and :func:`gas_step`; the pressure solve and projection are in
-:mod:`attrition.gas.poisson`, the parameters, state and errors in :mod:`attrition.gas.state`,
-the flow rate, residual and momentum budget in :mod:`attrition.gas.diagnostics`.
+Modules: this one holds the step's driver (the predictor's Numba kernels in
+:mod:`attrition.gas.kernels` and :mod:`attrition.gas.step_kernels`), the stability check,
+:func:`init_gas` and :func:`gas_step`; the pressure solve and projection are in
+:mod:`attrition.gas.poisson` (kernels in :mod:`attrition.gas.pressure_kernels`), the
+parameters, state and errors in :mod:`attrition.gas.state`, the flow rate, residual and
+momentum budget in :mod:`attrition.gas.diagnostics`.
 """
 
 from __future__ import annotations

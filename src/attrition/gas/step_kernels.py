@@ -5,9 +5,11 @@ particle force at the velocity nodes, the predictor of Eq. 16 (three calls of
 :func:`attrition.gas.kernels.momentum_rate`), the divergence ``div(eps u)`` of Eq. 15, the
 gradient correction of the projection and the flow rate ``sum eps u_z`` of the controller
 (:mod:`attrition.gas.solver` holds the method). Each loop does, element by element, the
-arithmetic of the NumPy expressions it replaced, in the same order, so the predictor, the
-divergence and the correction give the same bits as before (only the pressure solve of
-:mod:`attrition.gas.pressure_kernels` and the sums changed arithmetic).
+arithmetic of the NumPy expressions it replaced, in the same order, so the face porosities,
+fluxes, node forces, the divergence and the gradient correction give the same bits as before;
+what changed arithmetic in the step: the momentum kernel (reciprocals of the wall arms taken
+once per column), the pressure solve of :mod:`attrition.gas.pressure_kernels` (same CG
+iterates, other rounding) and the sums of the flow rate (sequential, not pairwise).
 
 Array shapes: cells ``(nx, ny, nz)``, ``u_x`` nodes ``(nx + 1, ny, nz)``, ``u_y`` nodes
 ``(nx, ny + 1, nz)``, ``u_z`` nodes as the cells; z periodic.
