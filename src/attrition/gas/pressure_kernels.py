@@ -23,7 +23,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from attrition.gas.step_kernels import divergence_into, face_porosity, flow_sum, subtract_gradient
+from attrition.gas.step_kernels import all_finite, divergence_into, flow_sum, subtract_gradient
 
 __all__ = [
     "apply_operator",
@@ -231,27 +231,29 @@ def project_fields(ux, uy, uz, ex, ey, ez, change, has_change, pattern, spectral
         phi, iterations, converged = conjugate_gradients(
             rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
         )
-    converged = converged and np.all(np.isfinite(phi))
+    converged = converged and all_finite(phi)
     if converged:
         subtract_gradient(ux, uy, uz, phi, cells, xpairs, ypairs, h, hz)
     return phi, iterations, converged
 
 
 @numba.njit(cache=True)
-def project_step(ux, uy, uz, eps_old, eps_new, has_change, pattern, spectral, h, hz, weight,
-                 dt, rtol, maxiter, flow_target):  # fmt: skip
+def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spectral, h, hz,
+                 weight, dt, rtol, maxiter, flow_target):  # fmt: skip
     """The projection and the flow-rate controller of a gas step, in place on ``u*``.
 
     Projects ``u*`` onto ``div(eps' u) = -(eps' - eps) weight / dt`` (the porosity change only
-    when ``has_change``), then adds ``alpha`` times the projected uniform axial flow ``P(e_z)``
-    (its own solve unless ``ez`` is uniform along every column) so that ``sum ez u_z`` equals
-    ``flow_target``. Returns ``(phi + alpha psi, alpha, iterations, status)``: the potential
-    on the cells (m^2/s, 0 in solid cells), status 0, or 1 / 2 when the first / second solve
-    did not converge (``iterations`` then those of the failed solve).
+    when ``has_change``; ``faces`` the face porosities of ``eps_new``), then adds ``alpha``
+    times the projected uniform axial flow ``P(e_z)`` (its own solve unless ``ez`` is uniform
+    along every column) so that ``sum ez u_z`` equals ``flow_target``. Returns ``(phi + alpha
+    psi, alpha, iterations, status, residual, flow)``: the potential on the cells (m^2/s, 0 in
+    solid cells), status 0, or 1 / 2 when the first / second solve did not converge
+    (``iterations`` then those of the failed solve), the new field's continuity residual
+    ``max |div(eps' u) + change|`` (m^3/s) and its ``sum ez u_z`` (m/s).
     """
     cells = pattern[0]
     n2, nz = cells.shape[0], uz.shape[2]
-    ex, ey, ez = face_porosity(eps_new)
+    ex, ey, ez = faces
     change = np.empty(uz.shape)
     if has_change:
         cf, new, old = change.ravel(), eps_new.ravel(), eps_old.ravel()

@@ -100,8 +100,9 @@ _NO_FORCE = np.zeros((1, 1, 1, 3))
 
 
 def _predict(model: GasModel, state: GasState, eps_new: np.ndarray, force, dt: float):
-    """(u*_x, u*_y, u*_z, rates): Eq. 16's predictor from ``state`` to the porosity
-    ``eps_new``, and the largest CFL, viscous and combined rates (1/s) over the nodes."""
+    """(u*_x, u*_y, u*_z, rates, faces): Eq. 16's predictor from ``state`` to the porosity
+    ``eps_new``, the largest CFL, viscous and combined rates (1/s) over the nodes and the face
+    porosities of ``eps_new``."""
     grid, params = model.grid, model.params
     rho = params.fluid_density
     return step_kernels.predict(
@@ -217,11 +218,11 @@ def gas_step(
     eps_new = state.porosity if porosity is None else _validate_porosity(grid, porosity, state)
     force = _validate_source(grid, source)
 
-    ux, uy, uz, rates = _predict(model, state, eps_new, force, dt)
+    ux, uy, uz, rates, faces = _predict(model, state, eps_new, force, dt)
     _check_dt(model, dt, rates, state)
     target = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
     potential, alpha, iterations, status, residual, flow = pressure_kernels.project_step(
-        ux, uy, uz, state.porosity, eps_new, porosity is not None, model.poisson.pattern,
+        ux, uy, uz, state.porosity, eps_new, faces, porosity is not None, model.poisson.pattern,
         model.poisson.spectral, grid.h, grid.hz, grid.cell_weight, dt,
         params.pressure_rtol, params.pressure_maxiter, target,
     )  # fmt: skip

@@ -43,15 +43,8 @@ def face_porosity(eps: np.ndarray):
     ex = np.ones((nx + 1, ny, nz))
     ey = np.ones((nx, ny + 1, nz))
     ez = np.empty((nx, ny, nz))
-    for i in range(nx):
-        for j in range(ny):
-            for k in range(nz):
-                e = eps[i, j, k]
-                if i > 0:
-                    ex[i, j, k] = 0.5 * (eps[i - 1, j, k] + e)
-                if j > 0:
-                    ey[i, j, k] = 0.5 * (eps[i, j - 1, k] + e)
-                ez[i, j, k] = 0.5 * (e + eps[i, j, k - 1 if k > 0 else nz - 1])
+    _pair_means(eps, ex, ey)
+    _roll_mean(eps, ez)
     return ex, ey, ez
 
 
@@ -72,13 +65,14 @@ def _pair_means(f: np.ndarray, xout: np.ndarray, yout: np.ndarray) -> None:
     """``xout[1:-1] = 0.5 * (f[:-1] + f[1:])`` and ``yout[:, 1:-1] = 0.5 * (f[:, :-1] +
     f[:, 1:])`` (the rest of ``xout``, ``yout`` left as it is)."""
     mx, my, nz = f.shape
-    for i in range(mx):
+    for i in range(1, mx):
         for j in range(my):
             for k in range(nz):
-                if i > 0:
-                    xout[i, j, k] = 0.5 * (f[i - 1, j, k] + f[i, j, k])
-                if j > 0:
-                    yout[i, j, k] = 0.5 * (f[i, j - 1, k] + f[i, j, k])
+                xout[i, j, k] = 0.5 * (f[i - 1, j, k] + f[i, j, k])
+    for i in range(mx):
+        for j in range(1, my):
+            for k in range(nz):
+                yout[i, j, k] = 0.5 * (f[i, j - 1, k] + f[i, j, k])
 
 
 @numba.njit(cache=True)
@@ -109,11 +103,17 @@ def _node_forces(source: np.ndarray):
     """The particle force F (N/m^3) at the u_x, u_y, u_z nodes: means of the two cells."""
     nx, ny, nz, _ = source.shape
     fx = np.zeros((nx + 1, ny, nz))
-    fx[1:-1] = 0.5 * (source[:-1, :, :, 0] + source[1:, :, :, 0])
     fy = np.zeros((nx, ny + 1, nz))
-    fy[:, 1:-1] = 0.5 * (source[:, :-1, :, 1] + source[:, 1:, :, 1])
     fz = np.empty((nx, ny, nz))
-    _roll_mean(np.ascontiguousarray(source[:, :, :, 2]), fz)
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                if i > 0:
+                    fx[i, j, k] = 0.5 * (source[i - 1, j, k, 0] + source[i, j, k, 0])
+                if j > 0:
+                    fy[i, j, k] = 0.5 * (source[i, j - 1, k, 1] + source[i, j, k, 1])
+                km = k - 1 if k > 0 else nz - 1
+                fz[i, j, k] = 0.5 * (source[i, j, k, 2] + source[i, j, km, 2])
     return fx, fy, fz
 
 
@@ -122,12 +122,13 @@ def predict(
     ux, uy, uz, eps, eps_new, force, has_force, xfluid, yfluid, cfluid,
     theta_x, theta_y, theta_z, h, hz, dt, nu, gravity, body_z, rho,
 ):  # fmt: skip
-    """Eq. 16's forward-Euler predictor: ``(u*_x, u*_y, u*_z, rates)``.
+    """Eq. 16's forward-Euler predictor: ``(u*_x, u*_y, u*_z, rates, faces)``.
 
     ``eps``/``eps_new`` the cell porosity at the start/end of the step, ``force`` F (N/m^3,
     ``[nx, ny, nz, 3]``, used when ``has_force``), masks and wall arms of the grid, ``gravity``
     (m/s^2, 3), ``body_z`` the extra axial body force G / rho_f (m/s^2). ``rates`` (1/s): the
-    largest CFL, viscous and combined rates over the three components.
+    largest CFL, viscous and combined rates over the three components; ``faces`` the face
+    porosities of ``eps_new`` (:func:`face_porosity`).
     """
     ex, ey, ez = face_porosity(eps)
     nex, ney, nez = face_porosity(eps_new)
@@ -155,7 +156,7 @@ def predict(
         qf, df = q.ravel(), dq.ravel()
         for n in range(qf.size):
             df[n] = qf[n] + dt * df[n]
-    return out[0], out[1], out[2], worst
+    return out[0], out[1], out[2], worst, (nex, ney, nez)
 
 
 @numba.njit(cache=True)
