@@ -177,9 +177,11 @@ def project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cell
     ex, ey, ez = eps_faces
     has = source_cells is not None
     change = np.asarray(source_cells, dtype=np.float64) if has else np.zeros(grid.shape)
+    weights = pressure_kernels.face_weights(ex, ey, ez, *poisson.pattern, grid.h * grid.hz / grid.h,
+                                            grid.h * grid.h / grid.hz)  # fmt: skip
     phi, iterations, ok = pressure_kernels.project_fields(
-        ux, uy, uz, ex, ey, ez, change, has, poisson.pattern, poisson.spectral, grid.h,
-        grid.hz, params.pressure_rtol, params.pressure_maxiter,
+        ux, uy, uz, ex, ey, ez, weights, change, has, poisson.pattern, poisson.spectral,
+        grid.h, grid.hz, params.pressure_rtol, params.pressure_maxiter,
     )  # fmt: skip
     if not ok:
         raise unconverged(params, iterations, state)

@@ -203,10 +203,11 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
 
 
 @numba.njit(cache=True)
-def project_fields(ux, uy, uz, ex, ey, ez, change, has_change, pattern, spectral, h, hz, rtol,
-                   maxiter):  # fmt: skip
+def project_fields(ux, uy, uz, ex, ey, ez, weights, change, has_change, pattern, spectral, h,
+                   hz, rtol, maxiter):  # fmt: skip
     """Remove from (ux, uy, uz) (in place) the gradient that makes ``div(eps u) = -change``.
 
+    ``ex, ey, ez`` the face porosities and ``weights`` their :func:`face_weights`;
     ``pattern``: ``(cells, xpairs, ypairs)`` of the fluid cells and faces; ``change`` cell
     array (m^3/s), used when ``has_change``. Returns ``(phi[n2, nz], iterations, converged)``,
     phi in m^2/s; the velocities are left unchanged when the solve did not converge.
@@ -221,7 +222,7 @@ def project_fields(ux, uy, uz, ex, ey, ez, change, has_change, pattern, spectral
         for k in range(nz):
             rhs[c, k] = -(div[i, j, k] + change[i, j, k]) if has_change else -div[i, j, k]
     rhs -= np.mean(rhs)  # compatibility: the rows of B^T W B sum to zero
-    wx, wy, wz, uniform = face_weights(ex, ey, ez, cells, xpairs, ypairs, h * hz / h, h * h / hz)
+    wx, wy, wz, uniform = weights
     if uniform:
         phi = np.empty_like(rhs)
         spectral_solve(rhs, spectral, phi, np.empty_like(rhs), np.empty_like(rhs))
@@ -259,8 +260,9 @@ def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spect
         cf, new, old = change.ravel(), eps_new.ravel(), eps_old.ravel()
         for n in range(cf.size):
             cf[n] = (new[n] - old[n]) * weight / dt
-    phi, iterations, ok = project_fields(ux, uy, uz, ex, ey, ez, change, has_change, pattern,
-                                         spectral, h, hz, rtol, maxiter)  # fmt: skip
+    weights = face_weights(ex, ey, ez, cells, pattern[1], pattern[2], h * hz / h, h * h / hz)
+    phi, iterations, ok = project_fields(ux, uy, uz, ex, ey, ez, weights, change, has_change,
+                                         pattern, spectral, h, hz, rtol, maxiter)  # fmt: skip
     potential = np.zeros(uz.shape)
     if not ok:
         return potential, 0.0, iterations, 1, 0.0, 0.0
@@ -276,8 +278,8 @@ def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spect
     psi = np.zeros((n2, nz))
     more = 0
     if not column_uniform:
-        psi, more, ok = project_fields(vx, vy, vz, ex, ey, ez, change, False, pattern,
-                                       spectral, h, hz, rtol, maxiter)  # fmt: skip
+        psi, more, ok = project_fields(vx, vy, vz, ex, ey, ez, weights, change, False,
+                                       pattern, spectral, h, hz, rtol, maxiter)  # fmt: skip
         if not ok:
             return potential, 0.0, more, 2, 0.0, 0.0
     alpha = (flow_target - flow_sum(eps_new, uz)) / flow_sum(eps_new, vz)
