@@ -118,7 +118,7 @@ def test_the_shipped_config_round_trips_through_the_settings():
 # (`bench = config["dem"]["benchmark"]`, `variant = copy.deepcopy(config)`) holds it too, and so
 # does a name that is a config section's key (`gas`, `scene`, `accuracy`...).
 _CONFIG_NAMES = {"config", "cfg", "section", "settings", "params", "bench", "b"}
-_CONFIG_CALLS = {"load_config", "validate_config", "config_from_args"}
+_CONFIG_CALLS = {"load_config", "validate_config", "_config_source"}
 _EXEMPT = {ROOT / "src/attrition/io/settings.py", ROOT / "src/attrition/io/config.py"}
 
 

@@ -46,6 +46,21 @@ def _periodic(k: int, nz: int) -> tuple[int, int]:
 
 
 @numba.njit(cache=True, inline="always")
+def _corner(fx: float, fy: float, fz: float, mx: int, my: int, nz: int):
+    """Lower corner ``(i0, j0, k0, k1)`` of the node cell around the point ``(fx, fy, fz)`` (in
+    node spacings from node (0, 0, 0); clamped to ``[0, m - 2]`` across, periodic in z) and the
+    point's fractions ``(tx, ty, tz)`` within it."""
+    i0 = min(max(math.floor(fx), 0), mx - 2)
+    j0 = min(max(math.floor(fy), 0), my - 2)
+    k0 = math.floor(fz)
+    tx = min(max(fx - i0, 0.0), 1.0)
+    ty = min(max(fy - j0, 0.0), 1.0)
+    tz = fz - k0
+    k0, k1 = _periodic(k0, nz)
+    return i0, j0, k0, k1, tx, ty, tz
+
+
+@numba.njit(cache=True, inline="always")
 def cell_weights(
     px: float,
     py: float,
@@ -74,13 +89,7 @@ def cell_weights(
     fx = (px - x0) / h - 0.5
     fy = (py - x0) / h - 0.5
     fz = pz / hz - 0.5
-    i0 = min(max(math.floor(fx), 0), nx - 2)
-    j0 = min(max(math.floor(fy), 0), ny - 2)
-    k0 = math.floor(fz)
-    tx = min(max(fx - i0, 0.0), 1.0)
-    ty = min(max(fy - j0, 0.0), 1.0)
-    tz = fz - k0
-    k0, k1 = _periodic(k0, nz)
+    i0, j0, k0, k1, tx, ty, tz = _corner(fx, fy, fz, nx, ny, nz)
     total = 0.0
     slot = 0
     for a in range(2):
@@ -198,13 +207,7 @@ def _trilinear(q: np.ndarray, fx: float, fy: float, fz: float) -> float:
     """Trilinear value of a staggered component ``q[mx, my, nz]`` at the point ``(fx, fy, fz)``
     in units of its node spacing from its node (0, 0, 0); periodic in z."""
     mx, my, nz = q.shape
-    i0 = min(max(math.floor(fx), 0), mx - 2)
-    j0 = min(max(math.floor(fy), 0), my - 2)
-    k0 = math.floor(fz)
-    tx = min(max(fx - i0, 0.0), 1.0)
-    ty = min(max(fy - j0, 0.0), 1.0)
-    tz = fz - k0
-    k0, k1 = _periodic(k0, nz)
+    i0, j0, k0, k1, tx, ty, tz = _corner(fx, fy, fz, mx, my, nz)
     value = 0.0
     for a in range(2):
         wa = tx if a == 1 else 1.0 - tx
