@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from attrition.gas import step_kernels
 from attrition.gas.grid import PipeGrid
 from attrition.gas.kernels import momentum_rate
-from attrition.gas.poisson import GasModel, divergence, face_porosity
+from attrition.gas.poisson import GasModel, face_porosity
 from attrition.gas.state import GasState
 
 __all__ = ["continuity_residual", "momentum_budget", "superficial_velocity", "wall_shear_force"]
@@ -15,8 +16,7 @@ __all__ = ["continuity_residual", "momentum_budget", "superficial_velocity", "wa
 
 def superficial_velocity(grid: PipeGrid, state: GasState) -> float:
     """``U_s = <eps u_z>``: the gas volume flow rate, averaged over z, over pi R^2 (m/s)."""
-    ez = 0.5 * (state.porosity + np.roll(state.porosity, 1, axis=2))
-    flow = np.sum(ez * state.u_z) * grid.h * grid.h / grid.nz
+    flow = step_kernels.flow_sum(state.porosity, state.u_z) * grid.h * grid.h / grid.nz
     return float(flow / grid.area)
 
 
@@ -24,11 +24,13 @@ def continuity_residual(
     grid: PipeGrid, state: GasState, previous_porosity: np.ndarray | None, dt: float
 ) -> float:
     """``max |div(eps u) + (eps - eps_prev) / dt|`` over fluid cells, per face area (m/s)."""
-    ex, ey, ez = face_porosity(state.porosity)
-    div = divergence(grid, state.u_x, state.u_y, state.u_z, ex, ey, ez)
-    if previous_porosity is not None:
-        div = div + (state.porosity - previous_porosity) * grid.cell_weight / dt
-    return float(np.max(np.abs(div.ravel()[grid.fluid_cells])) / (grid.h * grid.h))
+    has = previous_porosity is not None
+    worst = step_kernels.continuity_max(
+        state.u_x, state.u_y, state.u_z, state.porosity,
+        previous_porosity if has else state.porosity, has, grid.cell_weight, dt,
+        grid.cell_fluid, grid.h, grid.hz,
+    )  # fmt: skip
+    return float(worst / (grid.h * grid.h))
 
 
 def wall_shear_force(model: GasModel, state: GasState) -> float:

@@ -18,7 +18,8 @@ node holds 0). Every interior face flux leaves one node and enters the next, and
 flux crosses the wall of a ``u_z`` volume, so advection leaves the axial gas momentum ``sum eps
 u_z V`` unchanged to rounding (the advective form ``-(u . grad) q`` used before did not; see
 :mod:`attrition.gas.solver`). Viscous term: second-order centred, with the Shortley-Weller
-unequal arms (``theta * h``) toward the circular wall, where q = 0.
+unequal arms (``theta * h``) toward the circular wall, where q = 0; the arms' coefficients
+(``2 / (h_- + h_+) / h_+-``) are taken once per column, so that a node costs two divisions.
 
 It also returns the explicit stability rates of the forward-Euler step at each node: the
 volume outflow over ``eps h_d`` summed over the faces (advection, the CFL rate; ``sum_d |u_d|
@@ -70,6 +71,8 @@ def momentum_rate(
     inv_h = 1.0 / h
     inv_hz = 1.0 / hz
     inv_dt = 1.0 / dt
+    inv_hz2 = inv_hz * inv_hz
+    inv_rho = 1.0 / rho
     adv_max = 0.0
     visc_max = 0.0
     both_max = 0.0
@@ -89,6 +92,8 @@ def momentum_rate(
             hyp = theta[i, j, 3] * h if wyp else h
             cx = 2.0 / (hxm + hxp)
             cy = 2.0 / (hym + hyp)
+            cxm, cxp = cx / hxm, cx / hxp  # the arms' coefficients, once per column
+            cym, cyp = cy / hym, cy / hyp
             for k in range(nz):
                 km = k - 1 if k > 0 else nz - 1
                 kp = k + 1 if k < nz - 1 else 0
@@ -114,15 +119,13 @@ def momentum_rate(
                 ezm = 0.5 * (e + eps[i, j, km])
                 ezp = 0.5 * (e + eps[i, j, kp])
                 lap = (
-                    cx * (exp_ * (qxp - qp) / hxp - exm * (qp - qxm) / hxm)
-                    + cy * (eyp * (qyp - qp) / hyp - eym * (qp - qym) / hym)
-                    + (ezp * (q[i, j, kp] - qp) - ezm * (qp - q[i, j, km])) * inv_hz * inv_hz
+                    cxp * exp_ * (qxp - qp)
+                    - cxm * exm * (qp - qxm)
+                    + cyp * eyp * (qyp - qp)
+                    - cym * eym * (qp - qym)
+                    + (ezp * (q[i, j, kp] - qp) - ezm * (qp - q[i, j, km])) * inv_hz2
                 )
-                diag = (
-                    cx * (exp_ / hxp + exm / hxm)
-                    + cy * (eyp / hyp + eym / hym)
-                    + (ezp + ezm) * inv_hz * inv_hz
-                )
+                diag = cxp * exp_ + cxm * exm + cyp * eyp + cym * eym + (ezp + ezm) * inv_hz2
                 # advection, conservative: upwind face values of q times the face fluxes
                 fxl = gx[i, j, k]
                 fxh = gx[i + 1, j, k]
@@ -141,12 +144,13 @@ def momentum_rate(
                 ) * inv_hz
                 e_new = eps_new[i, j, k]
                 out[i, j, k] = (
-                    (e - e_new) * qp * inv_dt - div + nu * lap - force[i, j, k] / rho
+                    (e - e_new) * qp * inv_dt - div + nu * lap - force[i, j, k] * inv_rho
                 ) / e_new + body  # Eq. 16 in flux form, over rho_f eps'
                 outflow = (max(fxh, 0.0) - min(fxl, 0.0) + max(fyh, 0.0) - min(fyl, 0.0)) * inv_h
                 outflow += (max(fzh, 0.0) - min(fzl, 0.0)) * inv_hz
-                adv = outflow / e
-                visc = nu * diag / e
+                inv_e = 1.0 / e
+                adv = outflow * inv_e
+                visc = nu * diag * inv_e
                 adv_max = max(adv_max, adv)
                 visc_max = max(visc_max, visc)
                 both_max = max(both_max, adv + visc)

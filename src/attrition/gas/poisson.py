@@ -5,11 +5,12 @@ of the step, ``div(eps' u') = -(eps' - eps) / dt``, by ``u' = u* - grad phi``: i
 ``B^T W B phi = -(div(eps' u*) + (eps' - eps) / dt)`` over the fluid cells, with ``B`` the
 cell-to-face incidence of :mod:`attrition.gas.grid` and ``W`` the face areas over the spacings
 times the face porosities (so the matrix changes with the particles). Conjugate gradients
-(``scipy.sparse.linalg.cg``) preconditioned with :class:`SpectralPoisson`, the exact solver of
-the same matrix at eps = 1 (FFT along the periodic axis, a dense eigendecomposition of the small
-cross-section operator, built once with the :class:`GasModel`); with a porosity uniform over the
-grid the preconditioner is exact and used alone. ``phi`` is the pressure times ``dt / rho_f``,
-the ``-eps grad P`` of Eq. 16 (:mod:`attrition.gas.solver` holds the method as a whole).
+preconditioned with :class:`SpectralPoisson`, the exact solver of the same matrix at eps = 1
+(dense eigendecompositions of the small cross-section operator and of the periodic axial
+second difference, built once with the :class:`GasModel`), compiled in
+:mod:`attrition.gas.pressure_kernels`; with a porosity uniform over the grid the
+preconditioner is exact and used alone. ``phi`` is the pressure times ``dt / rho_f``, the
+``-eps grad P`` of Eq. 16 (:mod:`attrition.gas.solver` holds the method as a whole).
 """
 
 from __future__ import annotations
@@ -17,10 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import scipy.fft
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
+from attrition.gas import pressure_kernels, step_kernels
 from attrition.gas.grid import PipeGrid
 from attrition.gas.state import GasParameters, GasState, PressureSolveError
 
@@ -31,6 +30,7 @@ __all__ = [
     "face_porosity",
     "make_gas_model",
     "project",
+    "unconverged",
 ]
 
 
@@ -38,45 +38,96 @@ class SpectralPoisson:
     """Exact solver of the eps = 1 pressure matrix ``K1 = B^T diag(A_f / h_d) B`` of a grid.
 
     ``K1 = K2 (x) I + (h^2 / hz) I (x) Lz``: the cross-section's graph Laplacian ``K2`` (fluid
-    cells, weights ``hz``) and the periodic second difference ``Lz`` along z. ``Lz`` is
-    diagonalised by the discrete Fourier transform (eigenvalues ``2 - 2 cos(2 pi m / nz)``),
-    ``K2`` once by a dense symmetric eigendecomposition (it has a few hundred rows at most), so
-    a solve is a real FFT along z, two small dense products and an inverse FFT. The constant,
-    the null space of every pressure matrix here, is mapped to 0 (the pseudo-inverse), so the
-    solution has zero mean.
+    cells, weights ``hz``) and the periodic second difference ``Lz`` along z, each diagonalised
+    once by a dense symmetric eigendecomposition (``K2`` has a few hundred rows at most, ``Lz``
+    ``nz``), so a solve is four small dense products. The constant, the null space of every
+    pressure matrix here, is mapped to 0 (the pseudo-inverse), so the solution has zero mean.
+    Also holds the fluid pattern the compiled kernels use: ``cells[n2, 2]`` (i, j) of the fluid
+    cells of the cross-section (C order) and ``xpairs``, ``ypairs`` (low, high cell of each
+    fluid x- and y-face).
     """
 
     def __init__(self, grid: PipeGrid) -> None:
         fluid = grid.cell_fluid
         index = np.full(fluid.shape, -1, dtype=np.int64)
         index[fluid] = np.arange(int(fluid.sum()))
-        n2 = int(fluid.sum())
-        k2 = np.zeros((n2, n2))
+        n2, nz = int(fluid.sum()), grid.nz
         pair_x = fluid[:-1, :] & fluid[1:, :]
         pair_y = fluid[:, :-1] & fluid[:, 1:]
-        for a, b in (
-            (index[:-1, :][pair_x], index[1:, :][pair_x]),
-            (index[:, :-1][pair_y], index[:, 1:][pair_y]),
-        ):
-            np.add.at(k2, (a, a), grid.hz)
-            np.add.at(k2, (b, b), grid.hz)
-            np.add.at(k2, (a, b), -grid.hz)
-            np.add.at(k2, (b, a), -grid.hz)
-        mu, self.vectors = np.linalg.eigh(k2)
-        modes = np.arange(grid.nz // 2 + 1)
-        lam = 2.0 - 2.0 * np.cos(2.0 * np.pi * modes / grid.nz)
+        self.cells = np.ascontiguousarray(np.argwhere(fluid).astype(np.int64))
+        self.xpairs = np.ascontiguousarray(np.column_stack([index[:-1, :][pair_x],
+                                                            index[1:, :][pair_x]]))  # fmt: skip
+        self.ypairs = np.ascontiguousarray(np.column_stack([index[:, :-1][pair_y],
+                                                            index[:, 1:][pair_y]]))  # fmt: skip
+        k2 = np.zeros((n2, n2))
+        for pairs in (self.xpairs, self.ypairs):
+            _add_edges(k2, pairs[:, 0], pairs[:, 1], grid.hz)
+        lz = np.zeros((nz, nz))
+        low = (np.arange(nz) - 1) % nz
+        keep = low != np.arange(nz)  # a one-cell-long grid: the face joins a cell to itself
+        _add_edges(lz, low[keep], np.arange(nz)[keep], 1.0)
+        mu, vectors = np.linalg.eigh(k2)
+        lam, zbasis = np.linalg.eigh(lz)
         denominator = mu[:, None] + grid.h * grid.h / grid.hz * lam[None, :]
         tiny = 1.0e-10 * float(np.max(np.abs(denominator)))
         inverse = np.where(np.abs(denominator) > tiny, 1.0 / denominator, 0.0)
-        self.inverse = np.repeat(inverse, 2, axis=1)  # real and imaginary parts side by side
-        self.n2, self.nz = n2, grid.nz
+        dense = tuple(
+            np.ascontiguousarray(a) for a in (vectors, vectors.T, zbasis, zbasis.T, inverse)
+        )
+        self.spectral = dense + _axial_factors(mu, grid.h * grid.h / grid.hz, nz)
+        self.pattern = (self.cells, self.xpairs, self.ypairs)
+        self.n2, self.nz = n2, nz
 
     def solve(self, rhs: np.ndarray) -> np.ndarray:
         """``K1^+ rhs`` for ``rhs`` over the fluid cells (C order, z fastest)."""
-        spectrum = scipy.fft.rfft(rhs.reshape(self.n2, self.nz), axis=1)
-        parts = spectrum.view(np.float64)  # (n2, 2 modes): real arithmetic with real vectors
-        parts = self.vectors @ (self.inverse * (self.vectors.T @ parts))
-        return scipy.fft.irfft(parts.view(np.complex128), n=self.nz, axis=1).ravel()
+        x = np.ascontiguousarray(rhs, dtype=np.float64).reshape(self.n2, self.nz)
+        out, a, b = np.empty_like(x), np.empty_like(x), np.empty_like(x)
+        pressure_kernels.spectral_solve(x, self.spectral, out, a, b)
+        return out.ravel()
+
+
+def _axial_factors(mu: np.ndarray, c: float, nz: int):
+    """The factors of the axial solves ``(mu_i I + c Lz) z = y`` of
+    :func:`attrition.gas.pressure_kernels.spectral_solve` (empty below ``nz = 3``, where the
+    axial eigenvectors serve): Thomas factors of the periodic tridiagonal matrix with its
+    corners moved into ``u v^T`` (Sherman-Morrison, ``gamma = -(mu_i + 2 c)``), and for the
+    null mode ``mu_0 = 0`` of the cross-section those of the Dirichlet system ``z_0 = 0``."""
+    n2 = mu.size
+    if nz < 3:
+        empty = np.zeros((n2, 0))
+        return empty, empty, 0.0, empty, np.zeros(n2), np.zeros(n2)
+    diagonal = np.repeat((mu + 2.0 * c)[:, None], nz, axis=1)
+    gamma = -diagonal[:, 0]
+    ratio = -c / gamma  # v = (1, 0, ..., beta / gamma), beta = -c
+    diagonal[:, 0] -= gamma
+    diagonal[:, -1] -= c * c / gamma
+    diagonal[0] = 2.0 * c  # the null mode: Dirichlet at k = 0 (its row 0 pinned below)
+    lower = np.zeros((n2, nz))
+    pivot = diagonal.copy()
+    for k in range(1, nz):
+        lower[:, k] = -c / pivot[:, k - 1]
+        lower[0, 1] = 0.0  # the null mode: row 1 does not see the pinned z_0
+        pivot[:, k] = diagonal[:, k] + c * lower[:, k]
+    inv_pivot = 1.0 / pivot
+    inv_pivot[0, 0] = 0.0
+    corner = np.zeros((n2, nz))
+    corner[:, 0], corner[:, -1] = gamma, -c
+    spike = corner.copy()
+    for k in range(1, nz):
+        spike[:, k] -= lower[:, k] * spike[:, k - 1]
+    spike[:, -1] *= inv_pivot[:, -1]
+    for k in range(nz - 2, -1, -1):
+        spike[:, k] = (spike[:, k] + c * spike[:, k + 1]) * inv_pivot[:, k]
+    correction = 1.0 / (1.0 + spike[:, 0] + ratio * spike[:, -1])
+    correction[0] = 0.0
+    return lower, inv_pivot, -c, np.ascontiguousarray(spike), correction, ratio
+
+
+def _add_edges(matrix: np.ndarray, a: np.ndarray, b: np.ndarray, weight: float) -> None:
+    np.add.at(matrix, (a, a), weight)
+    np.add.at(matrix, (b, b), weight)
+    np.add.at(matrix, (a, b), -weight)
+    np.add.at(matrix, (b, a), -weight)
 
 
 @dataclass(frozen=True)
@@ -86,87 +137,33 @@ class GasModel:
     grid: PipeGrid
     params: GasParameters
     poisson: SpectralPoisson = field(repr=False)
-    incidence_t: sp.csr_matrix = field(repr=False)
 
 
 def make_gas_model(grid: PipeGrid, params: GasParameters) -> GasModel:
     """Prepare the eps = 1 pressure solver of ``grid`` (the preconditioner) once."""
-    return GasModel(
-        grid=grid,
-        params=params,
-        poisson=SpectralPoisson(grid),
-        incidence_t=grid.incidence.T.tocsr(),
-    )
+    return GasModel(grid=grid, params=params, poisson=SpectralPoisson(grid))
 
 
 def face_porosity(eps: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    nx, ny, nz = eps.shape
-    ex = np.ones((nx + 1, ny, nz))
-    ex[1:-1] = 0.5 * (eps[:-1] + eps[1:])
-    ey = np.ones((nx, ny + 1, nz))
-    ey[:, 1:-1] = 0.5 * (eps[:, :-1] + eps[:, 1:])
-    ez = 0.5 * (eps + np.roll(eps, 1, axis=2))
-    return ex, ey, ez
+    """Porosities (1) of the x-, y- and z-faces of the cell porosity ``eps``."""
+    return step_kernels.face_porosity(np.ascontiguousarray(eps, dtype=np.float64))
 
 
 def divergence(grid: PipeGrid, ux, uy, uz, ex, ey, ez) -> np.ndarray:
     """Net outflow of eps u from each cell (m^3/s), shape (nx, ny, nz)."""
-    h, hz = grid.h, grid.hz
-    fx = ex * ux
-    fy = ey * uy
-    fz = ez * uz
-    return (
-        (fx[1:] - fx[:-1]) * h * hz
-        + (fy[:, 1:] - fy[:, :-1]) * h * hz
-        + (np.roll(fz, -1, axis=2) - fz) * h * h
+    out = np.empty(grid.shape)
+    step_kernels.divergence_into(ux, uy, uz, ex, ey, ez, grid.h, grid.hz, out)
+    return out
+
+
+def unconverged(params: GasParameters, iterations: int, state: GasState) -> PressureSolveError:
+    """The error of a pressure solve that did not converge, carrying ``state``."""
+    return PressureSolveError(
+        f"pressure solve did not converge: conjugate gradients stopped after {iterations} "
+        f"iterations (pressure_maxiter={params.pressure_maxiter}, "
+        f"pressure_rtol={params.pressure_rtol:g}); the state before the step is attached",
+        state,
     )
-
-
-def _face_weights(grid: PipeGrid, ex, ey, ez) -> np.ndarray:
-    eps_f = np.concatenate(
-        [ex.ravel()[grid.xfaces], ey.ravel()[grid.yfaces], ez.ravel()[grid.zfaces]]
-    )
-    return eps_f * grid.face_geometry
-
-
-def _solve_pressure(model: GasModel, weights: np.ndarray, rhs: np.ndarray, state: GasState):
-    """Solve ``B^T W B phi = rhs`` for zero-mean phi; return (phi, iterations)."""
-    params = model.params
-    geometry = model.grid.face_geometry
-    rhs = rhs - np.mean(rhs)  # compatibility: the rows of B^T W B sum to zero
-    ratio = weights / geometry
-    if np.all(ratio == ratio[0]):
-        return model.poisson.solve(rhs) / ratio[0], 0
-    b, bt = model.grid.incidence, model.incidence_t
-    n = rhs.size
-    operator = spla.LinearOperator(
-        (n, n), matvec=lambda v: bt @ (weights * (b @ v)), dtype=np.float64
-    )
-    preconditioner = spla.LinearOperator((n, n), matvec=model.poisson.solve, dtype=np.float64)
-    iterations = 0
-
-    def count(_: np.ndarray) -> None:
-        nonlocal iterations
-        iterations += 1
-
-    phi, info = spla.cg(
-        operator,
-        rhs,
-        x0=model.poisson.solve(rhs),
-        rtol=params.pressure_rtol,
-        atol=0.0,
-        maxiter=params.pressure_maxiter,
-        M=preconditioner,
-        callback=count,
-    )
-    if info != 0 or not np.all(np.isfinite(phi)):
-        raise PressureSolveError(
-            f"pressure solve did not converge: conjugate gradients stopped with info={info} "
-            f"after {iterations} iterations (pressure_maxiter={params.pressure_maxiter}, "
-            f"pressure_rtol={params.pressure_rtol:g}); the state before the step is attached",
-            state,
-        )
-    return phi, iterations
 
 
 def project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cells):
@@ -174,21 +171,20 @@ def project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cell
 
     Solves ``B^T W B phi = -(div(eps u*) + source)`` and subtracts ``grad phi`` from the fluid
     faces (in place); returns ``(phi_cells, iterations)``, phi in m^2/s (the pressure times
-    dt / rho_f).
+    dt / rho_f). Raises :class:`PressureSolveError` (carrying ``state``) when it fails.
     """
-    grid = model.grid
+    grid, params, poisson = model.grid, model.params, model.poisson
     ex, ey, ez = eps_faces
-    div = divergence(grid, ux, uy, uz, ex, ey, ez)
-    if source_cells is not None:
-        div = div + source_cells
-    rhs = -div.ravel()[grid.fluid_cells]
-    weights = _face_weights(grid, ex, ey, ez)
-    phi, iterations = _solve_pressure(model, weights, rhs, state)
-    grad = grid.incidence @ phi
-    nxf, nyf = grid.xfaces.size, grid.yfaces.size
-    ux.ravel()[grid.xfaces] -= grad[:nxf] / grid.h
-    uy.ravel()[grid.yfaces] -= grad[nxf : nxf + nyf] / grid.h
-    uz.ravel()[grid.zfaces] -= grad[nxf + nyf :] / grid.hz
+    has = source_cells is not None
+    change = np.asarray(source_cells, dtype=np.float64) if has else np.zeros(grid.shape)
+    weights = pressure_kernels.face_weights(ex, ey, ez, *poisson.pattern, grid.h * grid.hz / grid.h,
+                                            grid.h * grid.h / grid.hz)  # fmt: skip
+    phi, iterations, ok = pressure_kernels.project_fields(
+        ux, uy, uz, ex, ey, ez, weights, change, has, poisson.pattern, poisson.spectral,
+        grid.h, grid.hz, params.pressure_rtol, params.pressure_maxiter,
+    )  # fmt: skip
+    if not ok:
+        raise unconverged(params, iterations, state)
     cells = np.zeros(grid.shape)
-    cells.ravel()[grid.fluid_cells] = phi
+    cells.ravel()[grid.fluid_cells] = phi.ravel()
     return cells, iterations

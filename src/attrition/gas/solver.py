@@ -26,13 +26,16 @@ the porosity of the end of the step,
 so that ``div(eps' grad p) = (rho_f / dt) (div(eps' u*) + (eps' - eps) / dt)``; the
 correction ``-(dt / rho_f) grad p`` is the ``-eps' grad p`` of Eq. 16 over ``rho_f eps'``.
 Porosity enters this pressure equation as face weights, so its matrix changes with the
-particles. It is solved by conjugate gradients (``scipy.sparse.linalg.cg``) preconditioned
-with an exact solver of the same matrix at eps = 1 (:class:`SpectralPoisson`: FFT along the
-periodic axis, a dense eigendecomposition of the small cross-section operator, built once): the
+particles. It is solved by compiled conjugate gradients preconditioned with an exact solver of
+the same matrix at eps = 1 (:class:`SpectralPoisson`: dense eigenvectors of the small
+cross-section operator, periodic tridiagonal solves along the axis, built once): the
 preconditioned matrix has its spectrum within the range of the face porosities, so CG takes a
 few iterations; with a porosity uniform over the grid the preconditioner is exact and used
 alone. The controller adds the projected response to a uniform axial velocity, scaled to hit
-the flow rate, and books it as a change of ``G``.
+the flow rate, and books it as a change of ``G``. The whole step runs in Numba kernels
+(:mod:`attrition.gas.step_kernels`, :mod:`attrition.gas.pressure_kernels`); the NumPy/SciPy
+step it replaced is kept as the reference of ``tests/gas/test_compiled_step_equals_reference.py``
+(same predictor to rounding, same CG iterates, agreement far inside ``pressure_rtol``).
 
 Discrete momentum: every interior face flux of the predictor leaves one node and enters the
 next and none crosses the wall, so advection moves the axial gas momentum ``sum eps u_z V``
@@ -54,10 +57,12 @@ in a uniform flow; the advection CFL) plus the viscous limit (:func:`stability_l
 step checks it, with the safety factor ``cfl`` of :class:`GasParameters`, before changing
 anything.
 
-Modules: this one holds the predictor (its Numba kernel in :mod:`attrition.gas.kernels`), the
-stability check, :func:`init_gas` and :func:`gas_step`; the pressure solve and projection are in
-:mod:`attrition.gas.poisson`, the parameters, state and errors in :mod:`attrition.gas.state`,
-the flow rate, residual and momentum budget in :mod:`attrition.gas.diagnostics`.
+Modules: this one holds the step's driver (the predictor's Numba kernels in
+:mod:`attrition.gas.kernels` and :mod:`attrition.gas.step_kernels`), the stability check,
+:func:`init_gas` and :func:`gas_step`; the pressure solve and projection are in
+:mod:`attrition.gas.poisson` (kernels in :mod:`attrition.gas.pressure_kernels`), the
+parameters, state and errors in :mod:`attrition.gas.state`, the flow rate, residual and
+momentum budget in :mod:`attrition.gas.diagnostics`.
 """
 
 from __future__ import annotations
@@ -66,10 +71,10 @@ import math
 
 import numpy as np
 
-from attrition.gas.diagnostics import continuity_residual, superficial_velocity
+from attrition.gas import pressure_kernels, step_kernels
+from attrition.gas.diagnostics import superficial_velocity
 from attrition.gas.grid import PipeGrid
-from attrition.gas.kernels import momentum_rate
-from attrition.gas.poisson import GasModel, face_porosity, project
+from attrition.gas.poisson import GasModel, face_porosity, project, unconverged
 from attrition.gas.state import (
     GasStabilityError,
     GasState,
@@ -88,79 +93,26 @@ __all__ = ["gas_step", "init_gas", "stability_limits"]
 def _advecting_fluxes(ux, uy, uz, ex, ey, ez):
     """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
     control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside)."""
-    fx, fy, fz = ex * ux, ey * uy, ez * uz  # on the grid faces
-    shape = uz.shape
-    nx, ny, nz = shape
-    # u_x nodes (x-faces): the volume spans cells i - 1 and i
-    xx = np.zeros((nx + 2, ny, nz))
-    xx[1:-1] = 0.5 * (fx[:-1] + fx[1:])
-    xy = np.zeros((nx + 1, ny + 1, nz))
-    xy[1:-1] = 0.5 * (fy[:-1] + fy[1:])
-    xz = np.zeros((nx + 1, ny, nz))
-    xz[1:-1] = 0.5 * (fz[:-1] + fz[1:])
-    # u_y nodes (y-faces): cells j - 1 and j
-    yx = np.zeros((nx + 1, ny + 1, nz))
-    yx[:, 1:-1] = 0.5 * (fx[:, :-1] + fx[:, 1:])
-    yy = np.zeros((nx, ny + 2, nz))
-    yy[:, 1:-1] = 0.5 * (fy[:, :-1] + fy[:, 1:])
-    yz = np.zeros((nx, ny + 1, nz))
-    yz[:, 1:-1] = 0.5 * (fz[:, :-1] + fz[:, 1:])
-    # u_z nodes (z-faces): cells k - 1 and k, periodic
-    zx = 0.5 * (fx + np.roll(fx, 1, axis=2))
-    zy = 0.5 * (fy + np.roll(fy, 1, axis=2))
-    zz = 0.5 * (fz + np.roll(fz, 1, axis=2))
-    return (xx, xy, xz), (yx, yy, yz), (zx, zy, zz)
+    return step_kernels.advecting_fluxes(ux, uy, uz, ex, ey, ez)
 
 
-def _node_forces(source: np.ndarray):
-    nx, ny, nz, _ = source.shape
-    fx = np.zeros((nx + 1, ny, nz))
-    fx[1:-1] = 0.5 * (source[:-1, :, :, 0] + source[1:, :, :, 0])
-    fy = np.zeros((nx, ny + 1, nz))
-    fy[:, 1:-1] = 0.5 * (source[:, :-1, :, 1] + source[:, 1:, :, 1])
-    fz = 0.5 * (source[..., 2] + np.roll(source[..., 2], 1, axis=2))
-    return fx, fy, fz
+_NO_FORCE = np.zeros((1, 1, 1, 3))
 
 
-def _rates(
-    model: GasModel,
-    state: GasState,
-    force: np.ndarray | None,
-    faces_new: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
-    dt: float = 1.0,
-):
-    """((q* - q) / dt of u_x, u_y, u_z; CFL, viscous, combined rates) of the state, Eq. 16.
-
-    ``faces_new``: the face porosities at the end of the step (those of the state if omitted);
-    ``dt`` only scales the porosity change.
-    """
+def _predict(model: GasModel, state: GasState, eps_new: np.ndarray, force, dt: float):
+    """(u*_x, u*_y, u*_z, rates, faces): Eq. 16's predictor from ``state`` to the porosity
+    ``eps_new``, the largest CFL, viscous and combined rates (1/s) over the nodes and the face
+    porosities of ``eps_new``."""
     grid, params = model.grid, model.params
-    rho, nu = params.fluid_density, params.kinematic_viscosity
-    gx, gy, gz = params.gravity
-    ex, ey, ez = face_porosity(state.porosity)
-    nx_, ny_, nz_ = (ex, ey, ez) if faces_new is None else faces_new
-    fluxes = _advecting_fluxes(state.u_x, state.u_y, state.u_z, ex, ey, ez)
-    if force is None:
-        forces = (np.zeros_like(state.u_x), np.zeros_like(state.u_y), np.zeros_like(state.u_z))
-    else:
-        forces = _node_forces(force)
-    components = (
-        (state.u_x, grid.xface_fluid, grid.theta_x, ex, nx_, gx),
-        (state.u_y, grid.yface_fluid, grid.theta_y, ey, ny_, gy),
-        (state.u_z, grid.cell_fluid, grid.theta_z, ez, nz_, gz + state.pressure_gradient / rho),
-    )
-    out = []
-    worst = np.zeros(3)
-    rates = np.zeros(3)
-    for (q, fluid, theta, eps, eps_new, body), (fa, fb, fc), fq in zip(
-        components, fluxes, forces, strict=True
-    ):
-        dq = np.empty_like(q)
-        momentum_rate(q, fa, fb, fc, eps, eps_new, fluid, theta, grid.h, grid.hz, dt, nu, body,
-                      fq, rho, dq, rates)  # fmt: skip
-        worst = np.maximum(worst, rates)
-        out.append(dq)
-    return out, worst
+    rho = params.fluid_density
+    return step_kernels.predict(
+        state.u_x, state.u_y, state.u_z, state.porosity, eps_new,
+        _NO_FORCE if force is None else force, force is not None,
+        grid.xface_fluid, grid.yface_fluid, grid.cell_fluid,
+        grid.theta_x, grid.theta_y, grid.theta_z, grid.h, grid.hz, dt,
+        params.kinematic_viscosity, np.asarray(params.gravity, dtype=np.float64),
+        state.pressure_gradient / rho, rho,
+    )  # fmt: skip
 
 
 def _limits_from_rates(rates: np.ndarray) -> StabilityLimits:
@@ -170,8 +122,7 @@ def _limits_from_rates(rates: np.ndarray) -> StabilityLimits:
 
 def stability_limits(model: GasModel, state: GasState) -> StabilityLimits:
     """The explicit step's largest stable dt (s) for ``state``: CFL, viscous and together."""
-    _, rates = _rates(model, state, None)
-    return _limits_from_rates(rates)
+    return _limits_from_rates(_predict(model, state, state.porosity, None, 1.0)[3])
 
 
 def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) -> None:
@@ -189,21 +140,18 @@ def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) ->
 
 
 def _validate_porosity(grid: PipeGrid, porosity: np.ndarray, state: GasState) -> np.ndarray:
-    eps = np.array(porosity, dtype=np.float64)
+    eps = np.asarray(porosity, dtype=np.float64)
     if eps.shape != grid.shape:
         raise ValueError(f"porosity must have shape {grid.shape}, got {eps.shape}")
-    fluid = eps.ravel()[grid.fluid_cells]
-    bad = ~(np.isfinite(fluid) & (fluid > 0.0) & (fluid <= 1.0))
-    if np.any(bad):
-        first = int(grid.fluid_cells[np.flatnonzero(bad)[0]])
+    eps, bad, first = step_kernels.checked_porosity(eps, grid.cell_fluid)  # a copy, solid 1
+    if bad:
         where = np.unravel_index(first, grid.shape)
         raise PorosityError(
-            f"porosity outside (0, 1] in {int(bad.sum())} fluid cell(s), e.g. cell "
+            f"porosity outside (0, 1] in {bad} fluid cell(s), e.g. cell "
             f"{tuple(int(w) for w in where)}: {eps.ravel()[first]!r}; the state before the "
             "step is attached",
             state,
         )
-    eps[~grid.cell_fluid] = 1.0
     return eps
 
 
@@ -213,7 +161,7 @@ def _validate_source(grid: PipeGrid, source: np.ndarray | None) -> np.ndarray | 
     force = np.asarray(source, dtype=np.float64)
     if force.shape != (*grid.shape, 3):
         raise ValueError(f"source must have shape {(*grid.shape, 3)}, got {force.shape}")
-    if not np.all(np.isfinite(force)):
+    if not step_kernels.all_finite(force):
         raise ValueError("source must be finite")
     return force
 
@@ -270,51 +218,31 @@ def gas_step(
     eps_new = state.porosity if porosity is None else _validate_porosity(grid, porosity, state)
     force = _validate_source(grid, source)
 
-    faces = face_porosity(eps_new)
-    (dux, duy, duz), rates = _rates(model, state, force, faces, dt)
+    ux, uy, uz, rates, faces = _predict(model, state, eps_new, force, dt)
     _check_dt(model, dt, rates, state)
-    ux = state.u_x + dt * dux
-    uy = state.u_y + dt * duy
-    uz = state.u_z + dt * duz
-
-    change = None
-    if porosity is not None:
-        change = (eps_new - state.porosity) * grid.cell_weight / dt
-    phi, iterations = project(model, state, ux, uy, uz, faces, change)
-
-    # flow-rate controller: add alpha * P(e_z), the projected uniform axial flow
-    ez = faces[2]
-    ex_uz = np.where(grid.cell_fluid[:, :, None], 1.0, 0.0) * np.ones(grid.shape)
-    ex_ux, ex_uy = np.zeros_like(ux), np.zeros_like(uy)
-    column_uniform = bool(np.all(ez == ez[:, :, :1]))
-    psi = np.zeros(grid.shape)
-    more = 0
-    if not column_uniform:
-        psi, more = project(model, state, ex_ux, ex_uy, ex_uz, faces, None)
-    trial = GasState(ux, uy, uz, phi, eps_new, state.pressure_gradient)
-    unit = GasState(ex_ux, ex_uy, ex_uz, psi, eps_new, 0.0)
-    alpha = (params.superficial_velocity - superficial_velocity(grid, trial)) / (
-        superficial_velocity(grid, unit)
-    )
-    ux += alpha * ex_ux
-    uy += alpha * ex_uy
-    uz += alpha * ex_uz
-    delta_g = alpha * rho / dt
+    target = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
+    potential, alpha, iterations, status, residual, flow = pressure_kernels.project_step(
+        ux, uy, uz, state.porosity, eps_new, faces, porosity is not None, model.poisson.pattern,
+        model.poisson.spectral, grid.h, grid.hz, grid.cell_weight, dt,
+        params.pressure_rtol, params.pressure_maxiter, target,
+    )  # fmt: skip
+    if status != 0:
+        raise unconverged(params, iterations, state)
+    potential *= rho / dt
     new = GasState(
         u_x=ux,
         u_y=uy,
         u_z=uz,
-        pressure=(phi + alpha * psi) * rho / dt,
+        pressure=potential,
         porosity=eps_new,
-        pressure_gradient=state.pressure_gradient + delta_g,
+        pressure_gradient=state.pressure_gradient + alpha * rho / dt,
         time=state.time + dt,
         steps=state.steps + 1,
     )
-    residual = continuity_residual(grid, new, state.porosity if porosity is not None else None, dt)
     info = GasStepInfo(
-        continuity_residual=residual,
-        pressure_iterations=iterations + more,
-        superficial_velocity=superficial_velocity(grid, new),
+        continuity_residual=residual / (grid.h * grid.h),
+        pressure_iterations=iterations,
+        superficial_velocity=flow * grid.h * grid.h / grid.nz / grid.area,
         pressure_gradient=new.pressure_gradient,
         cfl_rate=float(rates[0]),
         viscous_rate=float(rates[1]),

@@ -1,0 +1,261 @@
+"""Numba kernels of the gas step's explicit part: Eqs. 15-16 of Lim & Wang (2005).
+
+Face porosities, the advecting volume fluxes ``eps u`` of the predictor's control volumes, the
+particle force at the velocity nodes, the predictor of Eq. 16 (three calls of
+:func:`attrition.gas.kernels.momentum_rate`), the divergence ``div(eps u)`` of Eq. 15, the
+gradient correction of the projection and the flow rate ``sum eps u_z`` of the controller
+(:mod:`attrition.gas.solver` holds the method). Each loop does, element by element, the
+arithmetic of the NumPy expressions it replaced, in the same order, so the face porosities,
+fluxes, node forces, the divergence and the gradient correction give the same bits as before;
+what changed arithmetic in the step: the momentum kernel (reciprocals of the wall arms taken
+once per column), the pressure solve of :mod:`attrition.gas.pressure_kernels` (same CG
+iterates, other rounding) and the sums of the flow rate (sequential, not pairwise).
+
+Array shapes: cells ``(nx, ny, nz)``, ``u_x`` nodes ``(nx + 1, ny, nz)``, ``u_y`` nodes
+``(nx, ny + 1, nz)``, ``u_z`` nodes as the cells; z periodic.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+from attrition.gas.kernels import momentum_rate
+
+__all__ = [
+    "advecting_fluxes",
+    "all_finite",
+    "checked_porosity",
+    "continuity_max",
+    "divergence_into",
+    "face_porosity",
+    "flow_sum",
+    "predict",
+    "subtract_gradient",
+]
+
+
+@numba.njit(cache=True)
+def face_porosity(eps: np.ndarray):
+    """Porosities (1) of the x-, y- and z-faces: means of the two cells (1 on the outer ring
+    of x- and y-faces)."""
+    nx, ny, nz = eps.shape
+    ex = np.ones((nx + 1, ny, nz))
+    ey = np.ones((nx, ny + 1, nz))
+    ez = np.empty((nx, ny, nz))
+    _pair_means(eps, ex, ey)
+    _roll_mean(eps, ez)
+    return ex, ey, ez
+
+
+@numba.njit(cache=True)
+def _roll_mean(f: np.ndarray, out: np.ndarray) -> None:
+    """``out = 0.5 * (f + np.roll(f, 1, axis=2))``: the mean with the node one back along the
+    periodic z."""
+    mx, my, nz = f.shape
+    for i in range(mx):
+        for j in range(my):
+            out[i, j, 0] = 0.5 * (f[i, j, 0] + f[i, j, nz - 1])
+            for k in range(1, nz):
+                out[i, j, k] = 0.5 * (f[i, j, k] + f[i, j, k - 1])
+
+
+@numba.njit(cache=True)
+def _pair_means(f: np.ndarray, xout: np.ndarray, yout: np.ndarray) -> None:
+    """``xout[1:-1] = 0.5 * (f[:-1] + f[1:])`` and ``yout[:, 1:-1] = 0.5 * (f[:, :-1] +
+    f[:, 1:])`` (the rest of ``xout``, ``yout`` left as it is)."""
+    mx, my, nz = f.shape
+    for i in range(1, mx):
+        for j in range(my):
+            for k in range(nz):
+                xout[i, j, k] = 0.5 * (f[i - 1, j, k] + f[i, j, k])
+    for i in range(mx):
+        for j in range(1, my):
+            for k in range(nz):
+                yout[i, j, k] = 0.5 * (f[i, j - 1, k] + f[i, j, k])
+
+
+@numba.njit(cache=True)
+def advecting_fluxes(ux, uy, uz, ex, ey, ez):
+    """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
+    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside).
+
+    ``(xx, xy, xz)`` of the u_x nodes (their volume spans cells i - 1 and i), ``(yx, yy, yz)``
+    of the u_y nodes (cells j - 1 and j), ``(zx, zy, zz)`` of the u_z nodes (cells k - 1 and
+    k, periodic)."""
+    nx, ny, nz = uz.shape
+    fx, fy, fz = ex * ux, ey * uy, ez * uz  # on the grid faces
+    xx, yx = np.zeros((nx + 2, ny, nz)), np.zeros((nx + 1, ny + 1, nz))
+    xy, yy = np.zeros((nx + 1, ny + 1, nz)), np.zeros((nx, ny + 2, nz))
+    xz, yz = np.zeros((nx + 1, ny, nz)), np.zeros((nx, ny + 1, nz))
+    _pair_means(fx, xx, yx)
+    _pair_means(fy, xy, yy)
+    _pair_means(fz, xz, yz)
+    zx, zy, zz = np.empty_like(fx), np.empty_like(fy), np.empty_like(fz)
+    _roll_mean(fx, zx)
+    _roll_mean(fy, zy)
+    _roll_mean(fz, zz)
+    return (xx, xy, xz), (yx, yy, yz), (zx, zy, zz)
+
+
+@numba.njit(cache=True)
+def _node_forces(source: np.ndarray):
+    """The particle force F (N/m^3) at the u_x, u_y, u_z nodes: means of the two cells."""
+    nx, ny, nz, _ = source.shape
+    fx = np.zeros((nx + 1, ny, nz))
+    fy = np.zeros((nx, ny + 1, nz))
+    fz = np.empty((nx, ny, nz))
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                if i > 0:
+                    fx[i, j, k] = 0.5 * (source[i - 1, j, k, 0] + source[i, j, k, 0])
+                if j > 0:
+                    fy[i, j, k] = 0.5 * (source[i, j - 1, k, 1] + source[i, j, k, 1])
+                km = k - 1 if k > 0 else nz - 1
+                fz[i, j, k] = 0.5 * (source[i, j, k, 2] + source[i, j, km, 2])
+    return fx, fy, fz
+
+
+@numba.njit(cache=True)
+def predict(
+    ux, uy, uz, eps, eps_new, force, has_force, xfluid, yfluid, cfluid,
+    theta_x, theta_y, theta_z, h, hz, dt, nu, gravity, body_z, rho,
+):  # fmt: skip
+    """Eq. 16's forward-Euler predictor: ``(u*_x, u*_y, u*_z, rates, faces)``.
+
+    ``eps``/``eps_new`` the cell porosity at the start/end of the step, ``force`` F (N/m^3,
+    ``[nx, ny, nz, 3]``, used when ``has_force``), masks and wall arms of the grid, ``gravity``
+    (m/s^2, 3), ``body_z`` the extra axial body force G / rho_f (m/s^2). ``rates`` (1/s): the
+    largest CFL, viscous and combined rates over the three components; ``faces`` the face
+    porosities of ``eps_new`` (:func:`face_porosity`).
+    """
+    ex, ey, ez = face_porosity(eps)
+    nex, ney, nez = face_porosity(eps_new)
+    fluxes = advecting_fluxes(ux, uy, uz, ex, ey, ez)
+    if has_force:
+        fx, fy, fz = _node_forces(force)
+    else:
+        fx, fy, fz = np.zeros_like(ux), np.zeros_like(uy), np.zeros_like(uz)
+    rates = np.zeros(3)
+    worst = np.zeros(3)
+    out = (np.empty_like(ux), np.empty_like(uy), np.empty_like(uz))
+    fa, fb, fc = fluxes[0]
+    momentum_rate(ux, fa, fb, fc, ex, nex, xfluid, theta_x, h, hz, dt, nu, gravity[0], fx,
+                  rho, out[0], rates)  # fmt: skip
+    worst = np.maximum(worst, rates)
+    fa, fb, fc = fluxes[1]
+    momentum_rate(uy, fa, fb, fc, ey, ney, yfluid, theta_y, h, hz, dt, nu, gravity[1], fy,
+                  rho, out[1], rates)  # fmt: skip
+    worst = np.maximum(worst, rates)
+    fa, fb, fc = fluxes[2]
+    momentum_rate(uz, fa, fb, fc, ez, nez, cfluid, theta_z, h, hz, dt, nu,
+                  gravity[2] + body_z, fz, rho, out[2], rates)  # fmt: skip
+    worst = np.maximum(worst, rates)
+    for q, dq in ((ux, out[0]), (uy, out[1]), (uz, out[2])):
+        qf, df = q.ravel(), dq.ravel()
+        for n in range(qf.size):
+            df[n] = qf[n] + dt * df[n]
+    return out[0], out[1], out[2], worst, (nex, ney, nez)
+
+
+@numba.njit(cache=True)
+def divergence_into(ux, uy, uz, ex, ey, ez, h, hz, out) -> None:
+    """``out`` = the net outflow of eps u from each cell (m^3/s), shape (nx, ny, nz)."""
+    nx, ny, nz = uz.shape
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                kp = k + 1 if k < nz - 1 else 0
+                out[i, j, k] = (
+                    (ex[i + 1, j, k] * ux[i + 1, j, k] - ex[i, j, k] * ux[i, j, k]) * h * hz
+                    + (ey[i, j + 1, k] * uy[i, j + 1, k] - ey[i, j, k] * uy[i, j, k]) * h * hz
+                    + (ez[i, j, kp] * uz[i, j, kp] - ez[i, j, k] * uz[i, j, k]) * h * h
+                )
+
+
+@numba.njit(cache=True)
+def subtract_gradient(ux, uy, uz, phi, cells, xpairs, ypairs, h, hz) -> None:
+    """``u -= grad phi`` on the fluid faces (in place).
+
+    ``phi[n2, nz]`` over the fluid cells (m^2/s), ``cells[n2, 2]`` their (i, j); ``xpairs``,
+    ``ypairs`` ``[n, 2]``: the cells (low, high) of each fluid x- and y-face column."""
+    nz = phi.shape[1]
+    for f in range(xpairs.shape[0]):
+        a, b = xpairs[f, 0], xpairs[f, 1]
+        i, j = cells[b, 0], cells[b, 1]
+        for k in range(nz):
+            ux[i, j, k] -= (phi[b, k] - phi[a, k]) / h
+    for f in range(ypairs.shape[0]):
+        a, b = ypairs[f, 0], ypairs[f, 1]
+        i, j = cells[b, 0], cells[b, 1]
+        for k in range(nz):
+            uy[i, j, k] -= (phi[b, k] - phi[a, k]) / h
+    for c in range(cells.shape[0]):
+        i, j = cells[c, 0], cells[c, 1]
+        for k in range(nz):
+            uz[i, j, k] -= (phi[c, k] - phi[c, k - 1 if k > 0 else nz - 1]) / hz
+
+
+@numba.njit(cache=True)
+def flow_sum(eps: np.ndarray, uz: np.ndarray) -> float:
+    """``sum ez u_z`` over all z-faces (m/s), ``ez`` the mean porosity of the two cells."""
+    nx, ny, nz = uz.shape
+    total = 0.0
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                ezk = 0.5 * (eps[i, j, k] + eps[i, j, k - 1 if k > 0 else nz - 1])
+                total += ezk * uz[i, j, k]
+    return total
+
+
+@numba.njit(cache=True)
+def continuity_max(ux, uy, uz, eps, previous, has_previous, weight, dt, cfluid, h, hz):
+    """``max |div(eps u) + (eps - previous) weight / dt|`` over the fluid cells (m^3/s); the
+    porosity change only when ``has_previous``."""
+    ex, ey, ez = face_porosity(eps)
+    div = np.empty(uz.shape)
+    divergence_into(ux, uy, uz, ex, ey, ez, h, hz, div)
+    nx, ny, nz = uz.shape
+    worst = 0.0
+    for i in range(nx):
+        for j in range(ny):
+            if not cfluid[i, j]:
+                continue
+            for k in range(nz):
+                d = div[i, j, k]
+                if has_previous:
+                    d = d + (eps[i, j, k] - previous[i, j, k]) * weight / dt
+                worst = max(worst, abs(d))
+    return worst
+
+
+@numba.njit(cache=True)
+def checked_porosity(eps: np.ndarray, cfluid: np.ndarray):
+    """``(copy of eps with 1 in the solid cells, number of fluid cells outside (0, 1] or not
+    finite, flat index of the first of them or -1)``."""
+    out = eps.copy()
+    nx, ny, nz = eps.shape
+    bad, first = 0, -1
+    for i in range(nx):
+        for j in range(ny):
+            for k in range(nz):
+                if not cfluid[i, j]:
+                    out[i, j, k] = 1.0
+                    continue
+                e = eps[i, j, k]
+                if not (np.isfinite(e) and e > 0.0 and e <= 1.0):
+                    if bad == 0:
+                        first = (i * ny + j) * nz + k
+                    bad += 1
+    return out, bad, first
+
+
+@numba.njit(cache=True)
+def all_finite(a: np.ndarray) -> bool:
+    """Whether every element of ``a`` is finite."""
+    for x in a.ravel():
+        if not np.isfinite(x):
+            return False
+    return True
