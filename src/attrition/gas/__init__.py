@@ -3,10 +3,12 @@
 :mod:`.grid` (the staggered grid and the circular wall), :mod:`.state` (parameters, state,
 errors), :mod:`.solver` (init and step, Eq. 16's predictor), :mod:`.poisson` (the pressure
 projection onto Eq. 15), :mod:`.diagnostics` (flow rate, residual, momentum budget),
-:mod:`.kernels` (the Numba momentum kernel), :mod:`.drag` (the Di Felice drag, Eqs. 10-14),
-:mod:`.coupling` and :mod:`.coupling_kernels` (porosity, reaction, drag on the particles),
-:mod:`.io` (the state as netCDF variables, for exact restarts), :mod:`.benchmark` (Poiseuille
-verification and timing).
+:mod:`.kernels` (the Numba momentum kernel), :mod:`.step_kernels` (the rest of the step in
+Numba: face porosities and fluxes, divergence, correction, checks), :mod:`.pressure_kernels`
+(the compiled pressure solve: matrix-free operator, exact porosity-1 preconditioner, CG),
+:mod:`.drag` (the Di Felice drag, Eqs. 10-14), :mod:`.coupling` and :mod:`.coupling_kernels`
+(porosity, reaction, drag on the particles), :mod:`.io` (the state as netCDF variables, for
+exact restarts), :mod:`.benchmark` (Poiseuille verification and timing).
 """
 
 from attrition.gas.diagnostics import (
