@@ -130,8 +130,9 @@ bend:
   chunk_interval: 1.0e-3
   gas_time_step: 2.0e-4
   overlap_limit: 0.9
-  impacts: walls
-  pair_comparison: first_seed
+  impacts: walls_and_particles
+  comparison_impacts: walls
+  comparison_seeds: first_seed
   fragments: fines
   pieces:
     min_diameter: 5.0e-4
@@ -145,8 +146,12 @@ bend:
     speed_max: 20.0
     bins: 40
   fit:
-    models: [diffusion, gwyn, first-order]
+    models: [diffusion, gwyn, first-order, free-plateau]
     confidence: 0.95
     profile_threshold: 0.25
+    rise_fraction: 0.9
+    short_time_fraction: 0.5
+    sieve_size: 0.5
+    snapshot_times: [0.01, 0.05, 0.5]
   figures:
     dpi: 150

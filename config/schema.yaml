@@ -632,8 +632,8 @@ properties:
     type: object
     additionalProperties: false
     required: [duration, record_interval, chunk_interval, gas_time_step, overlap_limit, impacts,
-               pair_comparison, fragments, pieces, ghadiri, near_wall_distance, histogram, fit,
-               figures]
+               comparison_impacts, comparison_seeds, fragments, pieces, ghadiri,
+               near_wall_distance, histogram, fit, figures]
     properties:
       duration:
         description: >-
@@ -668,17 +668,25 @@ properties:
         maximum: 1
       impacts:
         description: >-
-          Which impacts attrite particles: walls (every particle-wall impact, the imposed wall
-          and the pipe, as in the paper's bend), top_wall (the imposed wall only) or
-          walls_and_particles (particle-particle impacts too, each striking both particles at
-          their relative normal approach speed).
+          Which impacts attrite particles: walls_and_particles (the default: particle-wall and
+          particle-particle impacts, each pair impact striking both particles at their relative
+          normal approach speed, as the paper's text says: Ghadiri's model applied "based on
+          inter-particle or particle-wall impact velocities"), walls (every particle-wall
+          impact, the imposed wall and the pipe) or top_wall (the imposed wall only). Wall
+          impacts alone give D 100-1500 times below the paper's; counting pair impacts too
+          brings D within a factor of a few of it.
         enum: [walls, top_wall, walls_and_particles]
-      pair_comparison:
+      comparison_impacts:
         description: >-
-          Bend developed states once more counting particle-particle impacts too (impacts =
-          walls_and_particles; files results/bend/bend_e{e}_s{seed}_pairs.nc), to show what the
-          choice of impacts does to D: none, first_seed (of each restitution coefficient; the
-          default, keeping the pipeline under 15 minutes) or all_seeds (adds about 90 s).
+          The impacts counted by the comparison bends (files
+          results/bend/bend_e{e}_s{seed}{variant}.nc with variant _walls, _topwall or _pairs
+          for walls, top_wall, walls_and_particles), which show what the choice of impacts does
+          to D. Must differ from impacts.
+        enum: [walls, top_wall, walls_and_particles]
+      comparison_seeds:
+        description: >-
+          Which developed states are bent again with comparison_impacts: none, first_seed (of
+          each restitution coefficient; the default) or all_seeds (doubles the bends).
         enum: [none, first_seed, all_seeds]
       fragments:
         description: >-
@@ -749,14 +757,52 @@ properties:
           Fits of W'(t) of every bend run (attrition.fitting, as for the literature series).
         type: object
         additionalProperties: false
-        required: [models, confidence, profile_threshold]
+        required: [models, confidence, profile_threshold, rise_fraction, short_time_fraction,
+                   sieve_size, snapshot_times]
         properties:
           models:
-            description: Models fitted (diffusion is Eq. 3, whose D is compared with the paper).
+            description: >-
+              Models fitted to each whole run (diffusion is Eq. 3, whose D is compared with the
+              paper; free-plateau is Eq. 3's shape with a free extent, W' = 2 plateau
+              W'_Eq3(D_free t)).
             type: array
             minItems: 1
-            items: {enum: [diffusion, gwyn, first-order]}
+            items: {enum: [diffusion, gwyn, first-order, free-plateau]}
             contains: {const: diffusion}
+          rise_fraction:
+            description: >-
+              The headline D (D_rise) is Eq. 3 fitted up to the time a run's W' first reaches this
+              fraction of its final value: a window the curve itself defines. Every bend curve
+              rises within 0.02-0.15 s and is then flat far below Eq. 3's plateau of 1/2, so a fit
+              over the whole run gives a D that depends on the run's length (D falls about
+              16-fold as the window grows from 0.02 to 0.5 s).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+          short_time_fraction:
+            description: >-
+              D_short_time is W' = 2 sqrt(D t / pi), Eq. 3's exact short-time limit, fitted up to
+              the time W' first reaches this fraction of its final value (the initial t^1/2
+              regime).
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+          sieve_size:
+            description: >-
+              x_s = d / d_o of the sieve of the third reading of W' (the mass below it, as a
+              shear-cell experiment weighs). 0.5: every chip of Eq. 19 in these runs is smaller
+              (x = 0.18-0.45) and every chipped mother larger (x >= 0.87), so the sieve reading
+              equals the fines reading; a sieve above 0.87 would start to count mothers.
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+          snapshot_times:
+            description: >-
+              Times since the wall (s) at which each run's simulated size distribution W(x, t)
+              is compared with Eq. 2 (NaN past a run's end).
+            type: array
+            minItems: 1
+            items: {type: number, minimum: 0}
           confidence:
             description: Confidence level of the intervals.
             type: number

@@ -1,5 +1,7 @@
 """Bend settings: read from the config, checked at the door, and what each impacts choice counts."""
 
+import dataclasses
+
 import pytest
 from bend_scenes import settings, small_config
 
@@ -20,10 +22,17 @@ def test_unknown_choices_are_refused_with_the_choices():
         bend_run.check_settings(settings(fragmentation_speed=3.0))
 
 
+def test_comparison_impacts_must_be_known():
+    read = section(small_config(), "bend", BendSettings)
+    with pytest.raises(ValueError, match="comparison_impacts must be one of"):
+        bend_run.check_settings(dataclasses.replace(read, comparison_impacts="floor"))
+
+
 def test_config_section_reads_into_settings():
     read = section(small_config(), "bend", BendSettings)
     bend_run.check_settings(read)
-    assert read.impacts == "walls" and read.fragments == "fines"
+    assert read.impacts == "walls_and_particles" and read.fragments == "fines"
+    assert read.comparison_impacts == "walls" and read.comparison_seeds == "first_seed"
     assert read.ghadiri.chipping_speed == 4.0 and read.ghadiri.fragmentation_speed == 13.0
     assert read.pieces.min_diameter == 5e-4 and read.pieces.growth_time == 5e-3
 

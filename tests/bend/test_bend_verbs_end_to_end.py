@@ -25,23 +25,23 @@ def outputs(tmp_path_factory):
     bent = where / "bend_e0.3_s1.nc"
     assert main(["bend", "--developed", str(developed), "--settings", settings,
                  "--out", str(bent)]) == 0  # fmt: skip
-    paired = where / "bend_e0.3_s1_pairs.nc"
-    config["bend"]["impacts"] = "walls_and_particles"
+    walls = where / "bend_e0.3_s1_walls.nc"
+    config["bend"]["impacts"] = config["bend"]["comparison_impacts"]
     assert main(["bend", "--developed", str(developed), "--settings", json.dumps(config),
-                 "--variant", "_pairs", "--out", str(paired)]) == 0  # fmt: skip
+                 "--variant", "_walls", "--out", str(walls)]) == 0  # fmt: skip
     fits = where / "bend_fits.nc"
     fit = {"bend": {"fit": {**config["bend"]["fit"], "models": ["diffusion", "gwyn"]}}}
-    assert main(["fit-bend", str(bent), str(paired), "--settings", json.dumps(fit),
+    assert main(["fit-bend", str(bent), str(walls), "--settings", json.dumps(fit),
                  "--out", str(fits)]) == 0  # fmt: skip
     figure = where / "fig3.png"
     dpi = json.dumps({"bend": {"figures": {"dpi": DPI}}})
     assert main(["plot-bend", "fig3", str(fits), "--settings", dpi, "--out", str(figure)]) == 0
-    return read_dataset(bent), read_dataset(fits), figure, read_dataset(paired)
+    return read_dataset(bent), read_dataset(fits), figure, read_dataset(walls)
 
 
 def test_bend_file_says_what_it_holds(outputs):
     run, _, _, _ = outputs
-    assert run.attrs["impacts_counted"] == "walls"
+    assert run.attrs["impacts_counted"] == "walls_and_particles"  # the paper's, by default
     assert run.attrs["fragments_mode"] == "fines"
     assert "initial mass" in run.attrs["attrited_fraction_definition"]
     assert run.time.values[0] == 0.0
@@ -65,16 +65,19 @@ def test_fits_hold_D_or_say_they_failed(outputs, drawn_png):
     drawn_png(figure, width_in=width, height_in=height, dpi=DPI)  # the dpi of the settings
 
 
-def test_pair_run_counts_particle_impacts_and_the_fits_keep_it_apart(outputs):
-    run, fits, _, paired = outputs
-    assert paired.attrs["impacts_counted"] == "walls_and_particles"
-    assert paired.attrs["variant"] == "_pairs"
-    assert int(paired.sel(target="particle").impacts_logged) > 0
-    assert int(run.sel(target="particle").impacts_logged) == 0  # not logged when not counted
-    w = paired.attrited_fraction.values
+def test_wall_comparison_counts_no_particle_impacts_and_the_fits_keep_it_apart(outputs):
+    run, fits, _, walls = outputs
+    assert walls.attrs["impacts_counted"] == "walls"
+    assert walls.attrs["variant"] == "_walls"
+    assert int(run.sel(target="particle").impacts_logged) > 0
+    assert int(walls.sel(target="particle").impacts_logged) == 0  # not logged when not counted
+    w = walls.attrited_fraction.values
     assert np.all(np.diff(w) >= 0) and np.all(w <= 1)
-    assert list(fits.run_variant.values) == ["", "_pairs"]
+    assert list(fits.run_variant.values) == ["", "_walls"]
+    assert fits.attrs["impacts_counted"] == "walls_and_particles"
+    assert fits.attrs["comparison_impacts"] == "walls"
     row = fits.sel(restitution=0.3)
-    assert int(row.seeds) == 1 and int(row.pair_seeds) == 1
-    D_pair = float(fits.value.sel(parameter="D").values[1])
-    assert float(row.D_pairs) == D_pair or (np.isnan(D_pair) and np.isnan(float(row.D_pairs)))
+    assert int(row.seeds) == 1 and int(row.comparison_seeds) == 1
+    for name, D in (("D", fits.value.sel(parameter="D").values[1]), ("D_rise", fits.D_rise[1])):
+        D, summary = float(D), float(row[f"{name}_comparison"])
+        assert summary == D or (np.isnan(D) and np.isnan(summary))

@@ -21,4 +21,7 @@ def test_no_attrition_gives_a_failed_fit_not_a_number():
     assert "did not converge" in str(fits.message.sel(model="diffusion").values[0])
     row = fits.sel(restitution=0.06)
     assert np.isnan(float(row.D_mean)) and int(row.seeds_fitted) == 0 and int(row.seeds) == 1
+    for name in ("D_rise", "D_short_time"):  # the window-free estimates fail too, and say why
+        assert np.isnan(fits[name].values[0]) and np.isnan(float(row[f"{name}_mean"]))
+        assert "never rises" in str(fits[f"{name}_message"].values[0])
     assert float(row.paper_D) == 8.74e-3

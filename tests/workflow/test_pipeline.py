@@ -24,7 +24,7 @@ import yaml
 from attrition import cli
 from attrition.cli.common import section_from_args, settings_from_args
 from attrition.io.netcdf import read_dataset
-from attrition.io.settings import FigureSettings, FitSettings
+from attrition.io.settings import BendFitSettings, FigureSettings
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -143,7 +143,7 @@ out.parent.mkdir(parents=True, exist_ok=True)
 out.write_text("stand-in\\n")
 """
 
-# Small enough to stay quick, large enough for every kind of bend (seed ensemble, _halfdt, _pairs).
+# Small enough to stay quick, large enough for every kind of bend (seed ensemble, _halfdt, _walls).
 RULES_CONFIG = {"conveying": {"restitutions": [0.3, 0.4], "seeds": [1, 2]}}
 
 # What each verb receives as --settings: the config at these dotted paths, less these.
@@ -160,7 +160,13 @@ SETTINGS = {
     "coupled-benchmark": (["dem.scene", "gas", "conveying.benchmark"], ["gas.benchmark"]),
     "bend": (
         ["dem.scene", "gas", "bend"],
-        ["gas.benchmark", "bend.fit", "bend.figures", "bend.pair_comparison"],
+        [
+            "gas.benchmark",
+            "bend.fit",
+            "bend.figures",
+            "bend.comparison_impacts",
+            "bend.comparison_seeds",
+        ],
     ),
     "fit-bend": (["bend.fit"], []),
     "plot-bend": (["bend.figures"], []),
@@ -216,7 +222,7 @@ def test_the_rules_call_every_verb(calls):
     assert set(calls) == set(SETTINGS) | VERBS_WITHOUT_SETTINGS
     assert len(calls["develop"]) == 4
     variants = sorted(c[c.index("--variant") + 1] for c in calls["bend"])
-    assert variants == ["", "", "", "", "_halfdt", "_halfdt", "_pairs", "_pairs"]
+    assert variants == ["", "", "", "", "_halfdt", "_halfdt", "_walls", "_walls"]
 
 
 @pytest.mark.parametrize("verb", sorted(SETTINGS))
@@ -226,14 +232,17 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
     expected = expected_settings(config, paths, without)
     for arguments in calls[verb]:
         given = json.loads(arguments[arguments.index("--settings") + 1])
-        if verb == "bend" and arguments[arguments.index("--variant") + 1] == "_pairs":
-            assert given["bend"].pop("impacts") == "walls_and_particles"
+        if verb == "bend" and arguments[arguments.index("--variant") + 1] == "_walls":
+            assert given["bend"].pop("impacts") == config["bend"]["comparison_impacts"]
             given["bend"]["impacts"] = config["bend"]["impacts"]
         assert given == expected
 
 
 # Verbs that depend on one section only, and read just that one (section_from_args).
-ONE_SECTION = {"fit-bend": ("bend.fit", FitSettings), "plot-bend": ("bend.figures", FigureSettings)}
+ONE_SECTION = {
+    "fit-bend": ("bend.fit", BendFitSettings),
+    "plot-bend": ("bend.figures", FigureSettings),
+}
 
 
 @pytest.mark.parametrize("verb", sorted(set(SETTINGS) | VERBS_WITHOUT_SETTINGS))
@@ -270,7 +279,7 @@ def test_every_simulation_and_timing_rule_writes_a_benchmark_file(rules_project)
         "literature_fit.tsv",
         "fit_bend.tsv",
         "develop/e0.3_s1.tsv",
-        "bend/e0.4_s1_pairs.tsv",
+        "bend/e0.4_s1_walls.tsv",
     ):
         assert (benchmarks / name).is_file(), name
 
@@ -279,7 +288,8 @@ def test_second_run_of_the_rules_does_nothing(rules_project):
     assert jobs(snakemake(rules_project, "--dry-run")) == {}
 
 
-BEND_AND_AFTER = {"bend", "fit_bend", "bend_fig3", "bend_gwyn_comparison_all"}
+BEND_FIGURES = {"bend_fig3", "bend_size_distribution", "bend_gwyn_comparison_all"}
+BEND_AND_AFTER = {"bend", "fit_bend", *BEND_FIGURES}
 LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_comparison"}
 # (the bend's Gwyn figure also draws the literature fits)
 
@@ -320,9 +330,10 @@ LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_com
         ("conveying.development.duration", 4.0, {"develop", *BEND_AND_AFTER}),
         ("conveying.benchmark.cost_duration", 0.1, {"coupled_benchmark"}),
         ("bend.duration", 0.4, BEND_AND_AFTER),
-        ("bend.impacts", "walls_and_particles", BEND_AND_AFTER),
-        ("bend.fit.confidence", 0.9, {"fit_bend", "bend_fig3", "bend_gwyn_comparison_all"}),
-        ("bend.figures.dpi", 100, {"bend_fig3", "bend_gwyn_comparison_all"}),
+        ("bend.impacts", "top_wall", BEND_AND_AFTER),
+        ("bend.fit.confidence", 0.9, {"fit_bend", *BEND_FIGURES}),
+        ("bend.fit.sieve_size", 0.7, {"fit_bend", *BEND_FIGURES}),
+        ("bend.figures.dpi", 100, BEND_FIGURES),
     ],
 )
 def test_changing_a_key_reruns_exactly_the_rules_that_pass_it(rules_project, key, value, rerun):
@@ -337,13 +348,33 @@ def test_changing_a_key_reruns_exactly_the_rules_that_pass_it(rules_project, key
     assert set(jobs(snakemake(rules_project, "--dry-run", "--configfile", str(changed)))) == rerun
 
 
-def test_more_pair_bends_add_bends_and_rerun_none_of_the_others(rules_project):
+def test_more_comparison_bends_add_bends_and_rerun_none_of_the_others(rules_project):
     config = merged(shipped_config(), RULES_CONFIG)
-    config["bend"]["pair_comparison"] = "all_seeds"
+    config["bend"]["comparison_seeds"] = "all_seeds"
     changed = rules_project / "changed.yaml"
     changed.write_text(yaml.safe_dump(config))
     result = snakemake(rules_project, "--dry-run", "--configfile", str(changed))
-    assert jobs(result) == {"bend": 2, "fit_bend": 1, "bend_fig3": 1, "bend_gwyn_comparison_all": 1}
+    assert jobs(result) == {"bend": 2, "fit_bend": 1, **dict.fromkeys(BEND_FIGURES, 1)}
+
+
+def test_other_comparison_impacts_bend_new_files_and_keep_the_ensemble(rules_project):
+    config = merged(shipped_config(), RULES_CONFIG)
+    config["bend"]["comparison_impacts"] = "top_wall"
+    changed = rules_project / "changed.yaml"
+    changed.write_text(yaml.safe_dump(config))
+    result = snakemake(rules_project, "--dry-run", "--configfile", str(changed))
+    assert jobs(result) == {"bend": 2, "fit_bend": 1, **dict.fromkeys(BEND_FIGURES, 1)}
+    assert "bend_e0.3_s1_topwall.nc" in result.stdout
+
+
+def test_comparison_impacts_equal_to_the_ensemble_s_are_refused(rules_project):
+    config = merged(shipped_config(), RULES_CONFIG)
+    config["bend"]["comparison_impacts"] = config["bend"]["impacts"]
+    changed = rules_project / "changed.yaml"
+    changed.write_text(yaml.safe_dump(config))
+    result = snakemake(rules_project, "--dry-run", "--configfile", str(changed))
+    assert result.returncode != 0
+    assert "bend.comparison_impacts" in result.stdout + result.stderr
 
 
 # --- the real pipeline, end to end, at a tiny size ---------------------------------------------
@@ -384,6 +415,10 @@ def test_bend_stage_builds_its_fits_and_figures(project):
     assert read_dataset(project / "results/bend/bend_e0.3_s1.nc").attrs["variant"] == ""
     assert (project / "results/fits/bend.nc").is_file()
     assert (project / "results/figures/fig3.png").is_file()
+    assert (project / "results/figures/bend_size_distribution.png").is_file()
+    fits = read_dataset(project / "results/fits/bend.nc")
+    assert fits.attrs["headline_D"].startswith("D_rise")
+    assert list(fits.reading.values) == ["fines", "mean_size", "sieve"]
 
 
 def test_second_run_does_nothing(project):

@@ -6,7 +6,7 @@ include: "bend_inputs.smk"
 
 
 # A bend depends on the scene and gas it continues and on the bend section less its fit and
-# figure keys (and pair_comparison, which only chooses which bends run): changing a bend
+# figure keys (and comparison_impacts and comparison_seeds, which only choose which bends run): changing a bend
 # parameter reruns the bends and what follows, never the development.
 rule bend:
     input:
@@ -28,7 +28,8 @@ rule bend:
                 "gas.benchmark",
                 "bend.fit",
                 "bend.figures",
-                "bend.pair_comparison",
+                "bend.comparison_impacts",
+                "bend.comparison_seeds",
             ],
             overrides=bend_variant_settings,
         ),
@@ -70,6 +71,22 @@ rule bend_fig3:
         settings=config_settings("bend.figures"),
     shell:
         "attrition plot-bend fig3 {input.fits} --settings '{params.settings}' "
+        "--out {output.png} > {log} 2>&1"
+
+
+rule bend_size_distribution:
+    input:
+        fits=rules.fit_bend.output.nc,
+    output:
+        png="results/figures/bend_size_distribution.png",
+    log:
+        "results/logs/bend/size_distribution.log",
+    conda:
+        "../envs/attrition.yaml"
+    params:
+        settings=config_settings("bend.figures"),
+    shell:
+        "attrition plot-bend size-distribution {input.fits} --settings '{params.settings}' "
         "--out {output.png} > {log} 2>&1"
 
 

@@ -1,7 +1,9 @@
 # Named input functions of the bend stage (functions only; rules in bend.smk). One bend per
 # developed state of the conveying stage (conveying_runs in conveying_inputs.smk), and, with
 # conveying.half_time_step, the first seed's developed state bent again at half the DEM step;
-# with bend.pair_comparison, bent again counting particle-particle impacts too (first seed or all).
+# with bend.comparison_seeds, bent again counting bend.comparison_impacts (first seed or all).
+
+from attrition.bend.variants import COMPARISON_VARIANTS
 
 
 def _bend_file(e, seed, variant=""):
@@ -10,18 +12,26 @@ def _bend_file(e, seed, variant=""):
 
 def bend_files(wildcards):
     """Every bend run: results/bend/bend_e{e}_s{seed}{variant}.nc (variant '', '_halfdt', or
-    '_pairs': with particle-particle impacts counted too, per bend.pair_comparison)."""
+    that of bend.comparison_impacts for the bends of bend.comparison_seeds)."""
     files = [_bend_file(e, seed) for e, seed in conveying_runs()]
     restitutions = config["conveying"]["restitutions"]
     seeds = config["conveying"]["seeds"]
     if config["conveying"]["half_time_step"]:
         files += [_bend_file(e, seeds[0], "_halfdt") for e in restitutions]
-    pairs = config["bend"]["pair_comparison"]
-    if pairs != "none":
+    which = config["bend"]["comparison_seeds"]
+    if which != "none":
+        compared = config["bend"]["comparison_impacts"]
+        if compared == config["bend"]["impacts"]:
+            raise ValueError(
+                f"config bend.comparison_impacts = {compared!r} equals bend.impacts: the "
+                "comparison bends would repeat the ensemble (choose other impacts, or "
+                "comparison_seeds: none)"
+            )
+        variant = COMPARISON_VARIANTS[compared]
         files += [
-            _bend_file(e, seed, "_pairs")
+            _bend_file(e, seed, variant)
             for e in restitutions
-            for seed in (seeds if pairs == "all_seeds" else seeds[:1])
+            for seed in (seeds if which == "all_seeds" else seeds[:1])
         ]
     return files
 
@@ -33,17 +43,20 @@ def bend_time_step(wildcards):
 
 
 def bend_variant_settings(wildcards):
-    """What a variant changes in the bend settings: _pairs counts particle-particle impacts."""
-    if wildcards.variant == "_pairs":
-        return {"bend.impacts": "walls_and_particles"}
+    """What a variant changes in the bend settings: a comparison variant counts
+    bend.comparison_impacts."""
+    for impacts, variant in COMPARISON_VARIANTS.items():
+        if wildcards.variant == variant:
+            return {"bend.impacts": impacts}
     return {}
 
 
 def bend_targets(wildcards):
-    """Results of the bend stage: every bend run, the fits of D and the two figures."""
+    """Results of the bend stage: every bend run, the fits of D and the three figures."""
     return [
         *bend_files(wildcards),
         rules.fit_bend.output.nc,
         rules.bend_fig3.output.png,
+        rules.bend_size_distribution.output.png,
         rules.bend_gwyn_comparison_all.output.png,
     ]

@@ -5,6 +5,8 @@ import json
 
 from snakemake.utils import validate
 
+from attrition.bend.variants import VARIANTS
+
 validate(config, schema="../../config/schema.yaml")
 
 # The model stage's studies: one rule each (model.smk), named as the study, and one figure each.
@@ -14,7 +16,7 @@ MODEL_STUDIES = ["series_benchmark", "pde_verification", "model_limits"]
 wildcard_constraints:
     e=r"[0-9.]+",
     seed=r"[0-9]+",
-    variant="|_halfdt|_pairs",
+    variant="|".join(VARIANTS),
     series="[a-z0-9_]+",
     study="|".join(MODEL_STUDIES),
 

@@ -36,14 +36,16 @@ class FinesTally:
     """Running record of the pieces that impacts have broken off.
 
     ``diameter`` (m) and ``alive`` are the particles' current state, updated in place by
-    :meth:`apply`; the lists grow by one entry per piece (the piece count is kept, so a
-    fragmentation into 27 equal pieces is one row with ``count = 27``).
+    :meth:`apply` (``initial_diameter`` keeps the diameters at the start); the lists grow by
+    one entry per piece (the piece count is kept, so a fragmentation into 27 equal pieces is one
+    row with ``count = 27``).
     """
 
     diameter: NDArray[np.float64]
     density: float
     parameters: breakage.GhadiriParameters
     alive: NDArray[np.bool_] = field(init=False)
+    initial_diameter: NDArray[np.float64] = field(init=False)
     initial_mass: float = field(init=False)
     time: list[float] = field(default_factory=list)
     parent: list[int] = field(default_factory=list)
@@ -60,6 +62,7 @@ class FinesTally:
         if self.diameter.ndim != 1 or (self.diameter <= 0).any():
             raise ValueError("diameter must be a 1-D array of positive particle diameters (m)")
         self.alive = np.ones(self.diameter.size, dtype=bool)
+        self.initial_diameter = self.diameter.copy()
         self.initial_mass = float(breakage.sphere_mass(self.diameter, self.density).sum())
 
     def apply(self, time: ArrayLike, particle: ArrayLike, speed: ArrayLike) -> NDArray[np.intp]:

@@ -70,6 +70,12 @@ def bend_dataset(
     ds["final_diameter"] = variable(
         "particle", 2.0 * final.radius, "m", "diameter of each particle in the flow at the end"
     )
+    ds["initial_diameter"] = variable(
+        "initial_particle",
+        tally.initial_diameter,
+        "m",
+        "diameter of each particle when the wall was imposed (index = piece_parent)",
+    )
     ds["final_speed"] = variable(
         "particle",
         np.linalg.norm(final.velocity, axis=1),

@@ -13,11 +13,13 @@ simulated by the imposition of a wall at the upper end of the vertical pipe". He
   a wall" for particles), so the gas keeps driving the particles into it.
 * **Impacts** (Eqs. 19-20, :mod:`attrition.bend.breakage`). The engine logs every contact at its
   first step with its normal approach speed (:class:`attrition.dem.engine.ImpactLog`); which
-  contacts count is ``bend.impacts``: ``"walls"`` (every particle-wall impact: the imposed top wall
-  and the pipe's cylinder, the default, as in the paper's "collision and attrition at the wall"),
-  ``"top_wall"`` (the imposed wall only) or ``"walls_and_particles"`` (particle-particle impacts
-  too: each strikes both particles at their relative normal approach speed,
-  :data:`attrition.bend.output.PAIR_IMPACT_SPEED`). Nothing happens below ``chipping_speed``
+  contacts count is ``bend.impacts``: ``"walls_and_particles"`` (the default: particle-wall and
+  particle-particle impacts, as the paper's Ghadiri model "based on inter-particle or
+  particle-wall impact velocities"; each pair impact strikes both particles at their relative
+  normal approach speed, :data:`attrition.bend.output.PAIR_IMPACT_SPEED`), ``"walls"`` (every
+  particle-wall impact: the imposed top wall and the pipe's cylinder) or ``"top_wall"`` (the
+  imposed wall only). Comparison bends count ``bend.comparison_impacts``
+  (:data:`COMPARISON_VARIANTS`). Nothing happens below ``chipping_speed``
   (4 m/s), one chip of the Eq. 19 size leaves the particle up to ``fragmentation_speed``
   (13 m/s), above it the particle fragments into pieces of the Eq. 20 size
   (:class:`attrition.bend.fragments.FinesTally`).
@@ -68,6 +70,7 @@ from attrition.bend.state import (
     record_row,
     start_run,
 )
+from attrition.bend.variants import COMPARISON_VARIANTS, IMPACT_CHOICES, VARIANTS
 from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_from_dataset
 from attrition.conveying.development import DEVELOPMENT_EQUATIONS, coupled_scene
@@ -78,6 +81,7 @@ from attrition.io.settings import BendSettings, DemSceneSettings, GasSettings
 
 __all__ = [
     "BEND_EQUATIONS",
+    "COMPARISON_VARIANTS",
     "FRAGMENT_MODES",
     "IMPACT_CHOICES",
     "PAPER_D",
@@ -97,11 +101,6 @@ __all__ = [
 #: Attrition diffusivities of Fig. 3 of Lim & Wang (2005), 1/s, by coefficient of restitution.
 PAPER_D: Final = {0.06: 8.74e-3, 0.3: 1.22e-2, 0.4: 0.128}
 
-#: labels of bend runs: the seed ensemble (''), the first seed at half the DEM time step, and
-#: the first seed counting particle-particle impacts too (impacts = walls_and_particles)
-VARIANTS: Final = ("", "_halfdt", "_pairs")
-
-IMPACT_CHOICES: Final = ("walls", "top_wall", "walls_and_particles")
 FRAGMENT_MODES: Final = ("fines", "particles")
 
 BEND_EQUATIONS = (
@@ -126,6 +125,9 @@ def check_settings(settings: BendSettings) -> None:
     the field and its value)."""
     if settings.impacts not in IMPACT_CHOICES:
         raise ValueError(f"impacts must be one of {IMPACT_CHOICES}, got {settings.impacts!r}")
+    compared = settings.comparison_impacts
+    if compared is not None and compared not in IMPACT_CHOICES:
+        raise ValueError(f"comparison_impacts must be one of {IMPACT_CHOICES}, got {compared!r}")
     if settings.fragments not in FRAGMENT_MODES:
         raise ValueError(f"fragments must be one of {FRAGMENT_MODES}, got {settings.fragments!r}")
     for name, value in (

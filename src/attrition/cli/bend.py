@@ -26,9 +26,9 @@ from attrition.cli.common import (
     section_from_args,
     settings_from_args,
 )
-from attrition.fitting.models import MODEL_NAMES
+from attrition.fitting.models import MODEL_EQUATIONS, MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import FigureSettings
+from attrition.io.settings import BendFitSettings, FigureSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
@@ -80,22 +80,25 @@ def _bend(args: argparse.Namespace) -> int:
 
 
 def fit_table(fits) -> str:
-    """A plain-text table: D per restitution beside the paper's, and each run's fit."""
+    """A plain-text table: D per restitution beside the paper's (the headline D_rise, then the
+    short-time, full-run and free-plateau estimates), and each run's fits."""
+    estimates = [n for n in ("D_rise", "D_short_time", "D", "D_free") if f"{n}_mean" in fits]
     lines = [
-        f"{'e':>5} {'D mean (1/s)':>13} {'seed std':>10} {'fitted':>7} {'half-dt change':>15} "
-        f"{'paper D':>9} {'ratio':>8} {'W_end mean':>11} {'D pairs too':>12} {'pairs std':>10} "
-        f"{'W_end pairs':>12}"
+        f"{'e':>5} {'paper D':>9} "
+        + " ".join(f"{name + ' mean':>17} {'seed std':>9}" for name in estimates)
+        + f" {'D_rise comparison':>18} {'W_end mean':>11} {'D_rise half-dt change':>22}"
     ]
     for k, e in enumerate(fits.restitution.values):
         row = fits.isel(restitution=k)
         lines.append(
-            f"{e:>5g} {float(row.D_mean):>13.4g} {float(row.D_seed_std):>10.3g} "
-            f"{int(row.seeds_fitted)}/{int(row.seeds):<5} "
-            f"{float(row.D_halfdt_relative_change):>15.3g} {float(row.paper_D):>9.3g} "
-            f"{float(row.D_mean_over_paper):>8.3g} "
-            f"{float(row.final_attrited_fraction_mean):>11.4g} "
-            f"{float(row.D_pairs):>12.4g} {float(row.D_pairs_seed_std):>10.3g} "
-            f"{float(row.final_attrited_fraction_pairs):>12.4g}"
+            f"{e:>5g} {float(row.paper_D):>9.3g} "
+            + " ".join(
+                f"{float(row[name + '_mean']):>17.4g} {float(row[name + '_seed_std']):>9.3g}"
+                for name in estimates
+            )
+            + f" {float(row.D_rise_comparison):>18.4g}"
+            f" {float(row.final_attrited_fraction_mean):>11.4g}"
+            f" {float(row.D_rise_halfdt_relative_change):>22.3g}"
         )
     lines.append("")
     for i in range(fits.sizes["run"]):
@@ -105,7 +108,9 @@ def fit_table(fits) -> str:
         lines.append(
             f"e = {float(run.run_restitution):g} seed {int(run.run_seed)}{run.run_variant.values}: "
             f"D = {float(D.value):.4g} ± {float(D.stderr):.2g} 1/s ({status}: "
-            f"{run.message.sel(model='diffusion').values}); W'(end) = "
+            f"{run.message.sel(model='diffusion').values}); D_rise = {float(run.D_rise):.4g} "
+            f"(to t = {float(run.D_rise_window_end):.3g} s), D_short_time = "
+            f"{float(run.D_short_time):.4g} 1/s; W'(end) = "
             f"{float(run.final_attrited_fraction):.4g}, {int(run.pieces)} pieces, top wall "
             f"{int(run.top_wall_impacts_above_chipping)} of {int(run.top_wall_impacts)} impacts "
             f">= chipping speed, largest {float(run.top_wall_largest_impact_speed):.3g} m/s"
@@ -114,9 +119,16 @@ def fit_table(fits) -> str:
 
 
 def _fit_bend(args: argparse.Namespace) -> int:
-    settings = fit_settings_from_args(args, "bend.fit")
+    settings = fit_settings_from_args(args, "bend.fit", BendFitSettings)
     models = settings.models
-    options = {"confidence": settings.confidence, "profile_threshold": settings.profile_threshold}
+    options = {
+        "confidence": settings.confidence,
+        "profile_threshold": settings.profile_threshold,
+        "rise_fraction": settings.rise_fraction,
+        "short_time_fraction": settings.short_time_fraction,
+        "sieve_size": settings.sieve_size,
+        "snapshot_times": settings.snapshot_times,
+    }
     runs = [read_dataset(p) for p in args.inputs]
     fits = fit_bend_runs(runs, models=models, **options)
     print(fit_table(fits))
@@ -125,7 +137,10 @@ def _fit_bend(args: argparse.Namespace) -> int:
         args.out,
         title="Attrition diffusivity D of the bend experiments (Eq. 3 fits) beside Fig. 3's",
         config={"inputs": [str(p) for p in args.inputs], "models": list(models), **options},
-        equations=("Eq. 3 (attrited fraction W', exact)", "Gwyn (1969) W' = K t^m"),
+        equations=(
+            *(MODEL_EQUATIONS[m] for m in (*models, "short-time")),
+            "Eq. 2 (W(x, t), against the simulated size distribution)",
+        ),
     )
     return 0
 
@@ -136,6 +151,8 @@ def _plot_bend(args: argparse.Namespace) -> int:
     fits = read_dataset(args.input)
     if args.figure == "fig3":
         figure = figures.figure_3(fits)
+    elif args.figure == "size-distribution":
+        figure = figures.size_distribution_figure(fits)
     else:
         if args.literature is None:
             raise ValueError("gwyn-comparison-all needs --literature results/fits/literature.nc")
@@ -182,9 +199,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     fit.set_defaults(handler=_fit_bend)
 
     plot = subparsers.add_parser(
-        "plot-bend", help="draw Fig. 3 or the bend runs' collapse beside the literature"
+        "plot-bend",
+        help="draw Fig. 3, the size distributions against Eq. 2, or the bend runs' collapse "
+        "beside the literature",
     )
-    plot.add_argument("figure", choices=["fig3", "gwyn-comparison-all"])
+    plot.add_argument("figure", choices=["fig3", "size-distribution", "gwyn-comparison-all"])
     plot.add_argument("input", type=Path, help="the bend fits file of `attrition fit-bend`")
     plot.add_argument(
         "--literature", type=Path, default=None, help="the literature fits (gwyn-comparison-all)"

@@ -135,15 +135,17 @@ def add_fit_options(
     )
 
 
-def fit_settings_from_args(args: argparse.Namespace, section: str) -> FitSettings:
-    """The fit options at ``section`` of the configuration source, with those given by hand in
-    their place (when all three are given, no configuration is read)."""
+def fit_settings_from_args(args: argparse.Namespace, section: str, cls: type[T] = FitSettings) -> T:
+    """The fit options (``cls``: :class:`FitSettings` or the bend's
+    :class:`BendFitSettings`) at ``section`` of the configuration source, with those given by
+    hand in their place (when all three are given to a :class:`FitSettings`, no configuration
+    is read)."""
     given = {
         "models": tuple(args.model) if args.model is not None else None,
         "confidence": args.confidence,
         "profile_threshold": args.profile_threshold,
     }
-    if all(value is not None for value in given.values()):
+    if cls is FitSettings and all(value is not None for value in given.values()):
         return FitSettings(**given)
-    settings = section_from_args(args, section, FitSettings)
+    settings = section_from_args(args, section, cls)
     return dataclasses.replace(settings, **{k: v for k, v in given.items() if v is not None})

@@ -7,7 +7,7 @@ the one builder of the fit variables (:func:`fit_variables`) and the literature 
 """
 
 from attrition.fitting.dataset import fit_coords, fit_variables, fits_dataset, padded
-from attrition.fitting.fit import FitResult, fit_curve, fit_series
+from attrition.fitting.fit import FitResult, fit_curve, fit_rise, fit_series, rise_end
 from attrition.fitting.models import (
     MODEL_EQUATIONS,
     MODEL_NAMES,
@@ -34,9 +34,11 @@ __all__ = [
     "diffusion_of_log10_D",
     "fit_coords",
     "fit_curve",
+    "fit_rise",
     "fit_series",
     "fit_variables",
     "fits_dataset",
     "make_model",
     "padded",
+    "rise_end",
 ]

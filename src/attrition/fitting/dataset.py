@@ -19,7 +19,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
-from attrition.fitting.models import MODEL_EQUATIONS, PARAMETER_UNITS, PARAMETERS
+from attrition.fitting.models import MODEL_EQUATIONS, MODEL_PARAMETERS, PARAMETER_UNITS
 from attrition.io.netcdf import text_variable, variable
 
 if TYPE_CHECKING:
@@ -207,10 +207,11 @@ def fits_dataset(
     if len(set(ids)) != len(ids):
         raise ValueError(f"series ids must be unique, got {ids}")
     n_point = max(s.sizes["point"] for s in series)
+    parameters = list(dict.fromkeys(p for m in models for p in MODEL_PARAMETERS[m]))
     fitted = fit_variables(
         [[fits[name] for name in models] for fits in results],
         entry="dataset",
-        parameters=PARAMETERS,
+        parameters=parameters,
         per_model=True,
         n_point=n_point,
         confidence=confidence,
@@ -223,7 +224,7 @@ def fits_dataset(
     reported = np.array([float(s.attrs.get("reported_D", math.nan)) for s in series])
     coords: dict[str, Any] = {
         "dataset": text_variable("dataset", ids, "literature series id"),
-        **fit_coords(models, PARAMETERS),
+        **fit_coords(models, parameters),
         "model_equation": model_equations(models),
     }
     for key, (long_name, units) in _SERIES_COORDS.items():
@@ -236,7 +237,7 @@ def fits_dataset(
 
     value = fitted["value"].values
     if "diffusion" in models:
-        ratio = value[:, models.index("diffusion"), PARAMETERS.index("D")] / reported
+        ratio = value[:, models.index("diffusion"), parameters.index("D")] / reported
     else:
         ratio = np.full_like(reported, math.nan)
     above = np.array([int(s.attrs.get("n_above_plateau", 0)) for s in series])

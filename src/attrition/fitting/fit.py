@@ -1,16 +1,11 @@
-"""Least-squares fits of attrition curves: Eq. 3 (one parameter, D), Gwyn (K, m), first order.
+"""Least-squares fits of attrition curves: Eq. 3 (one parameter, D), Gwyn (K, m), first order,
+Eq. 3 with a free plateau, and Eq. 3's short-time limit (the models of
+:mod:`attrition.fitting.models`; times in s, D in 1/s). Eq. 3's plateau is 1/2: data above 1/2
+cannot be reached, and such fits carry a warning.
 
-The models (:mod:`attrition.fitting.models`):
-
-``diffusion``    W' = Eq. 3 at D, fitted as ``log10_D`` (so D > 0 without a bound) with the
-                 analytic Jacobian ``dW'/dlog10_D = ln(10) D dW'/dD``
-                 (:func:`attrition.model.d_attrited_fraction_d_D`). Its plateau is 1/2: data
-                 above 1/2 cannot be reached, and such fits carry a warning.
-``gwyn``         W' = K t^m (Gwyn 1969), K >= 0, 0 < m <= 10.
-``first-order``  W' = w_inf (1 - exp(-k t)) (Paramanathan & Bridgwater 1983), k >= 0,
-                 0 <= w_inf <= 1.
-
-Times are in seconds, so D and k are in 1/s and K in s^-m.
+:func:`fit_curve` fits one model to a whole curve; :func:`fit_rise` fits it over the curve's rise
+only, up to the time the curve reaches a fraction of its final value (:func:`rise_end`): a
+window the data define, for curves that level off for reasons of their own.
 
 Every fit reports best values, standard errors, a confidence interval (95 % by default),
 chi-square, reduced chi-square, AIC, BIC, the best-fit curve and residuals. Intervals come from
@@ -43,14 +38,14 @@ from scipy import stats
 from attrition.fitting.models import (
     LN10,
     LOG10_D_LIMIT,
-    MODEL_NAMES,
+    LOG10_PARAMETERS,
     MODEL_PARAMETERS,
     diffusivity,
     make_model,
 )
 from attrition.model import PLATEAU
 
-__all__ = ["FitResult", "fit_curve", "fit_series"]
+__all__ = ["FitResult", "fit_curve", "fit_rise", "fit_series", "rise_end"]
 
 # --------------------------------------------------------------------------------------------
 # one fit
@@ -100,11 +95,37 @@ def _checked(t: ArrayLike, y: ArrayLike, sigma: ArrayLike | None, source: str):
     return x, data, s
 
 
-def _external(model: str, name: str, value: float) -> tuple[str, float]:
-    """lmfit parameter -> reported parameter (log10_D -> D)."""
-    if model == "diffusion":
-        return "D", diffusivity(value)
+def _external(name: str, value: float) -> tuple[str, float]:
+    """lmfit parameter -> reported parameter (log10_D -> D, log10_D_free -> D_free)."""
+    if name in LOG10_PARAMETERS:
+        return LOG10_PARAMETERS[name], diffusivity(value)
     return name, value
+
+
+def _failed(model: str, message: str, n_points: int, *, nfev: int = 0, seconds: float = 0.0,
+            notes: list[str] | None = None) -> FitResult:  # fmt: skip
+    """A fit that gives no numbers: NaN values with its ``message``."""
+    names = MODEL_PARAMETERS[model]
+    nan = dict.fromkeys(names, math.nan)
+    return FitResult(
+        model=model,
+        converged=False,
+        message=message,
+        values=dict(nan),
+        stderr=dict(nan),
+        ci_lower=dict(nan),
+        ci_upper=dict(nan),
+        ci_method=dict.fromkeys(names, "none"),
+        chisqr=math.nan,
+        redchi=math.nan,
+        aic=math.nan,
+        bic=math.nan,
+        nfev=nfev,
+        best_fit=np.full(n_points, math.nan),
+        residual=np.full(n_points, math.nan),
+        seconds=seconds,
+        warnings=list(notes or []),
+    )
 
 
 def _profile_interval(result: lmfit.model.ModelResult, name: str, level: float):
@@ -168,7 +189,7 @@ def fit_curve(
         raise ValueError(f"confidence must lie in (0, 1), got {confidence!r}")
     weights = None if s is None else 1.0 / s
     fit_kws: dict[str, Any] = {"xtol": 1e-12, "ftol": 1e-12}
-    if model == "diffusion":
+    if hasattr(lm, "jacobian"):
         fit_kws["Dfun"] = lm.jacobian
     start = _time.perf_counter()
     params = lm.guess(data, t=x)
@@ -192,44 +213,31 @@ def fit_curve(
         np.isfinite(p.value) for p in result.params.values() if p.vary
     )
     message = _failure_message(result)
-    if converged and model == "diffusion":
-        log10_D = result.params["log10_D"].value
-        if abs(log10_D) >= LOG10_D_LIMIT - 1.0:
+    for name in LOG10_PARAMETERS.keys() & result.params.keys():
+        log10_D = result.params[name].value
+        if converged and abs(log10_D) >= LOG10_D_LIMIT - 1.0:
             converged = False
             message = (
-                f"did not converge: D ran off to 1e{log10_D:+.0f} 1/s "
-                "(the data do not constrain Eq. 3: all zero, or all at the plateau)"
+                f"did not converge: {LOG10_PARAMETERS[name]} ran off to 1e{log10_D:+.0f} 1/s "
+                f"(the data do not constrain the {model} model: all zero, or all at the plateau)"
             )
-    names = MODEL_PARAMETERS[model]
-    nan = dict.fromkeys(names, math.nan)
     if not converged:
-        return FitResult(
-            model=model,
-            converged=False,
-            message=message,
-            values=dict(nan),
-            stderr=dict(nan),
-            ci_lower=dict(nan),
-            ci_upper=dict(nan),
-            ci_method=dict.fromkeys(names, "none"),
-            chisqr=math.nan,
-            redchi=math.nan,
-            aic=math.nan,
-            bic=math.nan,
+        return _failed(
+            model,
+            message,
+            data.size,
             nfev=int(result.nfev),
-            best_fit=np.full_like(data, math.nan),
-            residual=np.full_like(data, math.nan),
             seconds=_time.perf_counter() - start,
-            warnings=notes,
+            notes=notes,
         )
 
     dof = max(x.size - n_parameters, 1)
     quantile = float(stats.t.ppf(0.5 + confidence / 2.0, dof))
     values, stderr, low, high, method = {}, {}, {}, {}, {}
     for name, par in result.params.items():
-        out, value = _external(model, name, par.value)
+        out, value = _external(name, par.value)
         se = par.stderr if par.stderr is not None and np.isfinite(par.stderr) else math.nan
-        if model == "diffusion":
+        if name in LOG10_PARAMETERS:
             # interval symmetric in log10 D, mapped to D; standard error by the delta method
             stderr[out] = LN10 * value * se
             lo, hi = (
@@ -246,7 +254,7 @@ def fit_curve(
         if poor:
             profiled = _profile_interval(result, name, confidence)
             if profiled is not None:
-                lo, hi = (_external(model, name, v)[1] for v in profiled[:2])
+                lo, hi = (_external(name, v)[1] for v in profiled[:2])
                 method[out] = profiled[2]
             elif not np.isfinite(width):
                 lo, hi, method[out] = math.nan, math.nan, "unavailable"
@@ -280,8 +288,44 @@ def fit_curve(
     )
 
 
+def rise_end(t: ArrayLike, fraction: ArrayLike, level: float) -> float:
+    """The first time (s) at which W' reaches ``level`` (0 < level <= 1) of its final value;
+    NaN when the curve never rises (its final value is not > 0)."""
+    x, y = np.asarray(t, dtype=float), np.asarray(fraction, dtype=float)
+    if not 0 < level <= 1:
+        raise ValueError(f"level must lie in (0, 1], got {level!r}")
+    if y.size == 0 or not np.isfinite(y[-1]) or y[-1] <= 0:
+        return math.nan
+    return float(x[np.argmax(y >= level * y[-1])])
+
+
+def fit_rise(
+    t: ArrayLike, fraction: ArrayLike, *, model: str, level: float, source: str = "<data>",
+    **options: Any,
+) -> tuple[FitResult, float]:  # fmt: skip
+    """Fit ``model`` over the rise of a curve only: the points up to :func:`rise_end` at
+    ``level`` (a window the curve itself defines, not a chosen time). Returns the fit and the
+    window's end (s). A curve that never rises, or whose rise holds too few points for the
+    model, gives a failed fit (NaN values, a message saying why) and, for the former, NaN."""
+    x, y, _ = _checked(t, fraction, None, source)
+    end = rise_end(x, y, level)
+    if not np.isfinite(end):
+        return _failed(model, f"W' never rises above 0 (final W' = {y[-1]:.3g})", 0), end
+    keep = x <= end
+    needed = len(MODEL_PARAMETERS[model]) + 1
+    if np.count_nonzero(keep) < needed:
+        message = (
+            f"{np.count_nonzero(keep)} point(s) up to t = {end:.3g} s, where W' reaches "
+            f"{level:g} of its final value: too few for the {model} model (needs {needed})"
+        )
+        return _failed(model, message, 0), end
+    return fit_curve(x[keep], y[keep], model=model, source=source, **options), end
+
+
 def fit_series(
-    series: xr.Dataset, models: Sequence[str] = MODEL_NAMES, **options: Any
+    series: xr.Dataset,
+    models: Sequence[str] = ("diffusion", "gwyn", "first-order"),
+    **options: Any,
 ) -> dict[str, FitResult]:
     """Fit every model to one series Dataset (``time`` in s, ``attrited_fraction``, ``sigma``?)."""
     sigma = series["sigma"].values if "sigma" in series else None

@@ -9,9 +9,15 @@ Thin :class:`lmfit.Model` wrappers around the pure functions of :mod:`attrition.
 ``gwyn``         W' = K t^m (Gwyn 1969), K >= 0, 0 < m <= 10.
 ``first-order``  W' = w_inf (1 - exp(-k t)) (Paramanathan & Bridgwater 1983), k >= 0,
                  0 <= w_inf <= 1.
+``short-time``   W' = 2 sqrt(D t / pi): Eq. 3's exact limit while W' << 1/2 (a Gwyn law with
+                 m = 1/2 and K = 2 sqrt(D / pi), so D = pi K^2 / 4), fitted as ``log10_D``.
+``free-plateau`` W' = 2 plateau W'_Eq3(D_free t): the shape of Eq. 3 with its extent left free
+                 (it levels off at ``plateau``, 0 < plateau <= 1, as first order's ``w_inf``),
+                 fitted as ``log10_D_free``.
 
-Times are in seconds, so D and k are in 1/s and K in s^-m. Each model has a ``guess()`` that
-starts the fit; :func:`make_model` makes one by name.
+Times are in seconds, so D, D_free and k are in 1/s and K in s^-m. Each model has a ``guess()``
+that starts the fit; :func:`make_model` makes one by name. A parameter fitted as ``log10_X`` is
+reported as ``X`` (:data:`LOG10_PARAMETERS`).
 """
 
 from __future__ import annotations
@@ -24,11 +30,18 @@ import lmfit
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from attrition.model import attrited_fraction, d_attrited_fraction_d_D, first_order, gwyn
+from attrition.model import (
+    attrited_fraction,
+    d_attrited_fraction_d_D,
+    first_order,
+    gwyn,
+    short_time_limit,
+)
 
 __all__ = [
     "LN10",
     "LOG10_D_LIMIT",
+    "LOG10_PARAMETERS",
     "MODEL_EQUATIONS",
     "MODEL_NAMES",
     "MODEL_PARAMETERS",
@@ -36,21 +49,43 @@ __all__ = [
     "PARAMETER_UNITS",
     "DiffusionModel",
     "FirstOrderModel",
+    "FreePlateauModel",
     "GwynModel",
+    "ShortTimeModel",
     "diffusion_of_log10_D",
     "diffusivity",
     "make_model",
 ]
 
-MODEL_NAMES: Final = ("diffusion", "gwyn", "first-order")
-PARAMETERS: Final = ("D", "K", "m", "k", "w_inf")
-PARAMETER_UNITS: Final = {"D": "s-1", "K": "s-m", "m": "1", "k": "s-1", "w_inf": "1"}
-MODEL_PARAMETERS: Final = {"diffusion": ("D",), "gwyn": ("K", "m"), "first-order": ("k", "w_inf")}
+#: the models a fit list may hold (``short-time`` is fitted over the rise only, by
+#: :func:`attrition.fitting.fit.fit_rise`: its D would clash with Eq. 3's in one table)
+MODEL_NAMES: Final = ("diffusion", "gwyn", "first-order", "free-plateau")
+PARAMETERS: Final = ("D", "K", "m", "k", "w_inf", "D_free", "plateau")
+PARAMETER_UNITS: Final = {
+    "D": "s-1",
+    "K": "s-m",
+    "m": "1",
+    "k": "s-1",
+    "w_inf": "1",
+    "D_free": "s-1",
+    "plateau": "1",
+}
+MODEL_PARAMETERS: Final = {
+    "diffusion": ("D",),
+    "gwyn": ("K", "m"),
+    "first-order": ("k", "w_inf"),
+    "free-plateau": ("D_free", "plateau"),
+    "short-time": ("D",),
+}
 MODEL_EQUATIONS: Final = {
     "diffusion": "W' = Eq. 3 of Lim & Wang (2005) at D",
     "gwyn": "W' = K t^m (Gwyn 1969)",
     "first-order": "W' = w_inf (1 - exp(-k t)) (Paramanathan & Bridgwater 1983)",
+    "free-plateau": "W' = 2 plateau W'_Eq3(D_free t) (Eq. 3's shape, extent left free)",
+    "short-time": "W' = 2 sqrt(D t / pi) (Eq. 3's short-time limit; D = pi K^2 / 4)",
 }
+#: lmfit parameter fitted in log10 -> the parameter reported
+LOG10_PARAMETERS: Final = {"log10_D": "D", "log10_D_free": "D_free"}
 
 LN10: Final = math.log(10.0)
 LOG10_D_LIMIT: Final = 300.0  # keeps 10**log10_D finite while the optimiser explores
@@ -76,6 +111,18 @@ def _diffusion_residual_jacobian(
     return column[:, np.newaxis]
 
 
+def _log10_D_grid(model: lmfit.Model, y, x, name: str, **fixed: float) -> float:
+    """The best ``name`` (a log10 D) on a grid spanning every D t scale the times resolve."""
+    positive_t = x[x > 0]
+    if positive_t.size == 0:
+        return 0.0
+    low = math.log10(1e-6 / positive_t.max())
+    high = math.log10(1e2 / positive_t.min())
+    grid = np.linspace(low, high, 121)
+    cost = [np.sum((model.func(x, **{name: g}, **fixed) - y) ** 2) for g in grid]
+    return float(grid[int(np.argmin(cost))])
+
+
 def _positive(t: NDArray[np.float64], y: NDArray[np.float64]) -> NDArray[np.bool_]:
     return (t > 0) & (y > 0)
 
@@ -91,14 +138,7 @@ class DiffusionModel(lmfit.Model):
     def guess(self, data: ArrayLike, t: ArrayLike, **kwargs: Any) -> lmfit.Parameters:
         """Best log10 D on a grid spanning every D t scale the times can resolve."""
         y, x = np.asarray(data, float), np.asarray(t, float)
-        positive_t = x[x > 0]
-        if positive_t.size == 0:
-            return self.make_params(log10_D=0.0)
-        low = math.log10(1e-6 / positive_t.max())
-        high = math.log10(1e2 / positive_t.min())
-        grid = np.linspace(low, high, 121)
-        cost = [np.sum((diffusion_of_log10_D(x, g) - y) ** 2) for g in grid]
-        return self.make_params(log10_D=float(grid[int(np.argmin(cost))]))
+        return self.make_params(log10_D=_log10_D_grid(self, y, x, "log10_D"))
 
 
 class GwynModel(lmfit.Model):
@@ -137,7 +177,64 @@ class FirstOrderModel(lmfit.Model):
         return self.make_params(k=math.log(2.0) / t_half, w_inf=top)
 
 
-_MODELS: Final = {"diffusion": DiffusionModel, "gwyn": GwynModel, "first-order": FirstOrderModel}
+def short_time_of_log10_D(t: ArrayLike, log10_D: float) -> NDArray[np.float64]:
+    """Eq. 3's short-time limit 2 sqrt(D t / pi) as a function of log10(D / (1/s)); t in s."""
+    return np.asarray(short_time_limit(t, diffusivity(log10_D)), dtype=float)
+
+
+def _short_time_residual_jacobian(
+    params: lmfit.Parameters, data: NDArray[np.float64], weights: Any, **kwargs: Any
+) -> NDArray[np.float64]:
+    """d[(data - model) weights]/d log10_D of the short-time law: minus ln(10) W' / 2."""
+    derivative = 0.5 * LN10 * short_time_of_log10_D(kwargs["t"], params["log10_D"].value)
+    column = -derivative if weights is None else -derivative * weights
+    return column[:, np.newaxis]
+
+
+class ShortTimeModel(lmfit.Model):
+    """Eq. 3's short-time limit W' = 2 sqrt(D t / pi), one parameter ``log10_D``."""
+
+    jacobian: Callable[..., NDArray[np.float64]] = staticmethod(_short_time_residual_jacobian)
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(short_time_of_log10_D, independent_vars=["t"], **kwargs)
+
+    def guess(self, data: ArrayLike, t: ArrayLike, **kwargs: Any) -> lmfit.Parameters:
+        """D from the least-squares K of W' = K sqrt(t) (D = pi K^2 / 4)."""
+        y, x = np.asarray(data, float), np.asarray(t, float)
+        k = float(np.sum(y * np.sqrt(x)) / np.sum(x)) if np.sum(x) > 0 else 0.0
+        if k <= 0:
+            return self.make_params(log10_D=0.0)
+        return self.make_params(log10_D=math.log10(math.pi * k * k / 4.0))
+
+
+def free_plateau(t: ArrayLike, log10_D_free: float, plateau: float) -> NDArray[np.float64]:
+    """2 plateau W'_Eq3(D_free t): Eq. 3 scaled to level off at ``plateau``; t in s."""
+    return 2.0 * plateau * diffusion_of_log10_D(t, log10_D_free)
+
+
+class FreePlateauModel(lmfit.Model):
+    """Eq. 3's shape with a free extent: W' = 2 plateau W'_Eq3(D_free t), 0 < plateau <= 1."""
+
+    def __init__(self, **kwargs: Any) -> None:
+        super().__init__(free_plateau, independent_vars=["t"], **kwargs)
+        self.set_param_hint("plateau", min=1e-12, max=1.0)
+
+    def guess(self, data: ArrayLike, t: ArrayLike, **kwargs: Any) -> lmfit.Parameters:
+        """The plateau a little above the largest W'; D_free on a grid at that plateau."""
+        y, x = np.asarray(data, float), np.asarray(t, float)
+        top = float(np.clip(1.05 * np.nanmax(y), 1e-9, 1.0))
+        log10_D = _log10_D_grid(self, y, x, "log10_D_free", plateau=top)
+        return self.make_params(log10_D_free=log10_D, plateau=top)
+
+
+_MODELS: Final = {
+    "diffusion": DiffusionModel,
+    "gwyn": GwynModel,
+    "first-order": FirstOrderModel,
+    "free-plateau": FreePlateauModel,
+    "short-time": ShortTimeModel,
+}
 
 
 def make_model(name: str) -> lmfit.Model:
@@ -145,4 +242,4 @@ def make_model(name: str) -> lmfit.Model:
     try:
         return _MODELS[name]()
     except KeyError:
-        raise ValueError(f"unknown model {name!r}; choose from {', '.join(MODEL_NAMES)}") from None
+        raise ValueError(f"unknown model {name!r}; choose from {', '.join(_MODELS)}") from None

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from typing import Any, TypeVar
 
 __all__ = [
+    "BendFitSettings",
     "BendSettings",
     "ConveyingBenchmarkSettings",
     "ConveyingSettings",
@@ -101,6 +102,20 @@ class FitSettings:
     models: tuple[str, ...]
     confidence: float
     profile_threshold: float
+
+
+@dataclass(frozen=True)
+class BendFitSettings:
+    """The bend's fits (as :class:`FitSettings`) and the levels of the window-free estimators:
+    fractions of a run's final W' at which their windows end."""
+
+    models: tuple[str, ...]
+    confidence: float
+    profile_threshold: float
+    rise_fraction: float
+    short_time_fraction: float
+    sieve_size: float
+    snapshot_times: tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -288,8 +303,9 @@ class BendSettings:
     ghadiri: GhadiriSettings
     near_wall_distance: float
     histogram: HistogramSettings
-    pair_comparison: str | None = None
-    fit: FitSettings | None = None
+    comparison_impacts: str | None = None
+    comparison_seeds: str | None = None
+    fit: BendFitSettings | None = None
     figures: FigureSettings | None = None
 
 
