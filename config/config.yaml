@@ -125,7 +125,7 @@ conveying:
     intervals: [25, 50]
 
 bend:
-  duration: 0.5
+  duration: 0.2
   record_interval: 1.0e-3
   chunk_interval: 1.0e-3
   gas_time_step: 2.0e-4

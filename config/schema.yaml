@@ -637,9 +637,14 @@ properties:
     properties:
       duration:
         description: >-
-          Simulated time after the wall is imposed, s. Long enough for W'(t) to bend over: in
-          this pipeline's runs every particle has reached the pile at the wall by about 0.15 s,
-          and W'(t) counting wall impacts levels off within about 0.02 s.
+          Simulated time after the wall is imposed, s. Long enough for every impact that
+          attrites: in this pipeline's runs (U = 20 m/s) every particle has joined the pile at
+          the wall by about 0.15 s, after which W'(t) is flat (the last piece of any of 15 runs
+          of 0.5 s formed at 0.150 s; counting wall impacts alone, W' levels off within 0.06 s).
+          0.2 s: the headline D (D_rise) ends where W' reaches 90 % of its final value, so a
+          longer run adds plateau only and changes no window-free estimate (it lowers the
+          whole-run fit's D); each run records when its last piece formed (last_piece_time in
+          the fits) to show it levelled off.
         type: number
         exclusiveMinimum: 0
       record_interval:

@@ -81,9 +81,17 @@ _RUN_SCALARS: Final = {
         "m2 s-2",
         "time mean of the near-wall granular temperature",
     ),
+    "last_piece_time": (
+        "s",
+        "time the last chip or fragment formed (W' is flat after it; NaN: none formed)",
+    ),
     "bend_wall_seconds": ("s", "wall-clock time of the bend run"),
     "time_step": ("s", "DEM time step"),
 }
+
+
+def _last(times: np.ndarray) -> float:
+    return float(times.max()) if times.size else math.nan
 
 
 def _run_scalars(run: xr.Dataset) -> dict[str, float]:
@@ -106,6 +114,7 @@ def _run_scalars(run: xr.Dataset) -> dict[str, float]:
         "mean_near_wall_granular_temperature": float(
             np.nanmean(run.near_wall_granular_temperature.values)
         ),
+        "last_piece_time": _last(run.piece_time.values) if "piece_time" in run else math.nan,
         "bend_wall_seconds": float(run.attrs.get("wall_seconds", math.nan)),
         "time_step": float(run.attrs.get("time_step", math.nan)),
     }
