@@ -19,7 +19,7 @@ from attrition.bend.fragments import ATTRITED_FRACTION_DEFINITION
 from attrition.bend.run import paper_D
 from attrition.fitting.dataset import fit_coords, fit_variables, padded
 from attrition.fitting.fit import fit_curve
-from attrition.fitting.models import MODEL_PARAMETERS
+from attrition.fitting.names import MODEL_PARAMETERS
 from attrition.io.netcdf import text_variable, variable
 
 __all__ = ["fit_bend_runs"]

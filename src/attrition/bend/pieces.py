@@ -26,14 +26,17 @@ from __future__ import annotations
 import itertools
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from attrition.bend import breakage
 from attrition.bend.fragments import FinesTally
 from attrition.dem import engine
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
 
 __all__ = [
     "DIRECTIONS",
@@ -51,6 +54,14 @@ __all__ = [
 _LATTICE = np.array([d for d in itertools.product((-1.0, 0.0, 1.0), repeat=3) if any(d)])
 #: the 26 unit directions of a 3 x 3 x 3 lattice around a point
 DIRECTIONS: NDArray[np.float64] = _LATTICE / np.linalg.norm(_LATTICE, axis=1)[:, None]
+
+
+def _kd_tree(positions: NDArray[np.float64]) -> cKDTree:
+    """A ``cKDTree`` of ``positions`` (m). scipy.spatial is imported here, by the runs whose
+    pieces enter the flow: it costs every other bend run ~0.3 s of start-up."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree(positions)
 
 
 def free_room(
@@ -71,7 +82,7 @@ def free_room(
     room = np.minimum(pipe_radius - np.hypot(points[:, 0], points[:, 1]), top - points[:, 2])
     if positions.shape[0] == 0:
         return room
-    tree = cKDTree(positions) if tree is None else tree
+    tree = _kd_tree(positions) if tree is None else tree
     k = min(12, positions.shape[0])
     dist, idx = tree.query(points, k=k)
     gap = dist.reshape(points.shape[0], k) - radii[idx.reshape(points.shape[0], k)]
@@ -189,7 +200,7 @@ def place_pieces(
     on that are at least ``min_diameter`` (m) across. ``struck``, ``other`` and ``target`` are
     the impacts just applied (particle index, what it struck, target code), ``row`` each
     particle's row in the tally; ``density`` in kg/m^3."""
-    tree = cKDTree(particles.position)
+    tree = _kd_tree(particles.position)
     index_of_row = {int(row[i]): int(i) for i in np.unique(struck)}
     impact_of = {int(row[s]): k for k, s in enumerate(struck)}
     placed_x: list[np.ndarray] = []

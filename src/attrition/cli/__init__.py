@@ -3,6 +3,11 @@
 Each verb lives in a module of :mod:`attrition.cli` that defines ``register(subparsers)``;
 the verb's handler adapts its arguments to one package function. The Snakemake rules call these
 verbs, and so can a user by hand.
+
+A process that runs one verb registers (and so imports) that verb's module only
+(:data:`VERB_MODULES`); ``attrition --help`` and an unknown verb register them all. The verb
+modules import at their top only what every verb of theirs needs, the rest in the handler that
+uses it, so that a pipeline step does not pay for the other stages' libraries at start-up.
 """
 
 from __future__ import annotations
@@ -11,31 +16,50 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
+from typing import Final
 
-COMMAND_MODULES = (
-    "attrition.cli.model",
-    "attrition.cli.literature",
-    "attrition.cli.gas",
-    "attrition.cli.dem",
-    "attrition.cli.conveying",
-    "attrition.cli.bend",
-    "attrition.cli.compare",
-)
+VERB_MODULES: Final = {
+    "series-benchmark": "attrition.cli.model",
+    "pde-verification": "attrition.cli.model",
+    "model-limits": "attrition.cli.model",
+    "plot-model": "attrition.cli.model",
+    "evaluate": "attrition.cli.model",
+    "digitise": "attrition.cli.literature",
+    "fit": "attrition.cli.literature",
+    "plot-literature": "attrition.cli.literature",
+    "gas-benchmark": "attrition.cli.gas",
+    "dem-benchmark": "attrition.cli.dem",
+    "develop": "attrition.cli.conveying",
+    "coupled-benchmark": "attrition.cli.conveying",
+    "bend": "attrition.cli.bend",
+    "fit-bend": "attrition.cli.bend",
+    "plot-bend": "attrition.cli.bend",
+    "compare": "attrition.cli.compare",
+}
+"""Each verb and the module that registers it (a test checks this against the modules)."""
+
+COMMAND_MODULES: Final = tuple(dict.fromkeys(VERB_MODULES.values()))
+"""The verb modules, in the order ``attrition --help`` lists their verbs."""
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The parser of every verb or, when ``argv`` starts with a known verb, of that verb's
+    module only (the other modules are not imported)."""
     parser = argparse.ArgumentParser(
         prog="attrition",
         description="Granular attrition as diffusion in particle-size space (Lim & Wang 2005).",
     )
     subparsers = parser.add_subparsers(dest="verb", required=True, metavar="<verb>")
-    for name in COMMAND_MODULES:
+    verb = argv[0] if argv else None
+    modules = (VERB_MODULES[verb],) if verb in VERB_MODULES else COMMAND_MODULES
+    for name in modules:
         importlib.import_module(name).register(subparsers)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv)
     args = parser.parse_args(argv)
     try:
         return int(args.handler(args) or 0)

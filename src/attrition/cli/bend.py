@@ -17,7 +17,6 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition.bend.fits import fit_bend_runs
 from attrition.bend.run import BEND_EQUATIONS, VARIANTS, run_bend
 from attrition.cli.common import (
     add_config_source,
@@ -26,7 +25,7 @@ from attrition.cli.common import (
     section_from_args,
     settings_from_args,
 )
-from attrition.fitting.models import MODEL_NAMES
+from attrition.fitting.names import MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.io.settings import FigureSettings
 
@@ -114,6 +113,8 @@ def fit_table(fits) -> str:
 
 
 def _fit_bend(args: argparse.Namespace) -> int:
+    from attrition.bend.fits import fit_bend_runs  # here: it imports lmfit, bend need not
+
     settings = fit_settings_from_args(args, "bend.fit")
     models = settings.models
     options = {"confidence": settings.confidence, "profile_threshold": settings.profile_threshold}

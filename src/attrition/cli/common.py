@@ -14,12 +14,10 @@ import dataclasses
 import json
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import xarray as xr
-from matplotlib.figure import Figure
 
-from attrition.io.config import default_config_path, load_config
 from attrition.io.netcdf import read_dataset
 from attrition.io.settings import (
     FigureSettings,
@@ -29,9 +27,12 @@ from attrition.io.settings import (
     study_settings,
 )
 
+if TYPE_CHECKING:  # matplotlib is imported when a figure is drawn, not by every verb
+    from matplotlib.figure import Figure
+
 T = TypeVar("T")
 
-FigureFunction = Callable[[xr.Dataset], Figure]
+FigureFunction = Callable[[xr.Dataset], "Figure"]
 
 
 def add_config_source(parser: argparse.ArgumentParser, sections: str) -> None:
@@ -51,6 +52,9 @@ def _config_source(args: argparse.Namespace) -> tuple[dict[str, Any], str]:
     """The configuration mapping named by :func:`add_config_source`'s options, and its name."""
     if args.settings:
         return json.loads(args.settings), "--settings"
+    # here: the rules pass --settings, and need not import jsonschema and yaml
+    from attrition.io.config import default_config_path, load_config
+
     path = args.config or default_config_path()
     return load_config(path), str(path)
 

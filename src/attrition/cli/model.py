@@ -6,6 +6,9 @@
     ``--config FILE``, default ``config/config.yaml``).
 ``attrition plot-model series-benchmark|pde-verification|model-limits F.nc --out F.png``
 ``attrition evaluate T... --D D``: W'(t) and dW'/dt of Eq. 3 printed.
+
+Each handler imports the code it runs, so that ``plot-model`` does not import the model's Numba
+kernels, mpmath and scipy, nor the other verbs matplotlib.
 """
 
 from __future__ import annotations
@@ -15,11 +18,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from attrition import model
 from attrition.cli.common import add_config_source, add_plot_verb, settings_from_args
 from attrition.io.netcdf import write_dataset
 from attrition.io.settings import ModelSettings, StudySettings
-from attrition.model import studies
 
 EQUATIONS_3 = ("Eq. 3 (attrited fraction W', exact: Fourier and image forms)",)
 
@@ -39,6 +40,8 @@ def _provenance(name: str, part: Any) -> StudySettings:
 
 
 def _series_benchmark(args: argparse.Namespace) -> int:
+    from attrition.model import studies
+
     settings = _study_settings(args, "series_benchmark")
     print(f"series benchmark: {settings}", file=sys.stderr)
     ds = studies.series_benchmark(settings)
@@ -61,6 +64,8 @@ def _series_benchmark(args: argparse.Namespace) -> int:
 
 
 def _pde_verification(args: argparse.Namespace) -> int:
+    from attrition.model import studies
+
     settings = _study_settings(args, "pde_verification")
     print(f"pde verification: {settings}", file=sys.stderr)
     ds = studies.pde_verification(settings)
@@ -78,6 +83,8 @@ def _pde_verification(args: argparse.Namespace) -> int:
 
 
 def _model_limits(args: argparse.Namespace) -> int:
+    from attrition.model import studies
+
     settings = _study_settings(args, "model_limits")
     write_dataset(
         studies.model_limits(settings),
@@ -96,6 +103,8 @@ def _figures():
 
 
 def _evaluate(args: argparse.Namespace) -> int:
+    from attrition import model
+
     print(f"{'t':>14} {'W_prime':>24} {'dW_prime_dt':>24}")
     for t in args.t:
         w = model.attrited_fraction(t, args.D)

@@ -19,7 +19,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 
-from attrition.fitting.models import MODEL_EQUATIONS, PARAMETER_UNITS, PARAMETERS
+from attrition.fitting.names import MODEL_EQUATIONS, PARAMETER_UNITS, PARAMETERS
 from attrition.io.netcdf import text_variable, variable
 
 if TYPE_CHECKING:

@@ -40,14 +40,8 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
-from attrition.fitting.models import (
-    LN10,
-    LOG10_D_LIMIT,
-    MODEL_NAMES,
-    MODEL_PARAMETERS,
-    diffusivity,
-    make_model,
-)
+from attrition.fitting.models import LN10, LOG10_D_LIMIT, diffusivity, make_model
+from attrition.fitting.names import MODEL_NAMES, MODEL_PARAMETERS
 from attrition.model import PLATEAU
 
 __all__ = ["FitResult", "fit_curve", "fit_series"]

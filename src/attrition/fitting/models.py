@@ -11,7 +11,7 @@ Thin :class:`lmfit.Model` wrappers around the pure functions of :mod:`attrition.
                  0 <= w_inf <= 1.
 
 Times are in seconds, so D and k are in 1/s and K in s^-m. Each model has a ``guess()`` that
-starts the fit; :func:`make_model` makes one by name.
+starts the fit; :func:`make_model` makes one by name (:mod:`.names` lists them).
 """
 
 from __future__ import annotations
@@ -24,16 +24,12 @@ import lmfit
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from attrition.fitting.names import MODEL_NAMES
 from attrition.model import attrited_fraction, d_attrited_fraction_d_D, first_order, gwyn
 
 __all__ = [
     "LN10",
     "LOG10_D_LIMIT",
-    "MODEL_EQUATIONS",
-    "MODEL_NAMES",
-    "MODEL_PARAMETERS",
-    "PARAMETERS",
-    "PARAMETER_UNITS",
     "DiffusionModel",
     "FirstOrderModel",
     "GwynModel",
@@ -41,16 +37,6 @@ __all__ = [
     "diffusivity",
     "make_model",
 ]
-
-MODEL_NAMES: Final = ("diffusion", "gwyn", "first-order")
-PARAMETERS: Final = ("D", "K", "m", "k", "w_inf")
-PARAMETER_UNITS: Final = {"D": "s-1", "K": "s-m", "m": "1", "k": "s-1", "w_inf": "1"}
-MODEL_PARAMETERS: Final = {"diffusion": ("D",), "gwyn": ("K", "m"), "first-order": ("k", "w_inf")}
-MODEL_EQUATIONS: Final = {
-    "diffusion": "W' = Eq. 3 of Lim & Wang (2005) at D",
-    "gwyn": "W' = K t^m (Gwyn 1969)",
-    "first-order": "W' = w_inf (1 - exp(-k t)) (Paramanathan & Bridgwater 1983)",
-}
 
 LN10: Final = math.log(10.0)
 LOG10_D_LIMIT: Final = 300.0  # keeps 10**log10_D finite while the optimiser explores

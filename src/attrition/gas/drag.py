@@ -42,7 +42,6 @@ import math
 import numba
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import brentq
 
 from attrition.io.checks import positive, positive_array
 
@@ -254,6 +253,8 @@ def terminal_velocity(
     particle and ``fluid_density`` in kg/m^3, ``viscosity`` in Pa s, ``gravity`` in m/s^2, and
     the ``porosity`` around the particle in (0, 1].
     """
+    from scipy.optimize import brentq  # here: scipy.optimize costs a coupled run ~0.3 s to import
+
     d = positive("diameter", diameter)
     rho_p = positive("density", density)
     rho_f = positive("fluid_density", fluid_density)
