@@ -34,11 +34,10 @@ import xarray as xr
 
 from attrition.bend import distribution
 from attrition.bend.fragments import ATTRITED_FRACTION_DEFINITION
-from attrition.bend.run import paper_D
-from attrition.bend.variants import COMPARISON_VARIANTS
+from attrition.bend.variants import COMPARISON_VARIANTS, paper_D
 from attrition.fitting.dataset import fit_coords, fit_variables, padded
 from attrition.fitting.fit import fit_curve, fit_rise
-from attrition.fitting.models import MODEL_PARAMETERS
+from attrition.fitting.names import MODEL_PARAMETERS
 from attrition.io.netcdf import text_variable, variable
 from attrition.model import weight_fraction
 

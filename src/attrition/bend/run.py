@@ -70,7 +70,13 @@ from attrition.bend.state import (
     record_row,
     start_run,
 )
-from attrition.bend.variants import COMPARISON_VARIANTS, IMPACT_CHOICES, VARIANTS
+from attrition.bend.variants import (
+    COMPARISON_VARIANTS,
+    IMPACT_CHOICES,
+    PAPER_D,
+    VARIANTS,
+    paper_D,
+)
 from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_from_dataset
 from attrition.conveying.development import DEVELOPMENT_EQUATIONS, coupled_scene
@@ -98,8 +104,6 @@ __all__ = [
     "time_step_variant",
 ]
 
-#: Attrition diffusivities of Fig. 3 of Lim & Wang (2005), 1/s, by coefficient of restitution.
-PAPER_D: Final = {0.06: 8.74e-3, 0.3: 1.22e-2, 0.4: 0.128}
 
 FRAGMENT_MODES: Final = ("fines", "particles")
 
@@ -108,14 +112,6 @@ BEND_EQUATIONS = (
     "Eq. 19 (chip size, Ghadiri's model as simplified by the paper)",
     "Eq. 20 (fragment size)",
 )
-
-
-def paper_D(restitution: float) -> float:
-    """The paper's D (1/s) at this restitution coefficient, NaN if the paper has none."""
-    for e, D in PAPER_D.items():
-        if math.isclose(e, restitution, rel_tol=1e-9):
-            return D
-    return math.nan
 
 
 def check_settings(settings: BendSettings) -> None:

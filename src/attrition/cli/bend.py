@@ -17,8 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition.bend.fits import fit_bend_runs
-from attrition.bend.run import BEND_EQUATIONS, VARIANTS, run_bend
+from attrition.bend.variants import VARIANTS
 from attrition.cli.common import (
     add_config_source,
     add_fit_options,
@@ -26,12 +25,14 @@ from attrition.cli.common import (
     section_from_args,
     settings_from_args,
 )
-from attrition.fitting.models import MODEL_EQUATIONS, MODEL_NAMES
+from attrition.fitting.names import MODEL_EQUATIONS, MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.io.settings import BendFitSettings, FigureSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
+    from attrition.bend.run import BEND_EQUATIONS, run_bend  # the simulation: this verb only
+
     study = settings_from_args(args)
     settings = study.bend
     developed = read_dataset(args.developed)
@@ -119,6 +120,8 @@ def fit_table(fits) -> str:
 
 
 def _fit_bend(args: argparse.Namespace) -> int:
+    from attrition.bend.fits import fit_bend_runs  # here: it imports lmfit, bend need not
+
     settings = fit_settings_from_args(args, "bend.fit", BendFitSettings)
     models = settings.models
     options = {

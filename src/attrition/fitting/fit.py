@@ -35,14 +35,8 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
-from attrition.fitting.models import (
-    LN10,
-    LOG10_D_LIMIT,
-    LOG10_PARAMETERS,
-    MODEL_PARAMETERS,
-    diffusivity,
-    make_model,
-)
+from attrition.fitting.models import LN10, LOG10_D_LIMIT, diffusivity, make_model
+from attrition.fitting.names import LOG10_PARAMETERS, MODEL_PARAMETERS
 from attrition.model import PLATEAU
 
 __all__ = ["FitResult", "fit_curve", "fit_rise", "fit_series", "rise_end"]

@@ -16,8 +16,8 @@ Thin :class:`lmfit.Model` wrappers around the pure functions of :mod:`attrition.
                  fitted as ``log10_D_free``.
 
 Times are in seconds, so D, D_free and k are in 1/s and K in s^-m. Each model has a ``guess()``
-that starts the fit; :func:`make_model` makes one by name. A parameter fitted as ``log10_X`` is
-reported as ``X`` (:data:`LOG10_PARAMETERS`).
+that starts the fit; :func:`make_model` makes one by name (:mod:`.names` lists them). A
+parameter fitted as ``log10_X`` is reported as ``X`` (``names.LOG10_PARAMETERS``).
 """
 
 from __future__ import annotations
@@ -41,12 +41,6 @@ from attrition.model import (
 __all__ = [
     "LN10",
     "LOG10_D_LIMIT",
-    "LOG10_PARAMETERS",
-    "MODEL_EQUATIONS",
-    "MODEL_NAMES",
-    "MODEL_PARAMETERS",
-    "PARAMETERS",
-    "PARAMETER_UNITS",
     "DiffusionModel",
     "FirstOrderModel",
     "FreePlateauModel",
@@ -56,36 +50,6 @@ __all__ = [
     "diffusivity",
     "make_model",
 ]
-
-#: the models a fit list may hold (``short-time`` is fitted over the rise only, by
-#: :func:`attrition.fitting.fit.fit_rise`: its D would clash with Eq. 3's in one table)
-MODEL_NAMES: Final = ("diffusion", "gwyn", "first-order", "free-plateau")
-PARAMETERS: Final = ("D", "K", "m", "k", "w_inf", "D_free", "plateau")
-PARAMETER_UNITS: Final = {
-    "D": "s-1",
-    "K": "s-m",
-    "m": "1",
-    "k": "s-1",
-    "w_inf": "1",
-    "D_free": "s-1",
-    "plateau": "1",
-}
-MODEL_PARAMETERS: Final = {
-    "diffusion": ("D",),
-    "gwyn": ("K", "m"),
-    "first-order": ("k", "w_inf"),
-    "free-plateau": ("D_free", "plateau"),
-    "short-time": ("D",),
-}
-MODEL_EQUATIONS: Final = {
-    "diffusion": "W' = Eq. 3 of Lim & Wang (2005) at D",
-    "gwyn": "W' = K t^m (Gwyn 1969)",
-    "first-order": "W' = w_inf (1 - exp(-k t)) (Paramanathan & Bridgwater 1983)",
-    "free-plateau": "W' = 2 plateau W'_Eq3(D_free t) (Eq. 3's shape, extent left free)",
-    "short-time": "W' = 2 sqrt(D t / pi) (Eq. 3's short-time limit; D = pi K^2 / 4)",
-}
-#: lmfit parameter fitted in log10 -> the parameter reported
-LOG10_PARAMETERS: Final = {"log10_D": "D", "log10_D_free": "D_free"}
 
 LN10: Final = math.log(10.0)
 LOG10_D_LIMIT: Final = 300.0  # keeps 10**log10_D finite while the optimiser explores
