@@ -189,7 +189,8 @@ def _per_cell_volume(
             if porosity.size:
                 eps = porosity[start : start + nz]
                 if not fluid[i, j]:
-                    eps[:] = 1.0
+                    for k in range(nz):
+                        eps[k] = 1.0
                     continue
                 for k in range(nz):  # from 0: the loop vectorises
                     eps[k] = 1.0 - eps[k] / cell_weight

@@ -175,12 +175,12 @@ def project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cell
     """
     grid, params, poisson = model.grid, model.params, model.poisson
     ex, ey, ez = eps_faces
-    has = source_cells is not None
-    change = np.asarray(source_cells, dtype=np.float64) if has else np.zeros(grid.shape)
+    none = np.empty((0, 0, 0))  # no source
+    change = none if source_cells is None else np.asarray(source_cells, dtype=np.float64)
     weights = pressure_kernels.face_weights(ex, ey, ez, *poisson.pattern, grid.h * grid.hz / grid.h,
                                             grid.h * grid.h / grid.hz)  # fmt: skip
     phi, iterations, ok = pressure_kernels.project_fields(
-        ux, uy, uz, ex, ey, ez, weights, change, has, poisson.pattern, poisson.spectral,
+        ux, uy, uz, ex, ey, ez, weights, change, poisson.pattern, poisson.spectral,
         grid.h, grid.hz, params.pressure_rtol, params.pressure_maxiter,
     )  # fmt: skip
     if not ok:

@@ -174,7 +174,8 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
     xf, rf, zf, pf, qf = x.ravel(), r.ravel(), z.ravel(), p.ravel(), q.ravel()
     tolerance = rtol * np.sqrt(_dot(rhs, rhs))
     if tolerance == 0.0:  # rhs = 0: phi = 0
-        x[:] = 0.0
+        for n in range(xf.size):
+            xf[n] = 0.0
         return x, 0, True
     spectral_solve(rhs, spectral, x, work_a, work_b)
     apply_operator(x, wx, wy, wz, xpairs, ypairs, q)
@@ -192,7 +193,8 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
             for n in range(pf.size):
                 pf[n] = zf[n] + beta * pf[n]
         else:
-            p[:] = z
+            for n in range(pf.size):
+                pf[n] = zf[n]
         apply_operator(p, wx, wy, wz, xpairs, ypairs, q)
         step = rho / _dot(p, q)
         for n in range(xf.size):
@@ -203,30 +205,38 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
 
 
 @numba.njit(cache=True)
-def project_fields(ux, uy, uz, ex, ey, ez, weights, change, has_change, pattern, spectral, h,
-                   hz, rtol, maxiter):  # fmt: skip
+def project_fields(ux, uy, uz, ex, ey, ez, weights, change, pattern, spectral, h, hz, rtol,
+                   maxiter):  # fmt: skip
     """Remove from (ux, uy, uz) (in place) the gradient that makes ``div(eps u) = -change``.
 
     ``ex, ey, ez`` the face porosities and ``weights`` their :func:`face_weights`;
     ``pattern``: ``(cells, xpairs, ypairs)`` of the fluid cells and faces; ``change`` cell
-    array (m^3/s), used when ``has_change``. Returns ``(phi[n2, nz], iterations, converged)``,
-    phi in m^2/s; the velocities are left unchanged when the solve did not converge.
+    array (m^3/s), or empty (shape ``(0, 0, 0)``) for none. Returns ``(phi[n2, nz],
+    iterations, converged)``, phi in m^2/s; the velocities are left unchanged when the solve
+    did not converge.
     """
     cells, xpairs, ypairs = pattern
     n2, nz = cells.shape[0], uz.shape[2]
     div = np.empty(uz.shape)
     divergence_into(ux, uy, uz, ex, ey, ez, h, hz, div)
+    has_change = change.size > 0
     rhs = np.empty((n2, nz))
     for c in range(n2):
         i, j = cells[c, 0], cells[c, 1]
         for k in range(nz):
             rhs[c, k] = -(div[i, j, k] + change[i, j, k]) if has_change else -div[i, j, k]
-    rhs -= np.mean(rhs)  # compatibility: the rows of B^T W B sum to zero
+    mean = np.mean(rhs)  # compatibility: the rows of B^T W B sum to zero
+    for c in range(n2):
+        for k in range(nz):
+            rhs[c, k] -= mean
     wx, wy, wz, uniform = weights
     if uniform:
-        phi = np.empty_like(rhs)
-        spectral_solve(rhs, spectral, phi, np.empty_like(rhs), np.empty_like(rhs))
-        phi /= wz[0, 0] / (h * h / hz)
+        phi = np.empty((n2, nz))
+        spectral_solve(rhs, spectral, phi, np.empty((n2, nz)), np.empty((n2, nz)))
+        scale = wz[0, 0] / (h * h / hz)
+        for c in range(n2):
+            for k in range(nz):
+                phi[c, k] /= scale
         iterations, converged = 0, True
     else:
         phi, iterations, converged = conjugate_gradients(
@@ -255,18 +265,18 @@ def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spect
     cells = pattern[0]
     n2, nz = cells.shape[0], uz.shape[2]
     ex, ey, ez = faces
-    change = np.empty(uz.shape)
+    change = np.empty(uz.shape if has_change else (0, 0, 0))
     if has_change:
         cf, new, old = change.ravel(), eps_new.ravel(), eps_old.ravel()
         for n in range(cf.size):
             cf[n] = (new[n] - old[n]) * weight / dt
     weights = face_weights(ex, ey, ez, cells, pattern[1], pattern[2], h * hz / h, h * h / hz)
-    phi, iterations, ok = project_fields(ux, uy, uz, ex, ey, ez, weights, change, has_change,
-                                         pattern, spectral, h, hz, rtol, maxiter)  # fmt: skip
+    phi, iterations, ok = project_fields(ux, uy, uz, ex, ey, ez, weights, change, pattern,
+                                         spectral, h, hz, rtol, maxiter)  # fmt: skip
     potential = np.zeros(uz.shape)
     if not ok:
         return potential, 0.0, iterations, 1, 0.0, 0.0
-    vx, vy, vz = np.zeros_like(ux), np.zeros_like(uy), np.zeros_like(uz)
+    vx, vy, vz = np.zeros(ux.shape), np.zeros(uy.shape), np.zeros(uz.shape)
     for c in range(n2):
         for k in range(nz):
             vz[cells[c, 0], cells[c, 1], k] = 1.0
@@ -278,7 +288,7 @@ def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spect
     psi = np.zeros((n2, nz))
     more = 0
     if not column_uniform:
-        psi, more, ok = project_fields(vx, vy, vz, ex, ey, ez, weights, change, False,
+        psi, more, ok = project_fields(vx, vy, vz, ex, ey, ez, weights, np.empty((0, 0, 0)),
                                        pattern, spectral, h, hz, rtol, maxiter)  # fmt: skip
         if not ok:
             return potential, 0.0, more, 2, 0.0, 0.0

@@ -76,6 +76,34 @@ def _pair_means(f: np.ndarray, xout: np.ndarray, yout: np.ndarray) -> None:
 
 
 @numba.njit(cache=True)
+def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a * b`` of two arrays of one shape ``(mx, my, mz)``, element by element."""
+    mx, my, mz = a.shape
+    out = np.empty((mx, my, mz))
+    for i in range(mx):
+        for j in range(my):
+            for k in range(mz):
+                out[i, j, k] = a[i, j, k] * b[i, j, k]
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def _maximum(a: float, b: float) -> float:
+    """``np.maximum(a, b)`` of two floats: the larger, a NaN if either is (the first one)."""
+    return a if a >= b or a != a else b
+
+
+@numba.njit(cache=True)
+def _euler(q: np.ndarray, rate: np.ndarray, dt: float) -> None:
+    """``rate = q + dt * rate`` (in place) over two arrays of one shape ``(mx, my, mz)``."""
+    mx, my, mz = q.shape
+    for i in range(mx):
+        for j in range(my):
+            for k in range(mz):
+                rate[i, j, k] = q[i, j, k] + dt * rate[i, j, k]
+
+
+@numba.njit(cache=True)
 def advecting_fluxes(ux, uy, uz, ex, ey, ez):
     """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
     control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside).
@@ -84,14 +112,14 @@ def advecting_fluxes(ux, uy, uz, ex, ey, ez):
     of the u_y nodes (cells j - 1 and j), ``(zx, zy, zz)`` of the u_z nodes (cells k - 1 and
     k, periodic)."""
     nx, ny, nz = uz.shape
-    fx, fy, fz = ex * ux, ey * uy, ez * uz  # on the grid faces
+    fx, fy, fz = _product(ex, ux), _product(ey, uy), _product(ez, uz)  # on the grid faces
     xx, yx = np.zeros((nx + 2, ny, nz)), np.zeros((nx + 1, ny + 1, nz))
     xy, yy = np.zeros((nx + 1, ny + 1, nz)), np.zeros((nx, ny + 2, nz))
     xz, yz = np.zeros((nx + 1, ny, nz)), np.zeros((nx, ny + 1, nz))
     _pair_means(fx, xx, yx)
     _pair_means(fy, xy, yy)
     _pair_means(fz, xz, yz)
-    zx, zy, zz = np.empty_like(fx), np.empty_like(fy), np.empty_like(fz)
+    zx, zy, zz = np.empty(fx.shape), np.empty(fy.shape), np.empty(fz.shape)
     _roll_mean(fx, zx)
     _roll_mean(fy, zy)
     _roll_mean(fz, zz)
@@ -136,26 +164,28 @@ def predict(
     if has_force:
         fx, fy, fz = _node_forces(force)
     else:
-        fx, fy, fz = np.zeros_like(ux), np.zeros_like(uy), np.zeros_like(uz)
+        fx, fy, fz = np.zeros(ux.shape), np.zeros(uy.shape), np.zeros(uz.shape)
     rates = np.zeros(3)
     worst = np.zeros(3)
-    out = (np.empty_like(ux), np.empty_like(uy), np.empty_like(uz))
+    out = (np.empty(ux.shape), np.empty(uy.shape), np.empty(uz.shape))
     fa, fb, fc = fluxes[0]
     momentum_rate(ux, fa, fb, fc, ex, nex, xfluid, theta_x, h, hz, dt, nu, gravity[0], fx,
                   rho, out[0], rates)  # fmt: skip
-    worst = np.maximum(worst, rates)
+    for c in range(3):
+        worst[c] = _maximum(worst[c], rates[c])
     fa, fb, fc = fluxes[1]
     momentum_rate(uy, fa, fb, fc, ey, ney, yfluid, theta_y, h, hz, dt, nu, gravity[1], fy,
                   rho, out[1], rates)  # fmt: skip
-    worst = np.maximum(worst, rates)
+    for c in range(3):
+        worst[c] = _maximum(worst[c], rates[c])
     fa, fb, fc = fluxes[2]
     momentum_rate(uz, fa, fb, fc, ez, nez, cfluid, theta_z, h, hz, dt, nu,
                   gravity[2] + body_z, fz, rho, out[2], rates)  # fmt: skip
-    worst = np.maximum(worst, rates)
-    for q, dq in ((ux, out[0]), (uy, out[1]), (uz, out[2])):
-        qf, df = q.ravel(), dq.ravel()
-        for n in range(qf.size):
-            df[n] = qf[n] + dt * df[n]
+    for c in range(3):
+        worst[c] = _maximum(worst[c], rates[c])
+    _euler(ux, out[0], dt)
+    _euler(uy, out[1], dt)
+    _euler(uz, out[2], dt)
     return out[0], out[1], out[2], worst, (nex, ney, nez)
 
 
