@@ -569,25 +569,24 @@ def _particle_pass(
             new = True
             if wall_touch is not None:
                 new = touch[q + wall] == 0
+            # one call, no `else`: Numba drops the branches of an `arg is None` test at compile
+            # time only when arg is None, so a frictionless twin would be compiled alongside
+            opx = 0.0
+            opy = 0.0
+            opz = 0.0
+            hx = 0.0
+            hy = 0.0
+            hz = 0.0
             if rotation is not None:
                 opx, opy, opz = _predict(omega, alpha, alpha_prev, q, h)
-                if new:
-                    hx = 0.0
-                    hy = 0.0
-                    hz = 0.0
-                else:
+                if not new:
                     hx = wall_hist[9 * i + 3 * wall + 0]
                     hy = wall_hist[9 * i + 3 * wall + 1]
                     hz = wall_hist[9 * i + 3 * wall + 2]
-                wf = _wall_force(
-                    delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
-                    eta_t_ratio, tan_phi, cohesion, True, hx, hy, hz,
-                )  # fmt: skip
-            else:
-                wf = _wall_force(
-                    delta, nx, ny, nz, vpx, vpy, vpz, 0.0, 0.0, 0.0, r, wall_eta[i], dt, kn, kt,
-                    eta_t_ratio, tan_phi, cohesion, False, 0.0, 0.0, 0.0,
-                )  # fmt: skip
+            wf = _wall_force(
+                delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
+                eta_t_ratio, tan_phi, cohesion, rotation is not None, hx, hy, hz,
+            )  # fmt: skip
             if wf[9] == 0.0:
                 if wall_touch is not None:
                     touch[q + wall] = 0
