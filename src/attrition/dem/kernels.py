@@ -38,7 +38,10 @@ Numba compiles one version per combination and removes the ``arg is None`` branc
 time, so no switch is tested per particle per step. That pruning works on arguments only, not on
 a ``None`` member of a tuple (whose other branch would not even type): so a group is either whole
 or ``None``, and what may be absent on its own (pipe, end walls, wall contact flags) is an
-argument of its own.
+argument of its own. Numba drops a branch before typing only where the argument is None; where
+it is present, the ``else`` of an ``arg is not None`` test is still typed and lowered (LLVM
+removes it later), which costs compile time: keep such ``else`` branches small (one wall-force
+call serves the frictional and the frictionless pass).
 
 Free flight is cheap: a particle with no contact in this step or the two before skips the force
 and acceleration bookkeeping (its acceleration is the stored free one), which leaves only the
