@@ -38,7 +38,10 @@ Numba compiles one version per combination and removes the ``arg is None`` branc
 time, so no switch is tested per particle per step. That pruning works on arguments only, not on
 a ``None`` member of a tuple (whose other branch would not even type): so a group is either whole
 or ``None``, and what may be absent on its own (pipe, end walls, wall contact flags) is an
-argument of its own.
+argument of its own. Numba drops a branch before typing only where the argument is None; where
+it is present, the ``else`` of an ``arg is not None`` test is still typed and lowered (LLVM
+removes it later), which costs compile time: keep such ``else`` branches small (one wall-force
+call serves the frictional and the frictionless pass).
 
 Free flight is cheap: a particle with no contact in this step or the two before skips the force
 and acceleration bookkeeping (its acceleration is the stored free one), which leaves only the
@@ -569,25 +572,24 @@ def _particle_pass(
             new = True
             if wall_touch is not None:
                 new = touch[q + wall] == 0
+            # one call, no `else`: Numba drops the branches of an `arg is None` test at compile
+            # time only when arg is None, so a frictionless twin would be compiled alongside
+            opx = 0.0
+            opy = 0.0
+            opz = 0.0
+            hx = 0.0
+            hy = 0.0
+            hz = 0.0
             if rotation is not None:
                 opx, opy, opz = _predict(omega, alpha, alpha_prev, q, h)
-                if new:
-                    hx = 0.0
-                    hy = 0.0
-                    hz = 0.0
-                else:
+                if not new:
                     hx = wall_hist[9 * i + 3 * wall + 0]
                     hy = wall_hist[9 * i + 3 * wall + 1]
                     hz = wall_hist[9 * i + 3 * wall + 2]
-                wf = _wall_force(
-                    delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
-                    eta_t_ratio, tan_phi, cohesion, True, hx, hy, hz,
-                )  # fmt: skip
-            else:
-                wf = _wall_force(
-                    delta, nx, ny, nz, vpx, vpy, vpz, 0.0, 0.0, 0.0, r, wall_eta[i], dt, kn, kt,
-                    eta_t_ratio, tan_phi, cohesion, False, 0.0, 0.0, 0.0,
-                )  # fmt: skip
+            wf = _wall_force(
+                delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
+                eta_t_ratio, tan_phi, cohesion, rotation is not None, hx, hy, hz,
+            )  # fmt: skip
             if wf[9] == 0.0:
                 if wall_touch is not None:
                     touch[q + wall] = 0
