@@ -152,6 +152,6 @@ bend:
     rise_fraction: 0.9
     short_time_fraction: 0.5
     sieve_size: 0.5
-    snapshot_times: [0.01, 0.05, 0.5]
+    snapshot_times: [0.01, 0.05, 0.2]
   figures:
     dpi: 150

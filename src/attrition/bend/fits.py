@@ -128,7 +128,7 @@ def fit_bend_runs(
     rise_fraction: float = 0.9,
     short_time_fraction: float = 0.5,
     sieve_size: float = 0.5,
-    snapshot_times: tuple[float, ...] = (0.01, 0.05, 0.5),
+    snapshot_times: tuple[float, ...] = (0.01, 0.05, 0.2),
 ) -> xr.Dataset:
     """Fit Eq. 3 (and the other ``models``) to W'(t) of every bend run, and the window-free
     estimators of :data:`ESTIMATORS` at their levels; D per restitution.
