@@ -96,8 +96,8 @@ dem:
     particles: [1000, 10000, 100000]
     threads: [1, 2]
     steps: 20000
-    parallel_steps: 2000
-    split_steps: 2000
+    timed_steps: 1000
+    timed_particle_steps: 10000000
     sort_every: 500
     accuracy:
       restitutions: [0.06, 0.3, 0.4, 0.9]

@@ -456,7 +456,8 @@ properties:
           against accuracy; written to results/benchmarks/dem_throughput.nc.
         type: object
         additionalProperties: false
-        required: [particles, threads, steps, parallel_steps, split_steps, sort_every, accuracy]
+        required: [particles, threads, steps, timed_steps, timed_particle_steps, sort_every,
+                   accuracy]
         properties:
           particles:
             description: Particle counts; the pipe is lengthened to keep the solid fraction.
@@ -465,23 +466,41 @@ properties:
             items: {type: integer, minimum: 1}
           threads:
             description: >-
-              Numba thread counts to measure with: 1 runs the serial kernels, more run the
-              per-particle pass on that many threads.
+              Numba thread counts whose throughput is timed: 1 runs the serial kernels, more
+              run the per-particle pass on that many threads. The development runs each chunk
+              of sort_every steps on the largest or on one, whichever was timed faster (on a
+              machine shared with other jobs a threaded step can take several times a serial
+              one; the state is the same bit for bit either way).
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
-          parallel_steps:
-            description: >-
-              Steps of the timed loop with more than one thread (bounded: on a shared machine a
-              per-step fork-join can cost milliseconds).
-            type: integer
-            minimum: 1
           steps:
-            description: Time steps of the timed stepping loop (after a 50-step warm-up).
+            description: >-
+              Development steps: each particle count is inserted once and stepped this many
+              times before anything is timed, because the inserted flow is not the lasting one
+              (particles reach the pipe wall and stay in contact: at 1e5 particles the rate
+              halves over the first 15,000 steps as the fraction in wall contact rises from
+              0.02 to 0.23, and settles by 15,000-20,000). 20000 steps (0.2 s) covers it. The
+              development's own rate is reported too (development_rate).
             type: integer
             minimum: 1
-          split_steps:
-            description: Steps of the separately timed run that splits a step into its parts.
+          timed_steps:
+            description: >-
+              Fewest steps of each timed window, run from (a copy of) the developed state at
+              each thread count, and again on the serial kernels with cycle counters for the
+              split. 1000 steps span about a dozen neighbour-list builds and two sorts, so that
+              their amortised cost is sampled.
+            type: integer
+            minimum: 1
+          timed_particle_steps:
+            description: >-
+              Fewest particle-steps of each timed window: a window has timed_steps steps or
+              timed_particle_steps / N, whichever is more, so that a small N is timed over
+              enough work, not over a few milliseconds of calls and list builds (1e7: 10,000
+              steps at 1e3 particles, about a fifth of a second on one thread and some 125 list
+              builds; at 1e4 and 1e5, timed_steps). Bounded because the threaded window takes
+              as many steps, and on a busy machine a threaded step of few particles can cost a
+              millisecond.
             type: integer
             minimum: 1
           sort_every:

@@ -52,8 +52,8 @@ TINY = {
             "particles": [100],
             "threads": [1],
             "steps": 200,
-            "parallel_steps": 50,
-            "split_steps": 50,
+            "timed_steps": 50,
+            "timed_particle_steps": 5000,
             "accuracy": {
                 "restitutions": [0.3],
                 "dt_fractions": [0.05, 0.02],

@@ -30,21 +30,36 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
     results = {}
     for n in particles:
         scene, insertion = benchmark.benchmark_scene(dem.scene, n)
-        for t in threads:
-            r = benchmark.throughput(
-                scene, insertion, steps=steps if t == 1 else min(steps, bench.parallel_steps),
-                threads=t, split_steps=bench.split_steps, sort_every=bench.sort_every,
-            )  # fmt: skip
-            results[(n, t)] = r
+        r = benchmark.throughput(
+            scene, insertion, steps=steps, threads=threads, timed_steps=bench.timed_steps,
+            timed_particle_steps=bench.timed_particle_steps, sort_every=bench.sort_every,
+        )  # fmt: skip
+        results[n] = r
+        d = r["developed"]
+        print(
+            f"dem benchmark: N = {n}: development of {steps} steps "
+            f"{d['development_rate']:.3g} particle-steps/s ({d['process_rate']:.3g} with "
+            f"insertion and compilation; {d['development_threaded_fraction']:.0%} of the steps on "
+            f"{max(threads)} threads); developed: {d['wall_contacts_per_particle']:.3f} wall "
+            f"contacts per particle; split of a step (serial): neighbours "
+            f"{d['split_neighbours'] * 1e6:.2f} us, pairs {d['split_pairs'] * 1e6:.2f} us, "
+            f"walls {d['split_walls'] * 1e6:.2f} us, integration "
+            f"{d['split_integration'] * 1e6:.2f} us",
+            file=sys.stderr,
+        )
+        for t, w in r["windows"].items():
             print(
-                f"dem benchmark: N = {n}, threads = {t}: {r['loop_rate']:.3g} particle-steps/s "
-                f"(loop), {r['loop_rate_cpu']:.3g} per CPU second, {r['process_rate']:.3g} "
-                f"(process); per step: neighbours "
-                f"{r['split_neighbours'] * 1e6:.2f} us, pairs {r['split_pairs'] * 1e6:.2f} us, "
-                f"walls {r['split_walls'] * 1e6:.2f} us, integration "
-                f"{r['split_integration'] * 1e6:.2f} us",
+                f"dem benchmark: N = {n}, threads = {t}, {d['window_steps']} steps from step "
+                f"{d['window_start_step']}: {w['loop_rate']:.3g} particle-steps/s "
+                f"(x{w['thread_speedup']:.2f} of one thread), {w['loop_rate_cpu']:.3g} per CPU "
+                f"second",
                 file=sys.stderr,
             )
+        print(
+            f"dem benchmark: N = {n}: every window ended in the same state: "
+            f"{bool(d['same_end_state'])}",
+            file=sys.stderr,
+        )
     ds = benchmark.throughput_dataset(results)
     if not args.skip_accuracy:
         sweep = benchmark.accuracy_sweep(bench.accuracy, seed=dem.scene.seed)
@@ -62,12 +77,24 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
             )
         ds = xr.merge([ds, sweep], combine_attrs="drop_conflicts")
     ds.attrs["steps"] = steps
+    ds.attrs["timed_steps"] = bench.timed_steps
+    ds.attrs["timed_particle_steps"] = bench.timed_particle_steps
+    ds.attrs["sort_every"] = bench.sort_every
+    ds.attrs["development_threads"] = max(threads)
+    ds.attrs["windows"] = (
+        "each particle count is inserted once and developed for `steps` steps (development_rate, "
+        "process_rate), each chunk of sort_every steps on development_threads threads or one, "
+        "whichever was timed faster (the same state bit for bit either way); every window then "
+        "starts from a copy of that developed state (step window_start_step): for each thread "
+        "count in turn, a timed window of window_steps steps (loop_rate, loop_rate_cpu, "
+        "rebuild_interval), then the same window on the serial kernels with cycle counters "
+        "(split_*); the windows run one after the other, so a change in the machine's load "
+        "between them shows in their rates"
+    )
     ds.attrs["kernels"] = (
         "threads = 1: serial kernels; threads > 1: the per-particle pass on that many Numba "
         "threads (numba.prange), pair pass and list builds serial"
     )
-    ds.attrs["parallel_steps"] = bench.parallel_steps
-    ds.attrs["sort_every"] = bench.sort_every
     write_dataset(
         ds,
         args.out,
@@ -84,7 +111,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="throughput and accuracy of the DEM engine on the paper's pipe",
         description=(
             "Particle-steps per second on the benchmark scene of config 'dem.scene' (the pipe "
-            "lengthened with N at constant solid fraction), the split of a step, and "
+            "lengthened with N at constant solid fraction), each N developed first and every "
+            "thread count timed from that same developed state; the split of a step; and "
             "restitution error and energy drift against the time step."
         ),
     )
@@ -96,6 +124,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--threads", type=int, nargs="+", default=None, help="override dem.benchmark.threads"
     )
-    p.add_argument("--steps", type=int, default=None, help="override dem.benchmark.steps")
+    p.add_argument(
+        "--steps", type=int, default=None, help="override dem.benchmark.steps (development)"
+    )
     p.add_argument("--skip-accuracy", action="store_true", help="throughput only")
     p.set_defaults(handler=_dem_benchmark)

@@ -1,18 +1,27 @@
 """Benchmarks of the DEM engine: throughput on the paper's pipe, its split, and cost vs accuracy.
 
-Throughput is counted in particle-steps per second: particles times steps over the seconds of
-the stepping loop (after a warm-up call has compiled the kernels), and over the whole process
-(import, compilation, set-up and stepping). The loop is also timed in CPU seconds of the
-process, which on a machine shared with other jobs leaves out the time it waited for a core.
+Throughput is counted in particle-steps per second (particles times steps over seconds) of the
+developed flow. The flow of a fresh insertion is not developed: particles drift to the pipe
+wall and stay in frictional contact with it (at 1e5 particles from 2 % to 23 % of them over
+about 15,000 steps), and wall contacts are the most costly part of a step, so a rate timed from
+the insertion is that of a flow that does not last. Each particle count is therefore inserted
+once and developed for a number of steps (:func:`develop`, on the benchmark's threads where
+they pay: the threaded pass gives the serial result bit for bit); then, from copies of that one
+developed state, a window of steps is timed at each thread count (:func:`timed_window`), so
+that rates and speed-ups compare the same work. Every run is timed after its kernels were
+compiled; the loop is also timed in CPU seconds of the process, which on a machine shared with
+other jobs leaves out the time it waited for a core.
 
-The split of a step comes from cycle counters compiled around its parts in a second, timed run
-(:func:`split`): list builds (neighbours), the pair pass (pairs), and the fused per-particle
-pass, divided into integration (the same pass timed alone in free flight) and walls (the rest).
+The split of a step comes from cycle counters compiled around its parts in a second run of the
+same window on the serial kernels (:func:`split`): list builds (neighbours), the pair pass
+(pairs), and the fused per-particle pass, divided into integration (the same pass timed alone
+in free flight) and walls (the rest).
 """
 
 from __future__ import annotations
 
 import time
+from collections.abc import Sequence
 
 import numba
 import numpy as np
@@ -22,17 +31,27 @@ from attrition.dem import kernels
 from attrition.dem.engine import advance, diagnostics, kernel_arrays
 from attrition.dem.ordering import sort_particles
 from attrition.dem.scene import Scene, insert_particles
+from attrition.dem.state import state_arrays
 from attrition.io.netcdf import variable
 from attrition.io.settings import DemAccuracySettings, DemSceneSettings
 
 __all__ = [
     "accuracy_sweep",
     "benchmark_scene",
+    "develop",
     "integration_cost",
     "split",
     "throughput",
     "throughput_dataset",
+    "timed_window",
+    "window_steps",
 ]
+
+PROBE_STEPS = 50
+"""Steps on which the development times the thread count it is not using."""
+PROBE_EVERY = 4
+"""Chunks between the development's first probes; each probe that confirms the choice doubles
+the interval, one that overturns it sets it back to this."""
 
 
 def benchmark_scene(settings: DemSceneSettings, n_particles: int) -> tuple[Scene, dict]:
@@ -83,19 +102,157 @@ def integration_cost(scene: Scene, state, *, steps: int) -> float:
     return (time.perf_counter() - t0) / steps
 
 
-def split(scene: Scene, state, *, steps: int) -> dict[str, float]:
-    """Seconds per step in each part: neighbours (list builds), pairs, walls, integration.
+def window_steps(n_particles: int, *, timed_steps: int, timed_particle_steps: int) -> int:
+    """Steps of each timed window for ``n_particles``: ``timed_steps``, or as many more as make
+    ``timed_particle_steps`` particle-steps, so that a small N is timed over as much work."""
+    return max(timed_steps, -(-timed_particle_steps // n_particles))
 
-    Cycle counters around the parts of a real run of ``steps`` steps (on a copy of ``state``),
-    converted to seconds by the run's wall time; the per-particle pass is then split into
-    integration (timed alone, free flight) and walls (the rest of that pass).
+
+def _step(
+    state, scene: Scene, *, steps: int, threads: int, sort_every: int | None,
+    timers: np.ndarray | None = None,
+) -> None:  # fmt: skip
+    """Advance ``state`` by ``steps`` steps on ``threads`` Numba threads (1: the serial
+    kernels), in chunks of ``sort_every`` steps each opened by
+    :func:`~attrition.dem.ordering.sort_particles` (one chunk, unsorted, without it)."""
+    numba.set_num_threads(threads)
+    chunk = sort_every or steps
+    done = 0
+    while done < steps:
+        if sort_every:
+            sort_particles(state, scene)
+        n = min(chunk, steps - done)
+        advance(state, scene, n_steps=n, parallel=threads > 1, timers=timers)
+        done += n
+
+
+def _compile(state, scene: Scene, *, threads: int, timers: np.ndarray | None = None) -> None:
+    """Compile (or load from Numba's cache) the kernels that run on ``threads`` threads, with
+    or without cycle counters, by two steps of a throwaway copy of ``state``."""
+    t = None if timers is None else timers.copy()
+    _step(state.copy(), scene, steps=2, threads=threads, sort_every=None, timers=t)
+
+
+def _timed_advance(state, scene: Scene, *, steps: int, threads: int) -> float:
+    """Advance ``state`` by ``steps`` steps on ``threads`` threads; seconds per step."""
+    numba.set_num_threads(threads)
+    t0 = time.perf_counter()
+    advance(state, scene, n_steps=steps, parallel=threads > 1)
+    return (time.perf_counter() - t0) / steps
+
+
+def _develop_steps(
+    state, scene: Scene, *, steps: int, threads: int, sort_every: int | None,
+    probe_steps: int = PROBE_STEPS, probe_every: int = PROBE_EVERY,
+) -> int:  # fmt: skip
+    """Advance ``state`` as :func:`_step` does (the same sorts, the same result bit for bit), in
+    chunks of ``sort_every`` steps (``10 * probe_steps`` without sorts), each on whichever of
+    one thread and ``threads`` threads was faster when last timed. The first ``probe_steps``
+    steps of a probed chunk run on the other one, to time it: the first chunk (which starts on
+    one thread), then chunks further and further apart while the choice holds (see
+    :data:`PROBE_EVERY`). Returns the steps run on ``threads`` threads."""
+    if threads == 1:
+        _step(state, scene, steps=steps, threads=1, sort_every=sort_every)
+        return 0
+    chunk = sort_every or 10 * probe_steps
+    per_step = {1: 0.0, threads: 0.0}  # seconds per step when last timed
+    threaded = done = k = probe = 0
+    interval = probe_every
+    while done < steps:
+        if sort_every:
+            sort_particles(state, scene)
+        rest = min(chunk, steps - done)
+        best = min(per_step, key=per_step.get)  # one thread until timed
+        plan = [(best, rest)]
+        if k == probe:
+            other = threads if best == 1 else 1
+            plan = [(other, min(probe_steps, rest)), (best, rest - probe_steps)]
+        for t, n in plan:
+            if n > 0:
+                per_step[t] = _timed_advance(state, scene, steps=n, threads=t)
+                threaded += n if t > 1 else 0
+        if k == probe:
+            interval = 2 * interval if min(per_step, key=per_step.get) == best else probe_every
+            probe = k + interval
+        done += rest
+        k += 1
+    return threaded
+
+
+def develop(
+    scene: Scene, insertion: dict, *, steps: int, threads: int, sort_every: int | None = None
+) -> tuple[object, dict[str, float]]:
+    """Insert the particles and develop the flow for ``steps`` steps, on ``threads`` Numba
+    threads where they pay (:func:`_develop_steps`: on a machine shared with other jobs a
+    threaded step waits for a descheduled worker and can take several times the serial one;
+    the threaded pass gives the serial result bit for bit, so the state does not depend on
+    it). The developed state and:
+
+    - ``development_rate``: particle-steps per second of those steps (after compilation);
+    - ``development_seconds``: their seconds (s);
+    - ``development_threaded_fraction``: the fraction of them run on ``threads`` threads;
+    - ``process_rate``: the same particle-steps over the whole of it (insertion, compilation or
+      cache load, development), what a fresh run of ``steps`` steps costs.
+    """
+    start = time.perf_counter()
+    state = insert_particles(scene, **insertion)
+    for t in {threads, 1}:
+        _compile(state, scene, threads=t)
+    t0 = time.perf_counter()
+    threaded = _develop_steps(state, scene, steps=steps, threads=threads, sort_every=sort_every)
+    end = time.perf_counter()
+    n = state.n_particles
+    return state, {
+        "development_rate": n * steps / (end - t0),
+        "development_seconds": end - t0,
+        "development_threaded_fraction": threaded / steps,
+        "process_rate": n * steps / (end - start),
+    }
+
+
+def timed_window(
+    scene: Scene, developed, *, steps: int, threads: int, sort_every: int | None = None
+) -> tuple[dict[str, float], object]:
+    """Time ``steps`` steps on ``threads`` threads from a copy of ``developed`` (left as it was),
+    after compiling their kernels; the figures and the state at the window's end.
+
+    ``loop_rate`` is particle-steps per second of wall time, ``loop_rate_cpu`` per CPU second
+    of the process (all threads), ``rebuild_interval`` steps per neighbour-list build.
+    """
+    state = developed.copy()
+    _compile(state, scene, threads=threads)
+    rebuilds_before = state.neighbours.rebuilds
+    cpu0 = time.process_time()
+    t0 = time.perf_counter()
+    _step(state, scene, steps=steps, threads=threads, sort_every=sort_every)
+    loop = time.perf_counter() - t0
+    loop_cpu = time.process_time() - cpu0
+    n = state.n_particles
+    rebuilds = state.neighbours.rebuilds - rebuilds_before
+    return {
+        "loop_rate": n * steps / loop,
+        "loop_rate_cpu": n * steps / loop_cpu,
+        "loop_seconds": loop,
+        "cost_per_particle_step": loop / (n * steps),
+        "rebuild_interval": steps / max(rebuilds, 1),
+    }, state
+
+
+def split(scene: Scene, state, *, steps: int, sort_every: int | None = None) -> dict[str, float]:
+    """Seconds per step in each part: neighbours (list builds), pairs, walls, integration, other.
+
+    Cycle counters around the parts of a run of ``steps`` steps of the serial kernels (on a copy
+    of ``state``, sorted every ``sort_every`` steps as a timed window is), converted to seconds
+    by the run's wall time; the per-particle pass is then split into integration (timed alone,
+    free flight) and walls (the rest of that pass). ``other`` is the rest of the wall time: the
+    sorts and the calls between chunks.
     """
     s = state.copy()
     timers = np.zeros(kernels.N_TIMERS, np.uint64)
-    advance(s.copy(), scene, n_steps=2, timers=timers.copy())  # compile the timed variant
+    _compile(s, scene, threads=1, timers=timers)
     c0 = kernels.read_cycles()
     t0 = time.perf_counter()
-    advance(s, scene, n_steps=steps, timers=timers)
+    _step(s, scene, steps=steps, threads=1, sort_every=sort_every, timers=timers)
     seconds = time.perf_counter() - t0
     per_cycle = seconds / max(int(kernels.read_cycles()) - int(c0), 1)
     t = {k: float(timers[i]) * per_cycle / steps for i, k in enumerate(("p", "q", "n"))}
@@ -109,82 +266,123 @@ def split(scene: Scene, state, *, steps: int) -> dict[str, float]:
     }
 
 
+def _same_state(a, b) -> bool:
+    """Whether two states hold the same arrays bit for bit."""
+    x, y = state_arrays(a), state_arrays(b)
+    return x.keys() == y.keys() and all(np.array_equal(x[k], y[k]) for k in x)
+
+
 def throughput(
-    scene: Scene, insertion: dict, *, steps: int, threads: int, warmup_steps: int = 50,
-    split_steps: int = 2000, sort_every: int | None = None,
-) -> dict[str, float]:  # fmt: skip
-    """Particle-steps per second of one run: stepping loop after warm-up, and whole process
-    (set-up, compilation or cache load, stepping), plus the split of a step (serial kernels).
-    With ``threads > 1`` the per-particle pass runs on that many Numba threads. With
-    ``sort_every``, the loop runs in chunks of that many steps with
-    :func:`~attrition.dem.ordering.sort_particles` between them (its time counted)."""
-    process_start = time.perf_counter()
-    numba.set_num_threads(threads)
-    parallel = threads > 1
-    state = insert_particles(scene, **insertion)
-    advance(state, scene, n_steps=warmup_steps, parallel=parallel)
-    rebuilds_before = state.neighbours.rebuilds
-    chunk = sort_every or steps
-    cpu0 = time.process_time()
-    t0 = time.perf_counter()
-    done = 0
-    while done < steps:
-        if sort_every:
-            sort_particles(state, scene)
-        advance(state, scene, n_steps=min(chunk, steps - done), parallel=parallel)
-        done += chunk
-    loop = time.perf_counter() - t0
-    loop_cpu = time.process_time() - cpu0
-    process = time.perf_counter() - process_start
-    n = state.n_particles
-    d = diagnostics(state, scene)
-    rebuilds = state.neighbours.rebuilds - rebuilds_before
-    if sort_every:
-        sort_particles(state, scene)
-    parts = split(scene, state, steps=split_steps)
-    return {
-        "loop_rate": n * steps / loop,
-        "loop_rate_cpu": n * steps / loop_cpu,
-        "process_rate": n * (steps + warmup_steps) / process,
-        "loop_seconds": loop,
-        "cost_per_particle_step": loop / (n * steps),
-        "rebuild_interval": steps / max(rebuilds, 1),
-        "pairs_listed_per_particle": state.neighbours.index.size / n,
-        "pair_contacts_per_particle": d["pair_contacts"] / n,
-        "wall_contacts_per_particle": d["wall_contacts"] / n,
+    scene: Scene, insertion: dict, *, steps: int, threads: Sequence[int], timed_steps: int,
+    timed_particle_steps: int, sort_every: int | None = None,
+) -> dict:  # fmt: skip
+    """Throughput of the developed flow at each thread count, compared like with like.
+
+    The particles are inserted once and the flow developed for ``steps`` steps
+    (:func:`develop`, on ``max(threads)`` threads where they pay); from that developed state,
+    each thread count in turn times a window of :func:`window_steps` steps (:func:`timed_window`,
+    on a copy: every window starts from the same state), and the serial kernels split the same
+    window (:func:`split`). With ``sort_every``, every run is sorted every that many steps (the
+    sorts' time counted).
+
+    Returns ``{"developed": {...}, "windows": {threads: {...}}}``: the development's figures
+    (:func:`develop`), the window length and start, the developed state's list and contacts,
+    ``same_end_state`` (1 when every window ended in the same state bit for bit: each timed the
+    same work) and ``split_*`` (seconds per step); per thread count, the window's figures and
+    ``thread_speedup`` (its rate over the one-thread window's).
+    """
+    n = insertion["n_particles"]
+    window = window_steps(n, timed_steps=timed_steps, timed_particle_steps=timed_particle_steps)
+    developed, dev = develop(
+        scene, insertion, steps=steps, threads=max(threads), sort_every=sort_every
+    )
+    d = diagnostics(developed, scene)
+    windows, ends = {}, []
+    for t in threads:
+        r, end = timed_window(scene, developed, steps=window, threads=t, sort_every=sort_every)
+        windows[t] = r
+        ends.append(end)
+    for r in windows.values():
+        r["thread_speedup"] = r["loop_rate"] / windows[1]["loop_rate"] if 1 in windows else np.nan
+    parts = split(scene, developed, steps=window, sort_every=sort_every)
+    dev.update(
+        window_steps=window,
+        window_start_step=developed.step,
+        pairs_listed_per_particle=developed.neighbours.index.size / n,
+        pair_contacts_per_particle=d["pair_contacts"] / n,
+        wall_contacts_per_particle=d["wall_contacts"] / n,
+        same_end_state=float(all(_same_state(ends[0], e) for e in ends[1:])),
         **{f"split_{k}": v for k, v in parts.items()},
-    }
+    )
+    return {"developed": dev, "windows": windows}
 
 
-def throughput_dataset(results: dict[tuple[int, int], dict[str, float]]) -> xr.Dataset:
-    """Dataset over (n_particles, threads) of :func:`throughput` results."""
-    ns = sorted({k[0] for k in results})
-    ts = sorted({k[1] for k in results})
-    meta = {
-        "loop_rate": ("1/s", "particle-steps per second, stepping loop after JIT warm-up"),
-        "loop_rate_cpu": (
-            "1/s",
-            "particle-steps per CPU second (process time; all threads), stepping loop: on a "
-            "shared machine, the time the loop actually ran",
-        ),
-        "process_rate": ("1/s", "particle-steps per second, whole process"),
-        "loop_seconds": ("s", "seconds of the stepping loop"),
-        "rebuild_interval": ("1", "steps between neighbour-list builds"),
-        "pairs_listed_per_particle": ("1", "Verlet-list pairs per particle"),
-        "pair_contacts_per_particle": ("1", "particle-particle contacts per particle, at the end"),
-        "cost_per_particle_step": ("s", "stepping-loop seconds per particle-step"),
-        "wall_contacts_per_particle": ("1", "particle-wall contacts per particle, at the end"),
-        "split_neighbours": ("s", "seconds per step in neighbour-list builds (amortised)"),
-        "split_pairs": ("s", "seconds per step in the pair pass (Eqs. 6-9)"),
-        "split_walls": ("s", "seconds per step in wall contacts (fused particle pass)"),
-        "split_integration": ("s", "seconds per step integrating Eqs. 4-5 (fused particle pass)"),
-        "split_other": ("s", "seconds per step outside the timed parts"),
-    }
+_WINDOW = "window from the developed state"
+_SPLIT = "split of the window (serial kernels)"
+_PER_N = {
+    "development_rate": (
+        "1/s", "particle-steps per second, development from the insertion",
+    ),
+    "development_threaded_fraction": (
+        "1", "fraction of the development's steps on the most threads (where timed faster)",
+    ),
+    "development_seconds": ("s", "seconds of the development from the insertion"),
+    "process_rate": (
+        "1/s",
+        "particle-steps per second of the development, whole process (insertion, compilation "
+        "or cache load, development)",
+    ),
+    "window_steps": ("1", "steps of each window (timed, then split)"),
+    "window_start_step": ("1", "step at which every window starts (the developed state)"),
+    "pairs_listed_per_particle": ("1", "Verlet-list pairs per particle, developed state"),
+    "pair_contacts_per_particle": (
+        "1", "particle-particle contacts per particle, developed state",
+    ),
+    "wall_contacts_per_particle": ("1", "particle-wall contacts per particle, developed state"),
+    "same_end_state": (
+        "1", "1 if every thread count's window ended in the same state bit for bit",
+    ),
+    "split_neighbours": ("s", f"seconds per step in neighbour-list builds (amortised), {_SPLIT}"),
+    "split_pairs": ("s", f"seconds per step in the pair pass (Eqs. 6-9), {_SPLIT}"),
+    "split_walls": ("s", f"seconds per step in wall contacts (fused particle pass), {_SPLIT}"),
+    "split_integration": (
+        "s", f"seconds per step integrating Eqs. 4-5 (fused particle pass), {_SPLIT}",
+    ),
+    "split_other": ("s", f"seconds per step outside the timed parts (sorts, calls), {_SPLIT}"),
+}  # fmt: skip
+_PER_N_THREADS = {
+    "loop_rate": ("1/s", f"particle-steps per second, {_WINDOW}"),
+    "loop_rate_cpu": (
+        "1/s",
+        f"particle-steps per CPU second (process time; all threads), {_WINDOW}: on a shared "
+        "machine, the time the loop actually ran",
+    ),
+    "thread_speedup": (
+        "1", f"speed-up: particle-steps per second over those on one thread, {_WINDOW}",
+    ),
+    "loop_seconds": ("s", f"seconds of the timed {_WINDOW}"),
+    "cost_per_particle_step": ("s", f"seconds per particle-step, {_WINDOW}"),
+    "rebuild_interval": ("1", f"steps between neighbour-list builds, {_WINDOW}"),
+}  # fmt: skip
+
+
+def throughput_dataset(results: dict[int, dict]) -> xr.Dataset:
+    """Dataset of :func:`throughput` results by particle count: the development's figures and
+    the split (a second run of the window, serial, with cycle counters compiled in) over
+    ``n_particles``, the timed windows' over (``n_particles``, ``threads``)."""
+    ns = sorted(results)
+    ts = sorted({t for r in results.values() for t in r["windows"]})
     data = {}
-    for name, (units, long_name) in meta.items():
+    for name, (units, long_name) in _PER_N.items():
+        values = [results[n]["developed"][name] for n in ns]
+        data[name] = variable("n_particles", values, units, long_name)
+    for name, (units, long_name) in _PER_N_THREADS.items():
         arr = np.full((len(ns), len(ts)), np.nan)
-        for (n, t), r in results.items():
-            arr[ns.index(n), ts.index(t)] = r[name]
+        for a, n in enumerate(ns):
+            windows = results[n]["windows"]
+            for b, t in enumerate(ts):
+                if t in windows:
+                    arr[a, b] = windows[t][name]
         data[name] = variable(("n_particles", "threads"), arr, units, long_name)
     return xr.Dataset(
         data,

@@ -209,8 +209,8 @@ class DemBenchmarkSettings:
     particles: tuple[int, ...]
     threads: tuple[int, ...]
     steps: int
-    parallel_steps: int
-    split_steps: int
+    timed_steps: int
+    timed_particle_steps: int
     sort_every: int
     accuracy: DemAccuracySettings
 
