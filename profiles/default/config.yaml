@@ -6,7 +6,7 @@
 # and a changed param reruns its rule.
 #
 # runtime in minutes, mem_mb in MB: generous bounds from the runs of the full pipeline on two
-# cores (a development run 45-75 s, a bend 20-45 s, the DEM benchmark about 95 s).
+# cores (a development run 45-75 s, a bend 20-45 s, the DEM benchmark 60-95 s).
 default-resources:
   mem_mb: 1000
   runtime: 10
