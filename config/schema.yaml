@@ -488,7 +488,7 @@ properties:
             description: >-
               Fewest steps of each timed window, run from (a copy of) the developed state at
               each thread count, and again on the serial kernels with cycle counters for the
-              split. 1000 steps span about a dozen neighbour-list builds and two sorts, so that
+              split. 1000 steps span about 15 neighbour-list builds and two sorts, so that
               their amortised cost is sampled.
             type: integer
             minimum: 1
@@ -497,7 +497,7 @@ properties:
               Fewest particle-steps of each timed window: a window has timed_steps steps or
               timed_particle_steps / N, whichever is more, so that a small N is timed over
               enough work, not over a few milliseconds of calls and list builds (1e7: 10,000
-              steps at 1e3 particles, about a fifth of a second on one thread and some 125 list
+              steps at 1e3 particles, about a fifth of a second on one thread and some 90 list
               builds; at 1e4 and 1e5, timed_steps). Bounded because the threaded window takes
               as many steps, and on a busy machine a threaded step of few particles can cost a
               millisecond.
