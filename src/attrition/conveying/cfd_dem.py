@@ -35,12 +35,14 @@ PARALLEL_MIN_PARTICLES = 5000
 """Fewest particles for which ``advance(..., parallel=True)`` runs the DEM's per-particle pass
 on Numba's threads; with fewer it runs serially (the same result bit for bit either way), so
 that asking for threads is never slower. Measured on the 2-core machine (DEM benchmark scene,
-the benchmark that ends two pipeline runs, 2 threads against 1): 0.86-0.98x at 1e3 particles,
-1.56-1.60x at 1e4, 1.62-1.76x at 1e5. Read as a fixed cost of about 8-10 us per threaded step
-against a pass of 15 ns per particle halved, threads break even near 1,500 particles; 5,000
-keeps a margin for a cheaper pass (speed-up about 1.4 there). On a busy machine threads lose
-at any size (a worker waits for a descheduled one: the coupled step of 1,000 particles took 6x
-longer on 2 threads than on 1 while other jobs ran)."""
+2 threads against 1 over the same window of the *developed* flow, a quarter of the particles in
+lasting wall contact): 0.84x at 1e3 particles, 1.05x at 1e4, 1.04x at 1e5 (the benchmark that
+timed from the insertion, an almost wall-contact-free flow, had reported 1.54-1.76x from 1e4).
+The gain is small because ``sort_particles`` puts the near-wall particles first, so the first
+thread gets nearly all the wall work (a sort by cell alone gave 1.3x in one trial): a load
+balance left for later. On a busy machine threads lose at any size (a worker waits for a
+descheduled one: the coupled step of 1,000 particles took 6x longer on 2 threads than on 1 while
+other jobs ran)."""
 
 
 @dataclass(frozen=True)
