@@ -26,6 +26,9 @@ set-resources:
   dem_benchmark:
     mem_mb: 4000
     runtime: 30
+  dem_benchmark_develop:
+    mem_mb: 2000
+    runtime: 20
   coupled_benchmark:
     mem_mb: 2000
     runtime: 30

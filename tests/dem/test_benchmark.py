@@ -95,3 +95,29 @@ def test_benchmark_dataset_holds_every_figure_of_the_developed_flow(shipped_scen
         assert np.all(np.isfinite(d[name].values)) and np.all(d[name].values > 0)
     parts = [d[f"split_{k}"].values for k in ("neighbours", "pairs", "walls", "integration")]
     assert all(np.all(p >= 0) for p in parts)
+
+
+def test_a_developed_state_written_and_read_back_times_the_same_window(shipped_scene, tmp_path):
+    """The pipeline develops each N in a rule of its own (one core, beside the study) and times
+    it in the rule that holds both cores: the state read back is the developed one bit for bit,
+    its figures come with it, and a state of another N or step is refused."""
+    scene, insertion = shipped_scene
+    state, figures = benchmark.develop(scene, insertion, steps=60, threads=1, sort_every=20)
+    path = benchmark.save_developed(state, figures, tmp_path / "n200.npz")
+    back, back_figures = benchmark.load_developed(path)
+    _assert_same(state, back)
+    assert back_figures == pytest.approx(figures, rel=0, abs=0)
+    options = {"steps": 60, "threads": (1,), "timed_steps": 10, "timed_particle_steps": 10}
+    fresh = benchmark.throughput(scene, insertion, sort_every=20, **options)
+    reused = benchmark.throughput(
+        scene, insertion, sort_every=20, developed=(back, back_figures), **options
+    )
+    for key in ("window_start_step", "pairs_listed_per_particle", "wall_contacts_per_particle"):
+        assert reused["developed"][key] == fresh["developed"][key]
+    assert reused["developed"]["development_rate"] == figures["development_rate"]
+    with pytest.raises(ValueError, match="not 200 at step 61"):
+        benchmark.throughput(scene, insertion, sort_every=20, developed=(back, figures),
+                             **{**options, "steps": 61})  # fmt: skip
+    with pytest.raises(ValueError, match="not a developed state"):
+        np.savez(tmp_path / "bare.npz", **state_arrays(state))
+        benchmark.load_developed(tmp_path / "bare.npz")

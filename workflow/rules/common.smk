@@ -16,6 +16,7 @@ MODEL_STUDIES = ["series_benchmark", "pde_verification", "model_limits"]
 wildcard_constraints:
     e=r"[0-9.]+",
     seed=r"[0-9]+",
+    n=r"[0-9]+",
     variant="|".join(VARIANTS),
     series="[a-z0-9_]+",
     study="|".join(MODEL_STUDIES),

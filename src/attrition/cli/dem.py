@@ -17,6 +17,25 @@ EQUATIONS = (
 )
 
 
+def _develop_only(args: argparse.Namespace, dem, particles: list[int], steps: int) -> int:
+    """``--develop-only``: insert and develop one particle count on one thread, write it."""
+    from attrition.dem import benchmark
+
+    if len(particles) != 1:
+        raise ValueError(f"--develop-only develops one particle count, got {particles}")
+    scene, insertion = benchmark.benchmark_scene(dem.scene, particles[0])
+    state, figures = benchmark.develop(
+        scene, insertion, steps=steps, threads=1, sort_every=dem.benchmark.sort_every
+    )
+    benchmark.save_developed(state, figures, args.out)
+    print(
+        f"dem benchmark: N = {particles[0]}: developed for {steps} steps on one thread, "
+        f"{figures['development_rate']:.3g} particle-steps/s",
+        file=sys.stderr,
+    )
+    return 0
+
+
 def _dem_benchmark(args: argparse.Namespace) -> int:
     from attrition.dem import benchmark
 
@@ -27,12 +46,19 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
     particles = list(args.particles if args.particles is not None else bench.particles)
     threads = list(args.threads if args.threads is not None else bench.threads)
     steps = args.steps if args.steps is not None else bench.steps
+    if args.develop_only:
+        return _develop_only(args, dem, particles, steps)
+    developed = {}
+    for path in args.developed or ():
+        state, figures = benchmark.load_developed(path)
+        developed[state.n_particles] = (state, figures)
     results = {}
     for n in particles:
         scene, insertion = benchmark.benchmark_scene(dem.scene, n)
         r = benchmark.throughput(
             scene, insertion, steps=steps, threads=threads, timed_steps=bench.timed_steps,
             timed_particle_steps=bench.timed_particle_steps, sort_every=bench.sort_every,
+            developed=developed.get(n),
         )  # fmt: skip
         results[n] = r
         d = r["developed"]
@@ -80,7 +106,7 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
     ds.attrs["timed_steps"] = bench.timed_steps
     ds.attrs["timed_particle_steps"] = bench.timed_particle_steps
     ds.attrs["sort_every"] = bench.sort_every
-    ds.attrs["development_threads"] = max(threads)
+    ds.attrs["development_threads"] = 1 if args.developed else max(threads)
     ds.attrs["windows"] = (
         "each particle count is inserted once and developed for `steps` steps (development_rate, "
         "process_rate), each chunk of sort_every steps on development_threads threads or one, "
@@ -128,4 +154,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--steps", type=int, default=None, help="override dem.benchmark.steps (development)"
     )
     p.add_argument("--skip-accuracy", action="store_true", help="throughput only")
+    p.add_argument(
+        "--develop-only",
+        action="store_true",
+        help="insert and develop one particle count (--particles N) on one thread and write the "
+        "state to --out (.npz), for a later run to time",
+    )
+    p.add_argument(
+        "--developed",
+        nargs="+",
+        default=None,
+        help="developed states written by --develop-only: their particle counts are timed from "
+        "them, not developed again",
+    )
     p.set_defaults(handler=_dem_benchmark)

@@ -20,8 +20,10 @@ in free flight) and walls (the rest).
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Sequence
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -31,7 +33,7 @@ from attrition.dem import kernels
 from attrition.dem.engine import advance, diagnostics, kernel_arrays
 from attrition.dem.ordering import sort_particles
 from attrition.dem.scene import Scene, insert_particles
-from attrition.dem.state import state_arrays
+from attrition.dem.state import state_arrays, state_from_arrays
 from attrition.io.netcdf import variable
 from attrition.io.settings import DemAccuracySettings, DemSceneSettings
 
@@ -210,6 +212,38 @@ def develop(
     }
 
 
+def save_developed(state, figures: dict[str, float], path: str | os.PathLike[str]) -> Path:
+    """Write a developed state (:func:`develop`) and its figures to ``path`` (``.npz``,
+    atomically): the state as :func:`attrition.dem.state.save_checkpoint` writes it, the figures
+    under ``development/<name>``. The pipeline develops each N in a rule of its own, on one
+    core beside the study, and times the windows from it in the rule that holds both cores."""
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    temporary = target.with_name(f".{target.name}.tmp.npz")
+    extra = {f"{_FIGURE_KEY}{k}": np.float64(v) for k, v in figures.items()}
+    np.savez(temporary, **state_arrays(state), **extra)
+    os.replace(temporary, target)
+    return target
+
+
+def load_developed(path: str | os.PathLike[str]) -> tuple[object, dict[str, float]]:
+    """The developed state and its figures written by :func:`save_developed`."""
+    source = Path(path)
+    if not source.is_file():
+        raise FileNotFoundError(f"{source}: no such developed state")
+    with np.load(source) as data:
+        flat = {key: data[key] for key in data.files}
+    figures = {
+        k[len(_FIGURE_KEY) :]: float(flat.pop(k)) for k in list(flat) if k.startswith(_FIGURE_KEY)
+    }
+    if not figures:
+        raise ValueError(f"{source}: not a developed state of the DEM benchmark (no figures)")
+    return state_from_arrays(flat), figures
+
+
+_FIGURE_KEY = "development/"
+
+
 def timed_window(
     scene: Scene, developed, *, steps: int, threads: int, sort_every: int | None = None
 ) -> tuple[dict[str, float], object]:
@@ -275,6 +309,7 @@ def _same_state(a, b) -> bool:
 def throughput(
     scene: Scene, insertion: dict, *, steps: int, threads: Sequence[int], timed_steps: int,
     timed_particle_steps: int, sort_every: int | None = None,
+    developed: tuple[object, dict[str, float]] | None = None,
 ) -> dict:  # fmt: skip
     """Throughput of the developed flow at each thread count, compared like with like.
 
@@ -285,6 +320,8 @@ def throughput(
     window (:func:`split`). With ``sort_every``, every run is sorted every that many steps (the
     sorts' time counted).
 
+    ``developed`` (a state and its figures, :func:`load_developed`) skips the development.
+
     Returns ``{"developed": {...}, "windows": {threads: {...}}}``: the development's figures
     (:func:`develop`), the window length and start, the developed state's list and contacts,
     ``same_end_state`` (1 when every window ended in the same state bit for bit: each timed the
@@ -293,9 +330,17 @@ def throughput(
     """
     n = insertion["n_particles"]
     window = window_steps(n, timed_steps=timed_steps, timed_particle_steps=timed_particle_steps)
-    developed, dev = develop(
-        scene, insertion, steps=steps, threads=max(threads), sort_every=sort_every
-    )
+    if developed is None:
+        developed, dev = develop(
+            scene, insertion, steps=steps, threads=max(threads), sort_every=sort_every
+        )
+    else:
+        developed, dev = developed[0], dict(developed[1])
+        if developed.n_particles != n or developed.step != steps:
+            raise ValueError(
+                f"the developed state has {developed.n_particles} particles at step "
+                f"{developed.step}, not {n} at step {steps}"
+            )
     d = diagnostics(developed, scene)
     windows, ends = {}, []
     for t in threads:
