@@ -798,8 +798,8 @@ properties:
               The headline D (D_rise) is Eq. 3 fitted up to the time a run's W' first reaches this
               fraction of its final value: a window the curve itself defines. Every bend curve
               rises within 0.02-0.15 s and is then flat far below Eq. 3's plateau of 1/2, so a fit
-              over the whole run gives a D that depends on the run's length (D falls about
-              16-fold as the window grows from 0.02 to 0.5 s).
+              over the whole run gives a D that depends on the run's length (e = 0.3, wall
+              impacts: D falls 15-fold as the window grows from 0.02 to 0.5 s).
             type: number
             exclusiveMinimum: 0
             maximum: 1

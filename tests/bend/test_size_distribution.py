@@ -94,6 +94,9 @@ def test_eq2_distance_is_zero_for_a_population_drawn_as_eq2_and_nan_without_D():
     # a fine population whose cumulative distribution is Eq. 2's at these grid points
     W = np.asarray(weight_fraction(grid, t, D))
     bodies = distribution.Population(x=grid[1:], mass=np.diff(W))
-    gap = distribution.eq2_largest_difference(bodies, t, D, grid)
+    simulated, model, gap = distribution.eq2_comparison(bodies, t, D, grid)
+    np.testing.assert_array_equal(model, W)
+    np.testing.assert_array_equal(simulated, distribution.cumulative_undersize(bodies, grid))
     assert gap < 1e-12 + W[0]
-    assert np.isnan(distribution.eq2_largest_difference(bodies, t, float("nan"), grid))
+    _, model, gap = distribution.eq2_comparison(bodies, t, float("nan"), grid)
+    assert np.isnan(gap) and np.isnan(model).all()

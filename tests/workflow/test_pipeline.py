@@ -344,42 +344,38 @@ LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_com
     ],
 )
 def test_changing_a_key_reruns_exactly_the_rules_that_pass_it(rules_project, key, value, rerun):
+    assert set(jobs(dry_run_with(rules_project, {key: value}))) == rerun
+
+
+def dry_run_with(workdir, changes: dict):
+    """A dry run of the rules project with the shipped config (and RULES_CONFIG) changed at
+    these dotted keys; values given as a callable get the config and return the value."""
     config = merged(shipped_config(), RULES_CONFIG)
-    *parents, last = key.split(".")
-    node = config
-    for name in parents:
-        node = node[name]
-    node[last] = value
-    changed = rules_project / "changed.yaml"
+    for key, value in changes.items():
+        *parents, last = key.split(".")
+        node = config
+        for name in parents:
+            node = node[name]
+        node[last] = value(config) if callable(value) else value
+    changed = workdir / "changed.yaml"
     changed.write_text(yaml.safe_dump(config))
-    assert set(jobs(snakemake(rules_project, "--dry-run", "--configfile", str(changed)))) == rerun
+    return snakemake(workdir, "--dry-run", "--configfile", str(changed))
 
 
 def test_more_comparison_bends_add_bends_and_rerun_none_of_the_others(rules_project):
-    config = merged(shipped_config(), RULES_CONFIG)
-    config["bend"]["comparison_seeds"] = "all_seeds"
-    changed = rules_project / "changed.yaml"
-    changed.write_text(yaml.safe_dump(config))
-    result = snakemake(rules_project, "--dry-run", "--configfile", str(changed))
+    result = dry_run_with(rules_project, {"bend.comparison_seeds": "all_seeds"})
     assert jobs(result) == {"bend": 2, "fit_bend": 1, **dict.fromkeys(BEND_FIGURES, 1)}
 
 
 def test_other_comparison_impacts_bend_new_files_and_keep_the_ensemble(rules_project):
-    config = merged(shipped_config(), RULES_CONFIG)
-    config["bend"]["comparison_impacts"] = "top_wall"
-    changed = rules_project / "changed.yaml"
-    changed.write_text(yaml.safe_dump(config))
-    result = snakemake(rules_project, "--dry-run", "--configfile", str(changed))
+    result = dry_run_with(rules_project, {"bend.comparison_impacts": "top_wall"})
     assert jobs(result) == {"bend": 2, "fit_bend": 1, **dict.fromkeys(BEND_FIGURES, 1)}
     assert "bend_e0.3_s1_topwall.nc" in result.stdout
 
 
 def test_comparison_impacts_equal_to_the_ensemble_s_are_refused(rules_project):
-    config = merged(shipped_config(), RULES_CONFIG)
-    config["bend"]["comparison_impacts"] = config["bend"]["impacts"]
-    changed = rules_project / "changed.yaml"
-    changed.write_text(yaml.safe_dump(config))
-    result = snakemake(rules_project, "--dry-run", "--configfile", str(changed))
+    same = {"bend.comparison_impacts": lambda config: config["bend"]["impacts"]}
+    result = dry_run_with(rules_project, same)
     assert result.returncode != 0
     assert "bend.comparison_impacts" in result.stdout + result.stderr
 

@@ -37,7 +37,7 @@ __all__ = [
     "READINGS",
     "Population",
     "cumulative_undersize",
-    "eq2_largest_difference",
+    "eq2_comparison",
     "population",
     "readings",
 ]
@@ -108,11 +108,15 @@ def readings(
     return out
 
 
-def eq2_largest_difference(bodies: Population, time: float, D: float, x: ArrayLike) -> float:
-    """max over ``x`` of |W_simulated(x) - W_Eq2(x, t; D)| (1): how far the simulated size
-    distribution at ``time`` (s) is from Eq. 2 at the run's D (1/s); NaN without a D."""
-    if not np.isfinite(D):
-        return float("nan")
+def eq2_comparison(
+    bodies: Population, time: float, D: float, x: ArrayLike
+) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+    """The simulated W(x) of ``bodies`` at ``x``, Eq. 2's W(x, t; D) there (``time`` in s, D in
+    1/s) and the largest |difference| over ``x`` (1): how far the simulated size distribution is
+    from Eq. 2 at the run's D. Without a D (NaN) the last two are NaN."""
     grid = np.asarray(x, dtype=float)
+    simulated = cumulative_undersize(bodies, grid)
+    if not np.isfinite(D):
+        return simulated, np.full_like(grid, np.nan), float("nan")
     model = np.asarray(weight_fraction(grid, time, D), dtype=float)
-    return float(np.max(np.abs(cumulative_undersize(bodies, grid) - model)))
+    return simulated, model, float(np.max(np.abs(simulated - model)))

@@ -39,7 +39,6 @@ from attrition.fitting.dataset import fit_coords, fit_variables, padded
 from attrition.fitting.fit import fit_curve, fit_rise
 from attrition.fitting.names import MODEL_PARAMETERS
 from attrition.io.netcdf import text_variable, variable
-from attrition.model import weight_fraction
 
 __all__ = ["ESTIMATORS", "HEADLINE_D", "fit_bend_runs"]
 
@@ -345,10 +344,7 @@ def _reading_variables(
             if when > t[-1] + 1e-12:
                 continue
             bodies = distribution.population(run, when)
-            simulated[i, k] = distribution.cumulative_undersize(bodies, _SIZES)
-            if np.isfinite(headline[i]):
-                eq2[i, k] = weight_fraction(_SIZES, when, headline[i])
-            difference[i, k] = distribution.eq2_largest_difference(
+            simulated[i, k], eq2[i, k], difference[i, k] = distribution.eq2_comparison(
                 bodies, when, headline[i], _SIZES
             )
     means = np.array(

@@ -71,6 +71,11 @@ def _diffusion_residual_jacobian(
     """d[(data - model) weights]/d log10_D, shape (n, 1): minus the analytic model derivative."""
     D = diffusivity(params["log10_D"].value)
     derivative = LN10 * D * np.asarray(d_attrited_fraction_d_D(kwargs["t"], D), dtype=float)
+    return _residual_column(derivative, weights)
+
+
+def _residual_column(derivative: NDArray[np.float64], weights: Any) -> NDArray[np.float64]:
+    """The Jacobian column of ``(data - model) weights`` from ``d model / d parameter``."""
     column = -derivative if weights is None else -derivative * weights
     return column[:, np.newaxis]
 
@@ -151,8 +156,7 @@ def _short_time_residual_jacobian(
 ) -> NDArray[np.float64]:
     """d[(data - model) weights]/d log10_D of the short-time law: minus ln(10) W' / 2."""
     derivative = 0.5 * LN10 * short_time_of_log10_D(kwargs["t"], params["log10_D"].value)
-    column = -derivative if weights is None else -derivative * weights
-    return column[:, np.newaxis]
+    return _residual_column(derivative, weights)
 
 
 class ShortTimeModel(lmfit.Model):

@@ -105,13 +105,11 @@ class FitSettings:
 
 
 @dataclass(frozen=True)
-class BendFitSettings:
-    """The bend's fits (as :class:`FitSettings`) and the levels of the window-free estimators:
-    fractions of a run's final W' at which their windows end."""
+class BendFitSettings(FitSettings):
+    """The bend's fits (those of :class:`FitSettings`), the levels of the window-free
+    estimators (fractions of a run's final W' at which their windows end), the sieve of the
+    third reading of W' and the times of the size distributions."""
 
-    models: tuple[str, ...]
-    confidence: float
-    profile_threshold: float
     rise_fraction: float
     short_time_fraction: float
     sieve_size: float
