@@ -1,6 +1,7 @@
 # The attrition study: `snakemake --cores 2` (from the project root) builds every result, figure
-# and benchmark. Threads and resources come from the workflow profile profiles/default/ (beside
-# this file; Snakemake reads it by itself); the study itself is config/config.yaml.
+# and benchmark; `snakemake --cores 2 sweep` the sweep of what sets D (workflow/rules/sweep.smk).
+# Threads and resources come from the workflow profile profiles/default/ (beside this file;
+# Snakemake reads it by itself); the study itself is config/config.yaml.
 from snakemake.utils import min_version
 
 min_version("8.0")
@@ -16,6 +17,7 @@ include: "workflow/rules/gas.smk"
 include: "workflow/rules/dem.smk"
 include: "workflow/rules/conveying.smk"
 include: "workflow/rules/bend.smk"
+include: "workflow/rules/sweep.smk"
 
 
 rule all:

@@ -126,6 +126,8 @@ conveying:
 
 bend:
   duration: 0.2
+  transits: 1.5
+  max_duration: 1.0
   record_interval: 1.0e-3
   chunk_interval: 1.0e-3
   gas_time_step: 2.0e-4
@@ -143,8 +145,8 @@ bend:
     coefficient: 2.0e-4
   near_wall_distance: 0.05
   histogram:
-    speed_max: 20.0
-    bins: 40
+    speed_max: 60.0
+    bins: 120
   fit:
     models: [diffusion, gwyn, first-order, free-plateau]
     confidence: 0.95
@@ -153,5 +155,12 @@ bend:
     short_time_fraction: 0.5
     sieve_size: 0.5
     snapshot_times: [0.01, 0.05, 0.2]
+  figures:
+    dpi: 150
+
+sweep:
+  velocities: [14.0, 17.0, 20.0, 25.0, 30.0]
+  restitutions: [0.06, 0.3, 0.4, 0.6, 0.9]
+  seeds: [20051030, 20051031, 20051032]
   figures:
     dpi: 150

@@ -4,7 +4,7 @@ description: >-
   is validated before any rule runs.
 type: object
 additionalProperties: false
-required: [model, literature, gas, dem, conveying, bend]
+required: [model, literature, gas, dem, conveying, bend, sweep]
 properties:
   model:
     description: The diffusion model of Eqs. 1-3, its exact evaluation and its verification.
@@ -650,7 +650,8 @@ properties:
       results/fits/bend.nc, Fig. 3).
     type: object
     additionalProperties: false
-    required: [duration, record_interval, chunk_interval, gas_time_step, overlap_limit, impacts,
+    required: [duration, transits, max_duration, record_interval, chunk_interval, gas_time_step,
+               overlap_limit, impacts,
                comparison_impacts, comparison_seeds, fragments, pieces, ghadiri,
                near_wall_distance, histogram, fit, figures]
     properties:
@@ -664,6 +665,22 @@ properties:
           longer run adds plateau only and changes no window-free estimate (it lowers the
           whole-run fit's D); each run records when its last piece formed (last_piece_time in
           the fits) to show it levelled off.
+        type: number
+        exclusiveMinimum: 0
+      transits:
+        description: >-
+          The bend lasts at least this many transits of the pipe (pipe_length over the developed
+          state's mean axial solids velocity), if that is longer than duration: a slow flow
+          takes longer to deliver its particles to the wall (at U = 14 m/s the solids move at
+          about 3 m/s and the last piece forms after 0.33 s). 1.5 transits is shorter than
+          duration at the study's U = 20 m/s (0.10-0.12 s per transit), so the study's bends
+          keep their 0.2 s.
+        type: number
+        exclusiveMinimum: 0
+      max_duration:
+        description: >-
+          The longest a bend lasts, s, whatever its transits (also where the particles do not
+          convey).
         type: number
         exclusiveMinimum: 0
       record_interval:
@@ -769,11 +786,18 @@ properties:
         required: [speed_max, bins]
         properties:
           speed_max:
-            description: Upper edge of the last regular bin, m/s (faster impacts in one more bin).
+            description: >-
+              Upper edge of the last regular bin, m/s (faster impacts in one more bin). 60 m/s:
+              pair impacts strike at their relative approach speed, up to about twice the
+              solids velocity, and the sweep's fastest gas (30 m/s) must stay inside the
+              regular bins for the 90th percentiles of the impact speeds.
             type: number
             exclusiveMinimum: 0
           bins:
-            description: Equal-width bins from 0 to speed_max.
+            description: >-
+              Equal-width bins from 0 to speed_max (0.5 m/s wide by default, so that the
+              chipping and fragmentation speeds fall on bin edges and the fractions of impacts
+              above them are exact).
             type: integer
             minimum: 1
       fit:
@@ -840,6 +864,50 @@ properties:
             exclusiveMinimum: 0
       figures:
         description: Figures of the bend stage (Fig. 3 and the collapse beside the literature).
+        type: object
+        additionalProperties: false
+        required: [dpi]
+        properties:
+          dpi:
+            description: Resolution of the PNG files.
+            type: integer
+            minimum: 10
+  sweep:
+    description: >-
+      What sets D (the paper's closing conjecture: D as a function of granular temperature):
+      `snakemake --cores 2 sweep` develops and bends every superficial gas velocity x
+      restitution coefficient x seed below, with every other setting the study's (so the runs
+      at gas.superficial_velocity, conveying.restitutions and conveying.seeds are the study's
+      own files), and writes results/sweep/summary.nc, results/sweep/laws.nc and the sweep's
+      figures.
+    type: object
+    additionalProperties: false
+    required: [velocities, restitutions, seeds, figures]
+    properties:
+      velocities:
+        description: >-
+          Superficial gas velocities U, m/s. The paper gives none; the study's is
+          gas.superficial_velocity (20 m/s). 14 m/s is about the lowest that still carries the
+          2.8 mm particles well above their terminal velocity in this pipe.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      restitutions:
+        description: >-
+          Coefficients of restitution (both contacts): the paper's three and two more elastic.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+      seeds:
+        description: Seeds of the insertion, an ensemble per grid point (the spread of D).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+      figures:
+        description: Figures of the sweep.
         type: object
         additionalProperties: false
         required: [dpi]

@@ -18,6 +18,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -76,6 +77,8 @@ TINY = {
         },
     },
     "bend": {"duration": 0.01, "record_interval": 0.002},
+    # a 2 x 2 sweep, one seed; (20 m/s, 0.3, seed 1) is the study's run
+    "sweep": {"velocities": [20.0, 25.0], "restitutions": [0.3, 0.6], "seeds": [1]},
 }
 
 
@@ -143,8 +146,12 @@ out.parent.mkdir(parents=True, exist_ok=True)
 out.write_text("stand-in\\n")
 """
 
-# Small enough to stay quick, large enough for every kind of bend (seed ensemble, _halfdt, _walls).
-RULES_CONFIG = {"conveying": {"restitutions": [0.3, 0.4], "seeds": [1, 2]}}
+# Small enough to stay quick, large enough for every kind of bend (seed ensemble, _halfdt, _walls),
+# and a sweep that meets the study at one point (U = 20 m/s, e = 0.3, seed 1).
+RULES_CONFIG = {
+    "conveying": {"restitutions": [0.3, 0.4], "seeds": [1, 2]},
+    "sweep": {"velocities": [20.0, 25.0], "restitutions": [0.3, 0.6], "seeds": [1]},
+}
 
 # What each verb receives as --settings: the config at these dotted paths, less these.
 SETTINGS = {
@@ -170,8 +177,13 @@ SETTINGS = {
     ),
     "fit-bend": (["bend.fit"], []),
     "plot-bend": (["bend.figures"], []),
+    "sweep-summary": (
+        ["dem.scene", "conveying.development", "bend"],
+        ["bend.figures", "bend.comparison_impacts", "bend.comparison_seeds"],
+    ),
+    "plot-sweep": (["sweep.figures"], []),
 }
-VERBS_WITHOUT_SETTINGS = {"plot-model"}
+VERBS_WITHOUT_SETTINGS = {"plot-model", "sweep-laws"}
 
 
 def expected_settings(config: dict, paths: list[str], without: list[str]) -> dict:
@@ -203,8 +215,9 @@ def rules_project(tmp_path_factory):
     stand_in = bin_dir / "attrition"
     stand_in.write_text(STAND_IN.replace("{python}", sys.executable))
     stand_in.chmod(0o755)
-    result = snakemake(workdir, path=f"{bin_dir}:")
-    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    for target in ("all", "sweep"):
+        result = snakemake(workdir, target, path=f"{bin_dir}:")
+        assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return workdir
 
 
@@ -220,9 +233,22 @@ def calls(rules_project) -> dict[str, list[list[str]]]:
 
 def test_the_rules_call_every_verb(calls):
     assert set(calls) == set(SETTINGS) | VERBS_WITHOUT_SETTINGS
-    assert len(calls["develop"]) == 4
+    # the study's 4 developments and the sweep's 3 that are not the study's (U 20, e 0.3, seed 1
+    # is both: run once)
+    developed = sorted(Path(c[c.index("--out") + 1]).name for c in calls["develop"])
+    assert len(developed) == 7 and len(set(developed)) == 7
+    assert "developed_U20_e0.3_s1.nc" in developed and "developed_U25_e0.6_s1.nc" in developed
     variants = sorted(c[c.index("--variant") + 1] for c in calls["bend"])
-    assert variants == ["", "", "", "", "_halfdt", "_halfdt", "_walls", "_walls"]
+    assert variants == ["", "", "", "", "", "", "", "_halfdt", "_halfdt", "_walls", "_walls"]
+
+
+def test_the_sweep_summary_pairs_each_bend_with_its_developed_state(calls):
+    (arguments,) = calls["sweep-summary"]
+    bends = arguments[arguments.index("--bends") + 1 : arguments.index("--developed")]
+    developed = arguments[arguments.index("--developed") + 1 : arguments.index("--settings")]
+    assert len(bends) == len(developed) == 4
+    for bend, start in zip(bends, developed, strict=True):
+        assert Path(bend).name.removeprefix("bend_") == Path(start).name.removeprefix("developed_")
 
 
 @pytest.mark.parametrize("verb", sorted(SETTINGS))
@@ -232,6 +258,20 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
     expected = expected_settings(config, paths, without)
     for arguments in calls[verb]:
         given = json.loads(arguments[arguments.index("--settings") + 1])
+        if verb in ("develop", "bend"):  # the gas velocity is the file's {U}
+            out = Path(arguments[arguments.index("--out") + 1]).name
+            U = float(out.split("_U")[1].split("_")[0])
+            assert given["gas"]["superficial_velocity"] == U
+            study_U = config["gas"]["superficial_velocity"]
+            given["gas"]["superficial_velocity"] = study_U
+            if U > study_U:  # gas steps shortened in proportion, the study's Courant number
+                interval = config["gas"]["coupling"]["interval"]
+                assert given["gas"]["coupling"]["interval"] == int(interval * study_U / U)
+                given["gas"]["coupling"]["interval"] = interval
+                if verb == "bend":
+                    step = config["bend"]["gas_time_step"]
+                    assert given["bend"]["gas_time_step"] == pytest.approx(step * study_U / U)
+                    given["bend"]["gas_time_step"] = step
         if verb == "bend" and arguments[arguments.index("--variant") + 1] == "_walls":
             assert given["bend"].pop("impacts") == config["bend"]["comparison_impacts"]
             given["bend"]["impacts"] = config["bend"]["impacts"]
@@ -242,6 +282,7 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
 ONE_SECTION = {
     "fit-bend": ("bend.fit", BendFitSettings),
     "plot-bend": ("bend.figures", FigureSettings),
+    "plot-sweep": ("sweep.figures", FigureSettings),
 }
 
 
@@ -279,14 +320,31 @@ def test_every_simulation_and_timing_rule_writes_a_benchmark_file(rules_project)
         "coupled_benchmark.tsv",
         "literature_fit.tsv",
         "fit_bend.tsv",
-        "develop/e0.3_s1.tsv",
-        "bend/e0.4_s1_walls.tsv",
+        "develop/U20_e0.3_s1.tsv",
+        "develop/U25_e0.6_s1.tsv",
+        "bend/U20_e0.4_s1_walls.tsv",
+        "sweep_summary.tsv",
     ):
         assert (benchmarks / name).is_file(), name
 
 
 def test_second_run_of_the_rules_does_nothing(rules_project):
-    assert jobs(snakemake(rules_project, "--dry-run")) == {}
+    assert jobs(snakemake(rules_project, "--dry-run", "all", "sweep")) == {}
+
+
+def test_the_study_does_not_run_the_sweep(rules_project):
+    result = dry_run_with(rules_project, {"sweep.figures.dpi": 100})
+    assert jobs(result) == {}
+    swept = dry_run_with(rules_project, {"sweep.figures.dpi": 100}, "sweep")
+    assert jobs(swept) == {"sweep_figure": 2, "sweep": 1}
+
+
+def test_a_new_sweep_velocity_runs_its_points_only(rules_project):
+    result = dry_run_with(rules_project, {"sweep.velocities": [20.0, 25.0, 30.0]}, "sweep")
+    assert jobs(result) == {
+        "develop": 2, "bend": 2, "sweep_summary": 1, "sweep_laws": 1, "sweep_figure": 2,
+        "sweep": 1,
+    }  # fmt: skip
 
 
 BEND_FIGURES = {"bend_fig3", "bend_size_distribution", "bend_gwyn_comparison_all"}
@@ -347,9 +405,10 @@ def test_changing_a_key_reruns_exactly_the_rules_that_pass_it(rules_project, key
     assert set(jobs(dry_run_with(rules_project, {key: value}))) == rerun
 
 
-def dry_run_with(workdir, changes: dict):
-    """A dry run of the rules project with the shipped config (and RULES_CONFIG) changed at
-    these dotted keys; values given as a callable get the config and return the value."""
+def dry_run_with(workdir, changes: dict, *targets: str):
+    """A dry run (of ``targets``; default the study) of the rules project with the shipped config
+    (and RULES_CONFIG) changed at these dotted keys; values given as a callable get the config
+    and return the value."""
     config = merged(shipped_config(), RULES_CONFIG)
     for key, value in changes.items():
         *parents, last = key.split(".")
@@ -359,7 +418,7 @@ def dry_run_with(workdir, changes: dict):
         node[last] = value(config) if callable(value) else value
     changed = workdir / "changed.yaml"
     changed.write_text(yaml.safe_dump(config))
-    return snakemake(workdir, "--dry-run", "--configfile", str(changed))
+    return snakemake(workdir, *targets, "--dry-run", "--configfile", str(changed))
 
 
 def test_more_comparison_bends_add_bends_and_rerun_none_of_the_others(rules_project):
@@ -370,7 +429,7 @@ def test_more_comparison_bends_add_bends_and_rerun_none_of_the_others(rules_proj
 def test_other_comparison_impacts_bend_new_files_and_keep_the_ensemble(rules_project):
     result = dry_run_with(rules_project, {"bend.comparison_impacts": "top_wall"})
     assert jobs(result) == {"bend": 2, "fit_bend": 1, **dict.fromkeys(BEND_FIGURES, 1)}
-    assert "bend_e0.3_s1_topwall.nc" in result.stdout
+    assert "bend_U20_e0.3_s1_topwall.nc" in result.stdout
 
 
 def test_comparison_impacts_equal_to_the_ensemble_s_are_refused(rules_project):
@@ -386,7 +445,7 @@ def test_comparison_impacts_equal_to_the_ensemble_s_are_refused(rules_project):
 @pytest.fixture(scope="module")
 def project(tmp_path_factory):
     workdir = copy_project(tmp_path_factory.mktemp("project"), merged(shipped_config(), TINY))
-    result = snakemake(workdir)
+    result = snakemake(workdir, "all", "sweep")
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return workdir
 
@@ -406,7 +465,7 @@ def test_model_stage_builds_its_targets(project):
 
 
 def test_conveying_stage_builds_a_developed_state(project):
-    developed = read_dataset(project / "results/conveying/developed_e0.3_s1.nc")
+    developed = read_dataset(project / "results/conveying/developed_U20_e0.3_s1.nc")
     assert developed.attrs["developed"] in ("true", "false")
     assert developed.state_position.shape == (100, 3)
     assert float(developed.time[-1]) == pytest.approx(0.02)
@@ -415,7 +474,7 @@ def test_conveying_stage_builds_a_developed_state(project):
 
 
 def test_bend_stage_builds_its_fits_and_figures(project):
-    assert read_dataset(project / "results/bend/bend_e0.3_s1.nc").attrs["variant"] == ""
+    assert read_dataset(project / "results/bend/bend_U20_e0.3_s1.nc").attrs["variant"] == ""
     assert (project / "results/fits/bend.nc").is_file()
     assert (project / "results/figures/fig3.png").is_file()
     assert (project / "results/figures/bend_size_distribution.png").is_file()
@@ -424,8 +483,26 @@ def test_bend_stage_builds_its_fits_and_figures(project):
     assert list(fits.reading.values) == ["fines", "mean_size", "sieve"]
 
 
+def test_sweep_stage_builds_its_summary_laws_and_figures(project):
+    summary = read_dataset(project / "results/sweep/summary.nc")
+    assert dict(summary.sizes) == {"velocity": 2, "restitution": 2, "seed": 1, "reading": 3}
+    assert list(summary.velocity.values) == [20.0, 25.0]
+    assert int(summary.has_run.sum()) == 4
+    # every point kept, whether it attrites or not, with its flags and its flow quantities
+    assert np.isfinite(summary.developed_granular_temperature).all()
+    assert np.isfinite(summary.developed_solids_velocity).all()
+    assert set(np.unique(summary.attrites.values)) <= {0, 1}
+    D = summary.D_rise.values
+    assert np.all(np.isnan(D) | (D > 0))
+    assert np.all(np.isnan(D[summary.attrites.values == 0]))
+    laws = read_dataset(project / "results/sweep/laws.nc")
+    assert set(laws.law.values) == {"power", "threshold", "activation"}
+    for figure in ("temperature", "velocity"):
+        assert (project / f"results/figures/sweep_{figure}.png").is_file()
+
+
 def test_second_run_does_nothing(project):
-    assert jobs(snakemake(project, "--dry-run")) == {}
+    assert jobs(snakemake(project, "--dry-run", "all", "sweep")) == {}
 
 
 def test_invalid_config_is_refused_before_anything_runs(rules_project, tmp_path):

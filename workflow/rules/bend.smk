@@ -12,11 +12,11 @@ rule bend:
     input:
         developed=rules.develop.output.nc,
     output:
-        nc="results/bend/bend_e{e}_s{seed}{variant}.nc",
+        nc="results/bend/bend_U{U}_e{e}_s{seed}{variant}.nc",
     log:
-        "results/logs/bend/bend_e{e}_s{seed}{variant}.log",
+        "results/logs/bend/bend_U{U}_e{e}_s{seed}{variant}.log",
     benchmark:
-        "results/benchmarks/rules/bend/e{e}_s{seed}{variant}.tsv"
+        "results/benchmarks/rules/bend/U{U}_e{e}_s{seed}{variant}.tsv"
     conda:
         "../envs/attrition.yaml"
     params:

@@ -6,18 +6,20 @@
 from attrition.bend.variants import COMPARISON_VARIANTS
 
 
-def _bend_file(e, seed, variant=""):
-    return expand(rules.bend.output.nc, e=e, seed=seed, variant=variant)[0]
+def bend_file(U, e, seed, variant=""):
+    return expand(rules.bend.output.nc, U=U, e=e, seed=seed, variant=variant)[0]
 
 
 def bend_files(wildcards):
-    """Every bend run: results/bend/bend_e{e}_s{seed}{variant}.nc (variant '', '_halfdt', or
-    that of bend.comparison_impacts for the bends of bend.comparison_seeds)."""
-    files = [_bend_file(e, seed) for e, seed in conveying_runs()]
+    """Every bend run of the study: results/bend/bend_U{U}_e{e}_s{seed}{variant}.nc (variant '',
+    '_halfdt', or that of bend.comparison_impacts for the bends of bend.comparison_seeds).
+    """
+    files = [bend_file(U, e, seed) for U, e, seed in conveying_runs()]
+    U = study_velocity()
     restitutions = config["conveying"]["restitutions"]
     seeds = config["conveying"]["seeds"]
     if config["conveying"]["half_time_step"]:
-        files += [_bend_file(e, seeds[0], "_halfdt") for e in restitutions]
+        files += [bend_file(U, e, seeds[0], "_halfdt") for e in restitutions]
     which = config["bend"]["comparison_seeds"]
     if which != "none":
         compared = config["bend"]["comparison_impacts"]
@@ -29,7 +31,7 @@ def bend_files(wildcards):
             )
         variant = COMPARISON_VARIANTS[compared]
         files += [
-            _bend_file(e, seed, variant)
+            bend_file(U, e, seed, variant)
             for e in restitutions
             for seed in (seeds if which == "all_seeds" else seeds[:1])
         ]
@@ -43,12 +45,13 @@ def bend_time_step(wildcards):
 
 
 def bend_variant_settings(wildcards):
-    """What a variant changes in the bend settings: a comparison variant counts
-    bend.comparison_impacts."""
+    """What the wildcards change in the bend settings: {U} the gas velocity, and a comparison
+    variant counts bend.comparison_impacts."""
+    changes = velocity_settings(wildcards, bend=True)
     for impacts, variant in COMPARISON_VARIANTS.items():
         if wildcards.variant == variant:
-            return {"bend.impacts": impacts}
-    return {}
+            changes["bend.impacts"] = impacts
+    return changes
 
 
 def bend_targets(wildcards):

@@ -14,6 +14,7 @@ MODEL_STUDIES = ["series_benchmark", "pde_verification", "model_limits"]
 
 
 wildcard_constraints:
+    U=r"[0-9.]+",
     e=r"[0-9.]+",
     seed=r"[0-9]+",
     n=r"[0-9]+",

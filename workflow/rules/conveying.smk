@@ -1,5 +1,7 @@
-# The conveying stage (Eqs. 4-16): the periodic CFD-DEM development run per restitution
-# coefficient and seed; its final state starts every bend experiment.
+# The conveying stage (Eqs. 4-16): the periodic CFD-DEM development run per superficial gas
+# velocity U, restitution coefficient and seed; its final state starts every bend experiment.
+# The study's runs are at U = gas.superficial_velocity; the sweep (sweep.smk) asks for others,
+# and the runs where both coincide are the same files.
 
 
 include: "conveying_inputs.smk"
@@ -7,16 +9,20 @@ include: "conveying_inputs.smk"
 
 rule develop:
     output:
-        nc="results/conveying/developed_e{e}_s{seed}.nc",
+        nc="results/conveying/developed_U{U}_e{e}_s{seed}.nc",
     log:
-        "results/logs/conveying/develop_e{e}_s{seed}.log",
+        "results/logs/conveying/develop_U{U}_e{e}_s{seed}.log",
     benchmark:
-        "results/benchmarks/rules/develop/e{e}_s{seed}.tsv"
+        "results/benchmarks/rules/develop/U{U}_e{e}_s{seed}.tsv"
     conda:
         "../envs/attrition.yaml"
     params:
         settings=config_settings(
-            "dem.scene", "gas", "conveying.development", without=["gas.benchmark"]
+            "dem.scene",
+            "gas",
+            "conveying.development",
+            without=["gas.benchmark"],
+            overrides=velocity_settings,
         ),
         checkpoint=develop_checkpoint,
     shell:

@@ -1,19 +1,52 @@
 # Named input functions of the conveying stage (functions only; rules in conveying.smk).
+import math
 from pathlib import Path
 
 
+def velocity_label(U):
+    """The {U} wildcard of a superficial gas velocity (m/s): 20.0 -> '20', 17.5 -> '17.5'."""
+    return f"{float(U):g}"
+
+
+def study_velocity():
+    """The {U} of the study's runs: gas.superficial_velocity."""
+    return velocity_label(config["gas"]["superficial_velocity"])
+
+
+def velocity_settings(wildcards, bend=False):
+    """What the {U} wildcard sets in a rule's settings: the superficial gas velocity and, above
+    the study's gas.superficial_velocity, gas steps shortened in proportion (the coupling
+    interval, rounded down, and with ``bend`` the bend's gas_time_step), so that no run's gas
+    Courant number exceeds the study's (at 30 m/s the study's 5e-4 s gas step breaks the CFL
+    limit). At or below the study's velocity nothing else changes: those runs are the study's
+    where they coincide."""
+    U = float(wildcards.U)
+    changes = {"gas.superficial_velocity": U}
+    ratio = float(config["gas"]["superficial_velocity"]) / U
+    if ratio < 1.0:
+        interval = int(config["gas"]["coupling"]["interval"])
+        changes["gas.coupling.interval"] = max(1, math.floor(interval * ratio))
+        if bend:
+            changes["bend.gas_time_step"] = (
+                float(config["bend"]["gas_time_step"]) * ratio
+            )
+    return changes
+
+
 def conveying_runs():
-    """(restitution, seed) of every development run the config asks for."""
+    """(U, restitution, seed) of every development run of the study (U its gas velocity)."""
     section = config["conveying"]
-    return [(e, seed) for e in section["restitutions"] for seed in section["seeds"]]
+    U = study_velocity()
+    return [(U, e, seed) for e in section["restitutions"] for seed in section["seeds"]]
+
+
+def developed_file(U, e, seed):
+    return expand(rules.develop.output.nc, U=U, e=e, seed=seed)[0]
 
 
 def developed_files(wildcards):
-    """Every developed state results/conveying/developed_e{e}_s{seed}.nc."""
-    return [
-        expand(rules.develop.output.nc, e=e, seed=seed)[0]
-        for e, seed in conveying_runs()
-    ]
+    """Every developed state of the study, results/conveying/developed_U{U}_e{e}_s{seed}.nc."""
+    return [developed_file(U, e, seed) for U, e, seed in conveying_runs()]
 
 
 def conveying_targets(wildcards):

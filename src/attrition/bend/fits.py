@@ -39,8 +39,9 @@ from attrition.fitting.dataset import fit_coords, fit_variables, padded
 from attrition.fitting.fit import fit_curve, fit_rise
 from attrition.fitting.names import MODEL_PARAMETERS
 from attrition.io.netcdf import text_variable, variable
+from attrition.io.settings import BendFitSettings
 
-__all__ = ["ESTIMATORS", "HEADLINE_D", "fit_bend_runs"]
+__all__ = ["ESTIMATORS", "HEADLINE_D", "fit_bend_runs", "fit_options"]
 
 #: the window-free estimators: name -> (model, settings field of its level, what it is)
 ESTIMATORS: Final = {
@@ -115,6 +116,19 @@ def _run_scalars(run: xr.Dataset) -> dict[str, float]:
         "last_piece_time": _last(run.piece_time.values) if "piece_time" in run else math.nan,
         "bend_wall_seconds": float(run.attrs.get("wall_seconds", math.nan)),
         "time_step": float(run.attrs.get("time_step", math.nan)),
+    }
+
+
+def fit_options(settings: BendFitSettings) -> dict:
+    """The keyword arguments of :func:`fit_bend_runs` that the ``bend.fit`` settings give."""
+    return {
+        "models": tuple(settings.models),
+        "confidence": settings.confidence,
+        "profile_threshold": settings.profile_threshold,
+        "rise_fraction": settings.rise_fraction,
+        "short_time_fraction": settings.short_time_fraction,
+        "sieve_size": settings.sieve_size,
+        "snapshot_times": tuple(settings.snapshot_times),
     }
 
 

@@ -93,6 +93,7 @@ __all__ = [
     "PAPER_D",
     "TARGET_NAMES",
     "VARIANTS",
+    "bend_duration",
     "bend_scene",
     "check_settings",
     "counted_targets",
@@ -128,6 +129,8 @@ def check_settings(settings: BendSettings) -> None:
         raise ValueError(f"fragments must be one of {FRAGMENT_MODES}, got {settings.fragments!r}")
     for name, value in (
         ("duration", settings.duration),
+        *((("transits", settings.transits),) if settings.transits is not None else ()),
+        *((("max_duration", settings.max_duration),) if settings.max_duration is not None else ()),
         ("record_interval", settings.record_interval),
         ("chunk_interval", settings.chunk_interval),
         ("near_wall_distance", settings.near_wall_distance),
@@ -138,9 +141,28 @@ def check_settings(settings: BendSettings) -> None:
         ("pieces.growth_time", settings.pieces.growth_time),
     ):
         positive(name, value)
+    if settings.max_duration is not None and settings.max_duration < settings.duration:
+        raise ValueError(
+            f"max_duration ({settings.max_duration!r} s) must be at least duration "
+            f"({settings.duration!r} s)"
+        )
     if settings.histogram.bins < 1:
         raise ValueError(f"histogram.bins must be an integer >= 1, got {settings.histogram.bins!r}")
     ghadiri(settings)  # validates the thresholds
+
+
+def bend_duration(settings: BendSettings, solids_velocity: float, pipe_length: float) -> float:
+    """How long the bend lasts, s: ``settings.duration``, or longer where the particles are slow,
+    ``settings.transits`` pipe transits (``pipe_length`` m) at the developed mean axial
+    ``solids_velocity`` (m/s), so that the slowest flows still deliver every particle to the
+    wall; at most ``settings.max_duration`` (also where the particles do not convey). Without
+    ``transits`` (None), ``settings.duration``."""
+    if settings.transits is None:
+        return settings.duration
+    cap = settings.max_duration if settings.max_duration is not None else math.inf
+    if solids_velocity <= 0.0:
+        return max(settings.duration, cap) if math.isfinite(cap) else settings.duration
+    return min(max(settings.duration, settings.transits * pipe_length / solids_velocity), cap)
 
 
 def impose_wall(state: cfd_dem.CoupledState, scene: cfd_dem.CoupledScene) -> int:
@@ -207,10 +229,20 @@ def run_bend(
     False or a function that takes them.
     """
     restitution = float(developed.attrs["restitution"])
+    developed_U = float(developed.attrs.get("superficial_velocity", gas.superficial_velocity))
+    if not math.isclose(developed_U, gas.superficial_velocity, rel_tol=1e-12):
+        raise ValueError(
+            f"the developed state was run at a superficial gas velocity of {developed_U} m/s, "
+            f"the bend's gas settings say {gas.superficial_velocity} m/s"
+        )
     if time_step is None:
         time_step = float(developed.attrs["time_step"])
     coupled = bend_scene(scene, gas, settings, restitution=restitution, time_step=time_step)
     state = coupled_state_from_dataset(developed)
+    particles = state.particles
+    solids_velocity = float(particles.mass @ particles.velocity[:, 2] / particles.mass.sum())
+    duration = bend_duration(settings, solids_velocity, scene.pipe_length)
+    settings = dataclasses.replace(settings, duration=duration)
     return run_bend_state(
         state,
         coupled,
@@ -221,10 +253,13 @@ def run_bend(
         attrs={
             "restitution": restitution,
             "seed": int(developed.attrs.get("seed", -1)),
+            "superficial_velocity": gas.superficial_velocity,
             "variant": time_step_variant(time_step, scene.time_step)
             if variant is None
             else variant,
             "developed_time": float(state.particles.time),
+            "developed_solids_velocity": solids_velocity,
+            "bend_duration": duration,
         },
     )
 

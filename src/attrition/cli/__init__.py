@@ -34,6 +34,9 @@ VERB_MODULES: Final = {
     "bend": "attrition.cli.bend",
     "fit-bend": "attrition.cli.bend",
     "plot-bend": "attrition.cli.bend",
+    "sweep-summary": "attrition.cli.sweep",
+    "sweep-laws": "attrition.cli.sweep",
+    "plot-sweep": "attrition.cli.sweep",
     "compare": "attrition.cli.compare",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""

@@ -120,26 +120,18 @@ def fit_table(fits) -> str:
 
 
 def _fit_bend(args: argparse.Namespace) -> int:
-    from attrition.bend.fits import fit_bend_runs  # here: it imports lmfit, bend need not
+    from attrition.bend.fits import fit_bend_runs, fit_options  # lmfit: here, not in bend
 
-    settings = fit_settings_from_args(args, "bend.fit", BendFitSettings)
-    models = settings.models
-    options = {
-        "confidence": settings.confidence,
-        "profile_threshold": settings.profile_threshold,
-        "rise_fraction": settings.rise_fraction,
-        "short_time_fraction": settings.short_time_fraction,
-        "sieve_size": settings.sieve_size,
-        "snapshot_times": settings.snapshot_times,
-    }
+    options = fit_options(fit_settings_from_args(args, "bend.fit", BendFitSettings))
+    models = options["models"]
     runs = [read_dataset(p) for p in args.inputs]
-    fits = fit_bend_runs(runs, models=models, **options)
+    fits = fit_bend_runs(runs, **options)
     print(fit_table(fits))
     write_dataset(
         fits,
         args.out,
         title="Attrition diffusivity D of the bend experiments (Eq. 3 fits) beside Fig. 3's",
-        config={"inputs": [str(p) for p in args.inputs], "models": list(models), **options},
+        config={"inputs": [str(p) for p in args.inputs], **options},
         equations=(
             *(MODEL_EQUATIONS[m] for m in (*models, "short-time")),
             "Eq. 2 (W(x, t), against the simulated size distribution)",

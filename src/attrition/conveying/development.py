@@ -353,6 +353,7 @@ def develop(
     result.attrs.update(
         restitution=restitution,
         seed=seed,
+        superficial_velocity=gas.superficial_velocity,
         time_step=dt,
         gas_time_step=coupled.gas_time_step,
         coupling_interval=coupled.interval,

@@ -301,9 +301,25 @@ class BendSettings:
     ghadiri: GhadiriSettings
     near_wall_distance: float
     histogram: HistogramSettings
+    transits: float | None = None
+    max_duration: float | None = None
     comparison_impacts: str | None = None
     comparison_seeds: str | None = None
     fit: BendFitSettings | None = None
+    figures: FigureSettings | None = None
+
+
+# --- the sweep (what sets D) -----------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SweepSettings:
+    """The sweep's grid: superficial gas velocities (m/s), restitution coefficients and seeds;
+    every point is developed and bent with the study's other settings."""
+
+    velocities: tuple[float, ...]
+    restitutions: tuple[float, ...]
+    seeds: tuple[int, ...]
     figures: FigureSettings | None = None
 
 
@@ -320,6 +336,7 @@ class StudySettings:
     dem: DemSettings | None = None
     conveying: ConveyingSettings | None = None
     bend: BendSettings | None = None
+    sweep: SweepSettings | None = None
 
 
 T = TypeVar("T")
