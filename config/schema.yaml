@@ -720,7 +720,7 @@ properties:
       comparison_impacts:
         description: >-
           The impacts counted by the comparison bends (files
-          results/bend/bend_e{e}_s{seed}{variant}.nc with variant _walls, _topwall or _pairs
+          results/bend/bend_U{U}_e{e}_s{seed}{variant}.nc with variant _walls, _topwall or _pairs
           for walls, top_wall, walls_and_particles), which show what the choice of impacts does
           to D. Must differ from impacts.
         enum: [walls, top_wall, walls_and_particles]
@@ -887,8 +887,11 @@ properties:
       velocities:
         description: >-
           Superficial gas velocities U, m/s. The paper gives none; the study's is
-          gas.superficial_velocity (20 m/s). 14 m/s is about the lowest that still carries the
-          2.8 mm particles well above their terminal velocity in this pipe.
+          gas.superficial_velocity (20 m/s). At 14 m/s the developed solids still rise, at
+          about 3 m/s (slip about 7 m/s); a point whose solids do not rise is kept and marked
+          (conveys = 0 in the summary). Above the study's U the gas steps shorten in
+          proportion (the coupling interval and bend.gas_time_step), keeping its Courant
+          number.
         type: array
         minItems: 1
         uniqueItems: true

@@ -8,7 +8,7 @@ import pytest
 import xarray as xr
 
 from attrition.bend.variants import PAPER_D
-from attrition.sweep.laws import LAWS, best_velocity, fit_laws, variance_explained
+from attrition.sweep.laws import LAWS, best_velocity, fit_laws, seed_scatter, variance_explained
 
 RNG = np.random.default_rng(12)
 T = np.geomspace(0.05, 5.0, 40)
@@ -100,3 +100,12 @@ def test_best_velocity_finds_the_velocity_of_a_known_scaling():
     assert np.allclose(best["ratio"], 1.0, atol=0.03)
     assert np.allclose(best["matching_velocity"], U_star, rtol=0.01)
     assert list(best["paper_restitution"]) == [0.06, 0.3, 0.4]
+
+
+def test_seed_scatter_is_the_pooled_spread_of_log_d_between_seeds():
+    x = np.ones((3, 2, 4))
+    spread = 0.1 * np.array([-1.0, 1.0, -1.0, 1.0])  # sample std 0.1155 per point
+    D = 1e-2 * 10 ** (np.arange(6.0).reshape(3, 2, 1) + spread)
+    D[0, 0, 0] = np.nan  # a failed fit drops out of its point only
+    expected = math.sqrt((5 * 0.04 + np.sum((spread[1:] - spread[1:].mean()) ** 2)) / 17)
+    assert seed_scatter(_summary(D, x), "D_rise") == pytest.approx(expected)

@@ -19,7 +19,12 @@ from pathlib import Path
 
 from attrition.cli.common import add_config_source, section_from_args
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import BendSettings, DemSceneSettings, DevelopmentSettings, FigureSettings
+from attrition.io.settings import (
+    BendSettings,
+    DemSceneSettings,
+    DevelopmentSettings,
+    FigureSettings,
+)
 
 FIGURES = ("temperature", "velocity")
 
@@ -91,7 +96,10 @@ def _laws(args: argparse.Namespace) -> int:
 def analysis_table(analysis) -> str:
     """The analysis as plain text: explained variance per candidate, laws per temperature, the
     best velocity per estimate."""
-    lines = ["candidate                                 R^2    slope   runs"]
+    lines = [
+        f"seed scatter of log10 D: {float(analysis.seed_scatter_log10):.3f}",
+        "candidate                                 R^2    slope   runs",
+    ]
     for name in analysis.candidate.values:
         row = analysis.sel(candidate=name)
         lines.append(

@@ -43,18 +43,22 @@ def temperature_figure(summary: xr.Dataset, laws: xr.Dataset) -> Figure:
     for ax, (T_name, label) in zip(axes, _PANELS.items(), strict=True):
         T = summary[T_name]
         missing = 0
-        for i, U in enumerate(summary.velocity.values):
+        for i in range(summary.sizes["velocity"]):
             for j, e in enumerate(summary.restitution.values):
                 d = D.isel(velocity=i, restitution=j).values
                 t = T.isel(velocity=i, restitution=j).values
                 ok = np.isfinite(d) & (d > 0) & np.isfinite(t) & (t > 0)
-                has = summary.has_run.isel(velocity=i, restitution=j).values.astype(bool)
+                point = {"velocity": i, "restitution": j}
+                has = summary.has_run.isel(point).values.astype(bool)
+                level = summary.levelled_off.isel(point).values.astype(bool)
                 missing += int(np.count_nonzero(has & ~ok))
-                ax.scatter(
-                    t[ok], d[ok], color=_COLOURS[j % len(_COLOURS)],
-                    marker=_MARKERS[i % len(_MARKERS)], s=28, alpha=0.85,
-                    label=f"e = {e:g}" if i == 0 else None,
-                )  # fmt: skip
+                colour = _COLOURS[j % len(_COLOURS)]
+                for chosen, face in ((ok & level, colour), (ok & ~level, "none")):
+                    ax.scatter(
+                        t[chosen], d[chosen], edgecolors=colour, facecolors=face,
+                        marker=_MARKERS[i % len(_MARKERS)], s=28, alpha=0.85,
+                        label=f"e = {e:g}" if i == 0 and face is colour else None,
+                    )  # fmt: skip
         if T_name in laws.temperature.values:
             row = laws.sel(temperature=T_name)
             finite = T.values[np.isfinite(T.values) & (T.values > 0)]
@@ -78,9 +82,11 @@ def temperature_figure(summary: xr.Dataset, laws: xr.Dataset) -> Figure:
         ax.set_title(title, fontsize=9)
         ax.legend(fontsize=7, loc="best")
     for i, U in enumerate(summary.velocity.values):
-        axes[-1].scatter([], [], color="0.4", marker=_MARKERS[i % len(_MARKERS)],
-                         label=f"U = {U:g} m/s")  # fmt: skip
-    axes[-1].legend(fontsize=7, loc="best")
+        axes[0].scatter([], [], color="0.4", marker=_MARKERS[i % len(_MARKERS)],
+                        label=f"U = {U:g} m/s")  # fmt: skip
+    axes[0].scatter([], [], edgecolors="0.4", facecolors="none", marker="o",
+                    label="open: W' still rising at the end")  # fmt: skip
+    axes[0].legend(fontsize=7, loc="best")
     axes[0].set_ylabel(f"{name}, 1/s")
     figure.suptitle("Sweep: does D collapse on granular temperature? (this pipeline's CFD-DEM)")
     return figure

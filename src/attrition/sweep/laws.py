@@ -35,6 +35,7 @@ __all__ = [
     "TEMPERATURES",
     "best_velocity",
     "fit_laws",
+    "seed_scatter",
     "sweep_analysis",
     "variance_explained",
 ]
@@ -152,9 +153,7 @@ def fit_laws(T: np.ndarray, log10_D: np.ndarray) -> dict[str, dict[str, float]]:
     return out
 
 
-def best_velocity(
-    D_mean: xr.DataArray, *, fine_points: int = 401
-) -> dict[str, float | np.ndarray]:
+def best_velocity(D_mean: xr.DataArray, *, fine_points: int = 401) -> dict[str, float | np.ndarray]:
     """The superficial gas velocity whose seed-mean D (``D_mean`` over (velocity,
     restitution)) best reproduces the paper's D at its restitution coefficients that the sweep
     ran: minimum over U of the mean squared log10 ratio. ``cost`` on the grid; ``velocity`` and
@@ -171,8 +170,10 @@ def best_velocity(
         column = D_mean.sel(restitution=e, method="nearest").values
         with np.errstate(divide="ignore", invalid="ignore"):
             logs[k] = np.where(column > 0, np.log10(column), np.nan)
-    cost = np.nanmean((logs - targets[:, None]) ** 2, axis=0) if n_e else np.full(
-        velocities.size, np.nan
+    cost = (
+        np.nanmean((logs - targets[:, None]) ** 2, axis=0)
+        if n_e
+        else np.full(velocities.size, np.nan)
     )
     usable = np.isfinite(logs).all(axis=0)
     cost = np.where(usable, cost, np.nan)
@@ -205,6 +206,20 @@ def best_velocity(
             x = fine[c] - gap[c] * (fine[c + 1] - fine[c]) / (gap[c + 1] - gap[c])
             result["matching_velocity"][j] = 10**x
     return result
+
+
+def seed_scatter(summary: xr.Dataset, D_name: str) -> float:
+    """The pooled standard deviation of log10 D between the seeds of one grid point (the noise
+    floor a law's residuals are measured against; NaN without two seeds anywhere)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        logs = np.log10(summary[D_name].where(summary[D_name] > 0)).values
+    squares, dof = 0.0, 0
+    for point in logs.reshape(-1, logs.shape[-1]):
+        ok = point[np.isfinite(point)]
+        if ok.size > 1:
+            squares += float(np.sum((ok - ok.mean()) ** 2))
+            dof += ok.size - 1
+    return math.sqrt(squares / dof) if dof else math.nan
 
 
 def sweep_analysis(summary: xr.Dataset, *, D_name: str = "D_rise") -> xr.Dataset:
@@ -242,6 +257,11 @@ def sweep_analysis(summary: xr.Dataset, *, D_name: str = "D_rise") -> xr.Dataset
     papers = best[D_name]["paper_restitution"]
     tv, lw = ("temperature", "law")
     data = {
+        "seed_scatter_log10": variable(
+            (), seed_scatter(summary, D_name), "1",
+            "pooled standard deviation of log10 D between the seeds of a grid point (a law "
+            "collapses the runs if its rms residual is not much above it)",
+        ),
         "law_points": variable("temperature", law_points, "1", "runs the laws were fitted to"),
         "law_rss": variable((tv, lw), law_values["rss"], "1", "residual sum of squares, log10 D"),
         "law_aic": variable((tv, lw), law_values["aic"], "1", "AIC = n ln(RSS/n) + 2 k"),

@@ -319,7 +319,7 @@ def sweep_summary(
     for i, (run, start) in enumerate(zip(runs, developed, strict=True)):
         at = where[i]
         row = fits.isel(run=i)
-        for name, (model, parameter) in _FIT_PARAMETERS.items():
+        for name, (_, parameter) in _FIT_PARAMETERS.items():
             if parameter in row.parameter.values:
                 values[name][at] = float(row.value.sel(parameter=parameter))
         for name in _FIT_RUN_VARIABLES:
