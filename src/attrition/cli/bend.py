@@ -1,6 +1,7 @@
 """Verbs of the bend stage (Eqs. 17-20, Fig. 3 of Lim & Wang 2005).
 
-``attrition bend --developed results/conveying/developed_U20_e0.3_s1.nc --settings '<json>' --out X.nc``
+``attrition bend --developed results/conveying/developed_U20_e0.3_s1.nc --settings '<json>'
+--out X.nc``
     the bend experiment from one developed state (:func:`attrition.bend.run.run_bend`); the
     settings hold ``dem.scene``, ``gas`` and ``bend``.
 ``attrition fit-bend results/dem/bend_*.nc --settings '{"bend": {"fit": ...}}' --out F.nc``
