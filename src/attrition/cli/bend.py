@@ -23,12 +23,12 @@ from attrition.cli.common import (
     add_config_source,
     add_fit_options,
     fit_settings_from_args,
-    section_from_args,
+    save_figure,
     settings_from_args,
 )
 from attrition.fitting.names import MODEL_EQUATIONS, MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import BendFitSettings, FigureSettings
+from attrition.io.settings import BendFitSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
@@ -153,13 +153,7 @@ def _plot_bend(args: argparse.Namespace) -> int:
         if args.literature is None:
             raise ValueError("gwyn-comparison-all needs --literature results/fits/literature.nc")
         figure = figures.gwyn_comparison_all(read_dataset(args.literature), fits)
-    dpi = (
-        args.dpi
-        if args.dpi is not None
-        else section_from_args(args, "bend.figures", FigureSettings).dpi
-    )
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(args.out, dpi=dpi)
+    save_figure(figure, args, "bend.figures")
     return 0
 
 

@@ -73,6 +73,19 @@ def section_from_args(args: argparse.Namespace, path: str, cls: type[T]) -> T:
     return section(config, path, cls, source=source)
 
 
+def save_figure(figure: Figure, args: argparse.Namespace, figure_settings: str | None) -> None:
+    """Write ``figure`` to ``args.out`` at ``args.dpi``, or else at the resolution of the
+    :class:`FigureSettings` section ``figure_settings`` (a dotted path such as ``bend.figures``)
+    of the verb's configuration source, or else 150."""
+    resolution = args.dpi
+    if resolution is None and figure_settings is not None:
+        resolution = section_from_args(args, figure_settings, FigureSettings).dpi
+    elif resolution is None:
+        resolution = 150
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(args.out, dpi=resolution)
+
+
 def add_plot_verb(
     subparsers: argparse._SubParsersAction,
     verb: str,
@@ -93,14 +106,7 @@ def add_plot_verb(
 
     def handler(args: argparse.Namespace) -> int:
         draw = figures[args.figure]()
-        figure = draw(read_dataset(args.input))
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        resolution = args.dpi
-        if resolution is None and figure_settings is not None:
-            resolution = section_from_args(args, figure_settings, FigureSettings).dpi
-        elif resolution is None:
-            resolution = 150
-        figure.savefig(args.out, dpi=resolution)
+        save_figure(draw(read_dataset(args.input)), args, figure_settings)
         return 0
 
     plot = subparsers.add_parser(verb, help=help)

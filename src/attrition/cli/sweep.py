@@ -17,13 +17,12 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition.cli.common import add_config_source, section_from_args
+from attrition.cli.common import add_config_source, save_figure, section_from_args
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.io.settings import (
     BendSettings,
     DemSceneSettings,
     DevelopmentSettings,
-    FigureSettings,
 )
 
 FIGURES = ("temperature", "velocity")
@@ -129,13 +128,7 @@ def _plot(args: argparse.Namespace) -> int:
     laws = read_dataset(args.laws)
     draw = {"temperature": figures.temperature_figure, "velocity": figures.velocity_figure}
     figure = draw[args.figure](summary, laws)
-    dpi = (
-        args.dpi
-        if args.dpi is not None
-        else section_from_args(args, "sweep.figures", FigureSettings).dpi
-    )
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    figure.savefig(args.out, dpi=dpi)
+    save_figure(figure, args, "sweep.figures")
     return 0
 
 
