@@ -159,7 +159,7 @@ bend:
     dpi: 150
 
 sweep:
-  velocities: [14.0, 17.0, 20.0, 25.0, 30.0]
+  velocities: [14.0, 16.0, 18.0, 20.0]
   restitutions: [0.06, 0.3, 0.4, 0.6, 0.9]
   seeds: [20051030, 20051031, 20051032]
   figures:
