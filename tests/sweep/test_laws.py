@@ -74,12 +74,16 @@ def test_explained_variance_is_one_on_a_line_and_small_on_noise():
     assert variance_explained(unrelated, "D_rise", "x")["r_squared"] < 0.3
 
 
-def test_runs_without_attrition_are_left_out_not_taken_as_numbers():
+def test_runs_without_attrition_or_stopped_early_are_left_out_not_taken_as_numbers():
     x = np.geomspace(0.1, 10.0, 24).reshape(4, 3, 2)
     D = 3e-3 * x**1.7
     D[0, 0, :] = np.nan  # failed fits
     D[1, 0, 0] = 0.0
     assert variance_explained(_summary(D, x), "D_rise", "x")["n"] == 21
+    stopped = _summary(D, x).assign(completed=(("velocity", "restitution", "seed"),
+                                               np.ones(D.shape, np.int8)))  # fmt: skip
+    stopped["completed"][2, 1, 1] = 0  # a bend the springs could not carry: its D is partial
+    assert variance_explained(stopped, "D_rise", "x")["n"] == 20
 
 
 def test_best_velocity_finds_the_velocity_of_a_known_scaling():

@@ -80,6 +80,7 @@ from attrition.bend.variants import (
 from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_from_dataset
 from attrition.conveying.development import DEVELOPMENT_EQUATIONS, coupled_scene
+from attrition.dem import engine
 from attrition.dem.scene import rebuild_neighbours
 from attrition.io.checks import positive
 from attrition.io.progress import Progress, Reporter, reporter
@@ -295,11 +296,18 @@ def run_bend_state(
     )
     record_row(run)
     start = _time.perf_counter()
+    stopped = ""
     for _ in range(n_records):
-        for _ in range(per_record):
-            bend_chunk(run)
-            if run.state.particles.n_particles == 0:
-                break
+        try:
+            for _ in range(per_record):
+                bend_chunk(run)
+                if run.state.particles.n_particles == 0:
+                    break
+        except engine.SimulationError as err:
+            # the springs cannot carry these impacts: keep what was recorded, say why it stopped
+            stopped = f"stopped at t = {run.rows['time'][-1]:.4g} s after the wall: {err}"
+            reporter(progress)(f"bend: {stopped}")
+            break
         record_row(run)
         line.update(
             run.rows["time"][-1],
@@ -315,5 +323,5 @@ def run_bend_state(
         moved=moved,
         wall_seconds=_time.perf_counter() - start,
         paper_D=paper_D(restitution),
-        attrs=attrs,
+        attrs={**(attrs or {}), "completed": "false" if stopped else "true", "stopped": stopped},
     )

@@ -3,8 +3,8 @@ superficial gas velocity per restitution coefficient.
 
 Functions of the sweep summary (:func:`attrition.sweep.summary.sweep_summary`) and its analysis
 (:func:`attrition.sweep.laws.sweep_analysis`) that return a :class:`matplotlib.figure.Figure`.
-Runs that do not attrite (no finite, positive D) cannot sit on log axes: each panel says how
-many there are.
+Runs that do not attrite (no finite, positive D) cannot sit on log axes, and runs whose bend
+stopped early are left out: each panel says how many there are.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import xarray as xr
 from matplotlib.figure import Figure
 
 from attrition.bend.variants import PAPER_D
-from attrition.sweep.laws import LAWS
+from attrition.sweep.laws import LAWS, usable_D
 
 __all__ = ["temperature_figure", "velocity_figure"]
 
@@ -39,7 +39,7 @@ def temperature_figure(summary: xr.Dataset, laws: xr.Dataset) -> Figure:
     name = _D_name(laws)
     figure = Figure(figsize=(11.0, 4.8), layout="constrained")
     axes = figure.subplots(1, len(_PANELS), sharey=True)
-    D = summary[name]
+    D = usable_D(summary, name)
     for ax, (T_name, label) in zip(axes, _PANELS.items(), strict=True):
         T = summary[T_name]
         missing = 0
@@ -78,7 +78,11 @@ def temperature_figure(summary: xr.Dataset, laws: xr.Dataset) -> Figure:
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(label)
-        title = f"{missing} runs without attrition not shown" if missing else "every run shown"
+        title = (
+            f"{missing} runs not shown (no attrition, or the bend stopped early)"
+            if missing
+            else "every run shown"
+        )
         ax.set_title(title, fontsize=9)
         ax.legend(fontsize=7, loc="best")
     for i, U in enumerate(summary.velocity.values):
@@ -101,8 +105,7 @@ def velocity_figure(summary: xr.Dataset, laws: xr.Dataset) -> Figure:
     U = summary.velocity.values
     for j, e in enumerate(summary.restitution.values):
         colour = _COLOURS[j % len(_COLOURS)]
-        d = summary[name].isel(restitution=j)
-        d = d.where(d > 0)
+        d = usable_D(summary, name).isel(restitution=j)
         mean = d.mean("seed", skipna=True).values
         spread = d.std("seed", ddof=1, skipna=True).values if d.sizes["seed"] > 1 else None
         ax.errorbar(U, mean, yerr=spread, color=colour, marker="o", capsize=3,

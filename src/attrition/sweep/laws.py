@@ -2,7 +2,7 @@
 the gas velocity that best reproduces the paper's D.
 
 All on log10 D (D spans decades; the seed spread is roughly a constant factor), over the sweep
-runs that attrite (D finite and positive):
+runs that attrite (D finite and positive) and whose bend ran to its end (:func:`usable_D`):
 
 * :func:`fit_laws`: D against one temperature-like quantity T by three laws (:data:`LAWS`):
   ``power`` D = A T^b; ``threshold`` D = A (T - T_c)^b, zero below T_c (Ghadiri's model has a
@@ -37,6 +37,7 @@ __all__ = [
     "fit_laws",
     "seed_scatter",
     "sweep_analysis",
+    "usable_D",
     "variance_explained",
 ]
 
@@ -84,9 +85,19 @@ CANDIDATES: Final = (
 )
 
 
+def usable_D(summary: xr.Dataset, D_name: str) -> xr.DataArray:
+    """The runs' ``D_name``, NaN where it is not positive or the bend stopped early (its D is
+    of the part it ran, not of the bend)."""
+    D = summary[D_name]
+    keep = D > 0
+    if "completed" in summary:
+        keep = keep & (summary.completed == 1)
+    return D.where(keep)
+
+
 def _points(summary: xr.Dataset, D_name: str, x_name: str) -> tuple[np.ndarray, np.ndarray]:
-    """log10 D and x of every run where both are finite and positive."""
-    D, x = xr.broadcast(summary[D_name], summary[x_name])
+    """log10 D and x of every run where both are finite and positive (bends run to their end)."""
+    D, x = xr.broadcast(usable_D(summary, D_name), summary[x_name])
     D, x = D.values.ravel(), x.values.ravel()
     ok = np.isfinite(D) & (D > 0) & np.isfinite(x) & (x > 0)
     return np.log10(D[ok]), x[ok]
@@ -211,8 +222,7 @@ def best_velocity(D_mean: xr.DataArray, *, fine_points: int = 401) -> dict[str, 
 def seed_scatter(summary: xr.Dataset, D_name: str) -> float:
     """The pooled standard deviation of log10 D between the seeds of one grid point (the noise
     floor a law's residuals are measured against; NaN without two seeds anywhere)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        logs = np.log10(summary[D_name].where(summary[D_name] > 0)).values
+    logs = np.log10(usable_D(summary, D_name)).values
     squares, dof = 0.0, 0
     for point in logs.reshape(-1, logs.shape[-1]):
         ok = point[np.isfinite(point)]
@@ -250,9 +260,10 @@ def sweep_analysis(summary: xr.Dataset, *, D_name: str = "D_rise") -> xr.Dataset
                 explained[key][i] = value
 
     readings = [D_name, *(f"D_rise_{r}" for r in summary.reading.values)]
-    means = {D_name: summary[D_name].mean("seed", skipna=True)}
-    for r in summary.reading.values:
-        means[f"D_rise_{r}"] = summary.D_rise_by_reading.sel(reading=r).mean("seed", skipna=True)
+    with_readings = summary.assign(
+        {f"D_rise_{r}": summary.D_rise_by_reading.sel(reading=r) for r in summary.reading.values}
+    )
+    means = {name: usable_D(with_readings, name).mean("seed") for name in readings}
     best = {name: best_velocity(means[name]) for name in readings}
     papers = best[D_name]["paper_restitution"]
     tv, lw = ("temperature", "law")

@@ -14,7 +14,8 @@ from (pairs, any order) and returns a Dataset with dimensions ``(velocity, resti
   speeds, fractions of impacts at or above the chipping and the fragmentation speeds;
 * flags, never a dropped point: ``conveys`` (developed solids velocity above zero), ``attrites``
   (W' above zero at the end), ``levelled_off`` (no piece formed over the last quarter of the
-  bend), ``developed`` (the development run's own criterion).
+  bend), ``completed`` (the bend ran its whole duration; ``stopped`` says why one did not),
+  ``developed_flag`` (the development run's own criterion).
 
 A grid point with no run is NaN throughout (``has_run`` 0).
 """
@@ -145,6 +146,10 @@ FLAGS: Final = {
     "conveys": "the developed solids velocity is above zero",
     "attrites": "W' is above zero at the end of the bend",
     "levelled_off": "no piece formed over the last quarter of the bend (W' had levelled off)",
+    "completed": (
+        "the bend ran its whole duration (else an impact overlapped past the bend's "
+        "overlap_limit, the springs too soft for it, and the run stopped: see stopped)"
+    ),
 }
 
 
@@ -315,6 +320,7 @@ def sweep_summary(
     values = {name: np.full(shape, np.nan) for name in names}
     flags = {name: np.zeros(shape, np.int8) for name in FLAGS}
     readings = fits.reading.values
+    stopped = np.full(shape, "", dtype=object)
     by_reading = np.full((*shape, readings.size), np.nan)
     for i, (run, start) in enumerate(zip(runs, developed, strict=True)):
         at = where[i]
@@ -345,6 +351,8 @@ def sweep_summary(
         for name, value in measured.items():
             values[name][at] = value
         last = values["last_piece_time"][at]
+        stopped[at] = str(run.attrs.get("stopped", ""))
+        flags["completed"][at] = str(run.attrs.get("completed", "true")) == "true"
         flags["has_run"][at] = 1
         flags["conveys"][at] = values["developed_solids_velocity"][at] > 0.0
         flags["attrites"][at] = values["final_attrited_fraction"][at] > 0.0
@@ -360,6 +368,7 @@ def sweep_summary(
         data[name] = variable(
             dims, flags[name], "1", meaning, flag_values=[0, 1], flag_meanings="no yes"
         )
+    data["stopped"] = text_variable(dims, stopped, "why the bend stopped early ('': it did not)")
     data["D_rise_by_reading"] = variable(
         (*dims, "reading"), by_reading, "s-1", "D_rise (Eq. 3 over the rise) by reading of W'"
     )
