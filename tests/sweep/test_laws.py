@@ -8,7 +8,14 @@ import pytest
 import xarray as xr
 
 from attrition.bend.variants import PAPER_D
-from attrition.sweep.laws import LAWS, best_velocity, fit_laws, seed_scatter, variance_explained
+from attrition.sweep.laws import (
+    LAWS,
+    best_velocity,
+    fit_laws,
+    seed_scatter,
+    variance_explained,
+    variance_explained_with,
+)
 
 RNG = np.random.default_rng(12)
 T = np.geomspace(0.05, 5.0, 40)
@@ -113,3 +120,14 @@ def test_seed_scatter_is_the_pooled_spread_of_log_d_between_seeds():
     D[0, 0, 0] = np.nan  # a failed fit drops out of its point only
     expected = math.sqrt((5 * 0.04 + np.sum((spread[1:] - spread[1:].mean()) ** 2)) / 17)
     assert seed_scatter(_summary(D, x), "D_rise") == pytest.approx(expected)
+
+
+def test_a_second_variable_adds_nothing_when_d_collapses_on_the_first():
+    x = np.geomspace(0.1, 10.0, 24).reshape(4, 3, 2)
+    collapsed = _summary(3e-3 * x**1.7, x)
+    assert variance_explained_with(collapsed, "D_rise", "x") == pytest.approx(1.0)
+    e = collapsed.restitution.broadcast_like(collapsed.x)
+    split = _summary((3e-3 * x**1.7 * (e / 0.1) ** 2).values, x)  # D depends on e too
+    alone = variance_explained(split, "D_rise", "x")["r_squared"]
+    assert alone < 0.95
+    assert variance_explained_with(split, "D_rise", "x") == pytest.approx(1.0)

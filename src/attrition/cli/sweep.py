@@ -97,13 +97,14 @@ def analysis_table(analysis) -> str:
     best velocity per estimate."""
     lines = [
         f"seed scatter of log10 D: {float(analysis.seed_scatter_log10):.3f}",
-        "candidate                                 R^2    slope   runs",
+        "candidate                                 R^2  R^2 with e    slope   runs",
     ]
     for name in analysis.candidate.values:
         row = analysis.sel(candidate=name)
         lines.append(
-            f"{name:<40} {float(row.variance_explained):6.3f} {float(row.variance_slope):8.3f}"
-            f" {int(row.variance_points):6d}"
+            f"{name:<40} {float(row.variance_explained):6.3f} "
+            f"{float(row.variance_explained_with_restitution):11.3f} "
+            f"{float(row.variance_slope):8.3f} {int(row.variance_points):6d}"
         )
     for T in analysis.temperature.values:
         for law in analysis.law.values:

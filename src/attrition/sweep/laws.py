@@ -39,6 +39,7 @@ __all__ = [
     "sweep_analysis",
     "usable_D",
     "variance_explained",
+    "variance_explained_with",
 ]
 
 
@@ -118,6 +119,25 @@ def variance_explained(summary: xr.Dataset, D_name: str, candidate: str) -> dict
         "intercept": float(intercept),
         "n": y.size,
     }
+
+
+def variance_explained_with(
+    summary: xr.Dataset, D_name: str, candidate: str, other: str = "restitution"
+) -> float:
+    """R^2 of log10 D = a + s log10 x + c log10 y, ``y`` the ``other`` variable, over the runs
+    where all three are usable: what ``candidate`` leaves for ``other`` to explain (if D
+    collapsed on the candidate alone, adding ``other`` would add nothing beyond noise)."""
+    D, x, y = xr.broadcast(usable_D(summary, D_name), summary[candidate], summary[other])
+    D, x, y = (a.values.ravel() for a in (D, x, y))
+    ok = np.isfinite(D) & np.isfinite(x) & (x > 0) & np.isfinite(y) & (y > 0)
+    if ok.sum() < 4:
+        return math.nan
+    design = np.column_stack([np.ones(ok.sum()), np.log10(x[ok]), np.log10(y[ok])])
+    target = np.log10(D[ok])
+    coefficients, *_ = np.linalg.lstsq(design, target, rcond=None)
+    residual = target - design @ coefficients
+    total = np.sum((target - target.mean()) ** 2)
+    return float(1.0 - residual @ residual / total) if total > 0 else math.nan
 
 
 def fit_laws(T: np.ndarray, log10_D: np.ndarray) -> dict[str, dict[str, float]]:
@@ -254,10 +274,13 @@ def sweep_analysis(summary: xr.Dataset, *, D_name: str = "D_rise") -> xr.Dataset
             law_parameters[i, j] = [fitted[law][p] for p in _LAW_PARAMETERS]
             law_messages[i, j] = fitted[law]["message"]
     explained = {key: np.full(len(CANDIDATES), np.nan) for key in ("r_squared", "slope", "n")}
+    with_e = np.full(len(CANDIDATES), np.nan)
     for i, name in enumerate(CANDIDATES):
         for key, value in variance_explained(summary, D_name, name).items():
             if key in explained:
                 explained[key][i] = value
+        if name != "restitution":
+            with_e[i] = variance_explained_with(summary, D_name, name)
 
     readings = [D_name, *(f"D_rise_{r}" for r in summary.reading.values)]
     with_readings = summary.assign(
@@ -287,6 +310,10 @@ def sweep_analysis(summary: xr.Dataset, *, D_name: str = "D_rise") -> xr.Dataset
         "variance_explained": variable(
             "candidate", explained["r_squared"], "1",
             "R^2 of log10 D against log10 of the candidate (one straight line)",
+        ),
+        "variance_explained_with_restitution": variable(
+            "candidate", with_e, "1",
+            "R^2 of log10 D against log10 of the candidate and log10 e together (what e adds)",
         ),
         "variance_slope": variable(
             "candidate", explained["slope"], "1", "slope d log10 D / d log10 candidate"
