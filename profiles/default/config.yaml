@@ -23,6 +23,9 @@ set-resources:
   bend:
     mem_mb: 2000
     runtime: 20
+  sweep_summary:
+    mem_mb: 4000
+    runtime: 20
   dem_benchmark:
     mem_mb: 4000
     runtime: 30
