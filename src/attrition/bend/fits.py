@@ -180,7 +180,9 @@ def fit_bend_runs(
         source = f"bend e = {e[i]}, seed {seed[i]}{variant[i]}"
         options = {"confidence": confidence, "profile_threshold": profile_threshold}
         t, y = run.time.values, run.attrited_fraction.values
-        fits.append([fit_curve(t, y, model=m, source=source, **options) for m in models])
+        fits.append(
+            [fit_curve(t, y, model=m, source=source, too_few="fail", **options) for m in models]
+        )
         for name, (model, level, _) in ESTIMATORS.items():
             fit, end = fit_rise(t, y, model=model, level=levels[level], source=source, **options)
             parts = estimates[name]
@@ -349,7 +351,8 @@ def _reading_variables(
             y = values[name]
             fractions[i, j, : t.size] = y
             source = f"run {i}, W' by {name}"
-            D_whole[i, j] = fit_curve(t, y, model="diffusion", source=source, **options).values["D"]
+            whole = fit_curve(t, y, model="diffusion", source=source, too_few="fail", **options)
+            D_whole[i, j] = whole.values["D"]
             rise, _ = fit_rise(
                 t, y, model="diffusion", level=rise_fraction, source=source, **options
             )

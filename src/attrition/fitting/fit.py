@@ -164,21 +164,26 @@ def fit_curve(
     profile_threshold: float = 0.25,
     max_nfev: int | None = None,
     source: str = "<data>",
+    too_few: str = "raise",
 ) -> FitResult:
     """Fit ``model`` to one curve W'(t) (t in s). See the module docstring for what is reported.
 
     ``max_nfev`` caps the model evaluations (lmfit's default when None); a fit that reaches it
-    has not converged. Raises ValueError for a series with fewer points than the model's
-    parameters + 1.
+    has not converged. A series with fewer points than the model's parameters + 1 raises
+    ValueError, or with ``too_few="fail"`` gives a failed fit saying so (a simulated run that
+    stopped early: a result, not bad input).
     """
     x, data, s = _checked(t, fraction, sigma, source)
     lm = make_model(model)
     n_parameters = len(lm.param_names)
     if x.size < n_parameters + 1:
-        raise ValueError(
+        message = (
             f"{source}: {x.size} point(s) are too few for the {model} model, which has "
             f"{n_parameters} parameter(s) and needs at least {n_parameters + 1} points"
         )
+        if too_few == "fail":
+            return _failed(model, message, x.size)
+        raise ValueError(message)
     if not 0 < confidence < 1:
         raise ValueError(f"confidence must lie in (0, 1), got {confidence!r}")
     weights = None if s is None else 1.0 / s
