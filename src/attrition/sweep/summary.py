@@ -13,9 +13,9 @@ from (pairs, any order) and returns a Dataset with dimensions ``(velocity, resti
   and solids fraction over the rise, mean and 90th percentile of the wall and the pair impact
   speeds, fractions of impacts at or above the chipping and the fragmentation speeds;
 * flags, never a dropped point: ``conveys`` (developed solids velocity above zero), ``attrites``
-  (W' above zero at the end), ``levelled_off`` (no piece formed over the last quarter of the
-  bend), ``completed`` (the bend ran its whole duration; ``stopped`` says why one did not),
-  ``developed_flag`` (the development run's own criterion).
+  (W' above zero at the end), ``levelled_off`` (W' grew by less than 2 % of its final value over
+  the bend's last quarter), ``completed`` (the bend ran its whole duration; ``stopped`` says why
+  one did not), ``developed_flag`` (the development run's own criterion).
 
 A grid point with no run is NaN throughout (``has_run`` 0).
 """
@@ -36,6 +36,7 @@ from attrition.io.netcdf import text_variable, variable
 from attrition.io.settings import BendFitSettings
 
 __all__ = [
+    "LEVELLED_GROWTH",
     "SWEEP_VARIABLES",
     "bend_conditions",
     "developed_flow",
@@ -118,6 +119,11 @@ SWEEP_VARIABLES: Final = {
         "fraction of all impacts at >= the fragmentation speed",
     ),
     "bend_duration": ("s", "simulated time of the bend"),
+    "late_growth": (
+        "1",
+        "growth of W' over the bend's last quarter, as a fraction of its final value (NaN: "
+        "W' = 0 at the end)",
+    ),
 }
 
 #: per-run variables taken from the fits (fit_bend_runs): name in the summary -> (model or None,
@@ -140,12 +146,19 @@ _FIT_RUN_VARIABLES: Final = (
     "pieces",
 )
 
+#: the largest growth of W' over a bend's last quarter, as a fraction of its final value, of a
+#: curve that has levelled off
+LEVELLED_GROWTH: Final = 0.02
+
 #: the flags: name -> what 1 means
 FLAGS: Final = {
     "has_run": "a run exists at this grid point",
     "conveys": "the developed solids velocity is above zero",
     "attrites": "W' is above zero at the end of the bend",
-    "levelled_off": "no piece formed over the last quarter of the bend (W' had levelled off)",
+    "levelled_off": (
+        "W' grew by less than LEVELLED_GROWTH (2 %) of its final value over the bend's last "
+        "quarter (late_growth)"
+    ),
     "completed": (
         "the bend ran its whole duration (else an impact overlapped past the bend's "
         "overlap_limit, the springs too soft for it, and the run stopped: see stopped)"
@@ -255,12 +268,15 @@ def bend_conditions(
     particle = float(np.mean(sphere_volume(0.5 * run.initial_diameter.values)))
     temperature = run.near_wall_granular_temperature.values[chosen]
     near = run.particles_near_wall.values[chosen]
+    w = run.attrited_fraction.values
+    late = w[np.searchsorted(t, 0.75 * t[-1])]
     return {
         "bend_near_wall_granular_temperature": float(np.nanmean(temperature))
         if np.isfinite(temperature).any()
         else math.nan,
         "bend_near_wall_solids_fraction": float(np.mean(near) * particle / slab),
         "bend_duration": float(t[-1]),
+        "late_growth": float((w[-1] - late) / w[-1]) if w[-1] > 0 else math.nan,
     }
 
 
@@ -350,15 +366,13 @@ def sweep_summary(
         }
         for name, value in measured.items():
             values[name][at] = value
-        last = values["last_piece_time"][at]
+        growth = values["late_growth"][at]
         stopped[at] = str(run.attrs.get("stopped", ""))
         flags["completed"][at] = str(run.attrs.get("completed", "true")) == "true"
         flags["has_run"][at] = 1
         flags["conveys"][at] = values["developed_solids_velocity"][at] > 0.0
         flags["attrites"][at] = values["final_attrited_fraction"][at] > 0.0
-        flags["levelled_off"][at] = (not np.isfinite(last)) or (
-            last <= 0.75 * values["bend_duration"][at]
-        )
+        flags["levelled_off"][at] = (not np.isfinite(growth)) or growth < LEVELLED_GROWTH
     dims = ("velocity", "restitution", "seed")
     data = {}
     for name in names:
