@@ -61,7 +61,8 @@ def temperature_figure(summary: xr.Dataset, laws: xr.Dataset) -> Figure:
                     )  # fmt: skip
         if T_name in laws.temperature.values:
             row = laws.sel(temperature=T_name)
-            finite = T.values[np.isfinite(T.values) & (T.values > 0)]
+            shown = np.isfinite(D.values) & np.isfinite(T.values) & (T.values > 0)
+            finite = T.values[shown]
             if finite.size:
                 grid = np.geomspace(finite.min(), finite.max(), 200)
                 for law, style in zip(LAWS, ("-", "--", ":"), strict=True):
@@ -77,6 +78,9 @@ def temperature_figure(summary: xr.Dataset, laws: xr.Dataset) -> Figure:
                     )  # fmt: skip
         ax.set_xscale("log")
         ax.set_yscale("log")
+        drawn = D.values[np.isfinite(D.values)]
+        if drawn.size:  # the laws' curves do not set the scale
+            ax.set_ylim(drawn.min() / 3.0, drawn.max() * 3.0)
         ax.set_xlabel(label)
         title = (
             f"{missing} runs not shown (no attrition, or the bend stopped early)"
