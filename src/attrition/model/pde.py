@@ -5,6 +5,9 @@ Solves, on a uniform grid of ``n_points`` nodes over ``0 <= x <= 1`` (both bound
     dW/dt = D d2W/dx2                                        (Eq. 1)
     W(0, t) = 0,   W(1, t) = 1,   W(x, 0) = 0 for x < 1      (the paper's conditions)
 
+or, with ``initial``, from any initial profile W(x, 0) given at the nodes (a measured feed:
+:mod:`attrition.model.initial_profile` solves that case exactly and is verified against this).
+
 with one of two schemes:
 
 ``crank_nicolson``
@@ -85,6 +88,7 @@ def solve(
     t_end: float,
     D: float = 1.0,
     rannacher_steps: int = 4,
+    initial: NDArray[np.float64] | None = None,
 ) -> PdeSolution:
     """Integrate Eq. 1 from t = 0 to ``t_end`` with time step close to ``dt``.
 
@@ -97,6 +101,8 @@ def solve(
     dt, t_end : time step and end time (unit of 1 / D).
     D : attrition diffusivity (1 / unit of time).
     rannacher_steps : backward-Euler half steps that start Crank-Nicolson (ignored by FTCS).
+    initial : (n_points,) W(x, 0) at the nodes, dimensionless (default: 0 below x = 1, the
+        paper's single-size feed); its end values are replaced by the boundary values 0 and 1.
     """
     if scheme not in ("crank_nicolson", "ftcs"):
         raise ValueError(f"scheme must be 'crank_nicolson' or 'ftcs', got {scheme!r}")
@@ -118,7 +124,16 @@ def solve(
     n_full = max(1, math.ceil((t_end - startup_time) / dt - 1e-9))
     step = t_end / (n_full + startup / 2)
     diffusion_number = D * step / dx**2
-    interior = np.zeros(n_points - 2)
+    if initial is None:
+        interior = np.zeros(n_points - 2)
+    else:
+        start = np.asarray(initial, dtype=float)
+        if start.shape != (n_points,) or not np.isfinite(start).all():
+            raise ValueError(
+                f"initial must hold {n_points} finite values (one per node), got shape "
+                f"{start.shape}"
+            )
+        interior = start[1:-1].copy()
 
     if scheme == "ftcs":
         if diffusion_number > FTCS_STABILITY_LIMIT:
