@@ -1,0 +1,37 @@
+"""``attrition fit-psd`` runs end to end on a CSV: the netCDF (D, measured and fitted W on
+time x size, residuals) and the figure."""
+
+import numpy as np
+import pytest
+from psd_data import D_TRUE, distributions, sizes, write_csv
+
+from attrition import cli
+from attrition.io.netcdf import read_dataset
+
+
+def test_the_verb_writes_the_fit_and_the_figure(tmp_path, capsys):
+    x = sizes(20)
+    path = write_csv(tmp_path / "psd.csv", x, distributions(x), time_scale=60.0)
+    out, figure = tmp_path / "fit.nc", tmp_path / "fit.png"
+    code = cli.main(["fit-psd", str(path), "--out", str(out), "--figure", str(figure),
+                     "--time-units", "min", "--size-units", "um", "--dpi", "60"])  # fmt: skip
+    assert code == 0
+    assert "D = " in capsys.readouterr().out
+    ds = read_dataset(out)
+    assert float(ds.D) == pytest.approx(D_TRUE, rel=1e-6)
+    assert float(ds.D_ci_lower) <= float(ds.D) <= float(ds.D_ci_upper)
+    assert ds.measured_W.dims == ("time", "size")
+    assert ds.sizes == {"time": 8, "size": 21}
+    assert np.isnan(ds.rms_residual[0]) and (ds.rms_residual[1:] < 1e-6).all()
+    assert ds.attrs["method"].startswith("Eq. 1")
+    assert ds.D.attrs["units"] == "s-1"
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_bad_file_stops_the_verb_with_the_line(tmp_path, capsys):
+    path = tmp_path / "bad.csv"
+    path.write_text("time,size,cumulative_undersize\n0,100,0\n0,200,1\n10,100,2\n10,200,1\n")
+    assert cli.main(["fit-psd", str(path), "--out", str(tmp_path / "x.nc")]) == 2
+    error = capsys.readouterr().err
+    assert "line 4" in error and "2.0" in error
+    assert not (tmp_path / "x.nc").exists()
