@@ -2,9 +2,10 @@
 
 :mod:`.diffusion` (the public API: W'(t) of Eq. 3 evaluated exactly, W(x, t) of Eq. 2, the limits,
 the Gwyn and first-order comparison models), :mod:`.kernels` (the Numba series behind it),
-:mod:`.pde` (a finite-difference solver of Eq. 1 that verifies Eqs. 2-3), :mod:`.reference`
-(40-digit mpmath values of Eq. 3), :mod:`.studies` (the stage's benchmark and verification
-datasets).
+:mod:`.pde` (a finite-difference solver of Eq. 1 that verifies Eqs. 2-3),
+:mod:`.initial_profile` (Eq. 1 solved exactly from a measured initial distribution),
+:mod:`.reference` (40-digit mpmath values of Eq. 3), :mod:`.studies` (the stage's benchmark and
+verification datasets).
 """
 
 from attrition.model.diffusion import (
