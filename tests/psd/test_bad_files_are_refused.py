@@ -53,8 +53,9 @@ def test_a_bad_row_names_file_line_and_value(tmp_path, line, row, value, what):
 
 def test_a_file_without_a_t_0_distribution_is_refused(tmp_path):
     path = _file(tmp_path, [GOOD[0], *(r.replace("0,", "30,", 1) for r in GOOD[1:4]), *GOOD[4:]])
-    with pytest.raises(SizeDistributionError, match=r"line 2: the first time is 30\.0 s, not 0"):
+    with pytest.raises(SizeDistributionError) as error:
         read_size_distributions(path)
+    assert f"{path}, line 2: the first time is 30.0 s, not 0" in str(error.value)
 
 
 def test_a_missing_column_and_a_lone_t_0_are_refused(tmp_path):
