@@ -152,3 +152,62 @@ def test_empty_files_and_missing_files(tmp_path):
         read_points(tmp_path / "absent.csv")
     with pytest.raises(ValueError, match="time units"):
         read_points(write(tmp_path, "time,attrited_fraction\n0,0\n", "u.csv"), time_units="yr")
+
+
+# The same three points in every layout a digitiser may export (item 2 of issue 15).
+HEADED = "time,attrited_fraction\n0.5,0.02\n1.0,0.035\n2.0,0.05\n"
+LAYOUTS = {
+    "headerless": "0.5,0.02\n1.0,0.035\n2.0,0.05\n",
+    "headerless_with_comment": "# from a figure\n0.5, 0.02\n1.0, 0.035\n2.0, 0.05\n",
+    "wpd_single": "0.5,0.02\n1.0,0.035\n2.0,0.05\n",
+    "wpd_single_xy_header": "x,y\n0.5,0.02\n1.0,0.035\n2.0,0.05\n",
+    "wpd_side_by_side": (
+        "Series 2,,Series 1,,Series 3,\nX,Y,X,Y,X,Y\n"
+        "0.1,0.3,0.5,0.02,7,0.1\n0.2,0.4,1.0,0.035,,\n0.3,0.45,2.0,0.05,,\n0.4,0.46,,,,\n"
+    ),
+}
+
+
+@pytest.mark.parametrize("layout", sorted(LAYOUTS))
+def test_digitiser_exports_read_to_the_points_of_the_headed_csv(tmp_path, layout):
+    expected = read_points(write(tmp_path, HEADED, "headed.csv"), time_units="h")
+    dataset = "Series 1" if layout == "wpd_side_by_side" else None
+    points = read_points(
+        write(tmp_path, LAYOUTS[layout], f"{layout}.csv"), time_units="h", dataset=dataset
+    )
+    np.testing.assert_array_equal(points.time, expected.time)
+    np.testing.assert_array_equal(points.fraction, expected.fraction)
+    assert points.sigma is None
+
+
+def test_headerless_pixels_and_headerless_sigma(tmp_path):
+    pixels = read_points(
+        write(tmp_path, "140,400\n300,225\n"),
+        calibration={"time": LINEAR_TIME, "fraction": LINEAR_FRACTION},
+    )
+    np.testing.assert_allclose(pixels.time, [1.0, 5.0])
+    assert read_points(write(tmp_path, "0,0.1,0.01\n1,0.2,0.02\n", "s.csv")).sigma.tolist() == [
+        0.01,
+        0.02,
+    ]
+
+
+def test_side_by_side_without_the_named_dataset_names_file_and_datasets(tmp_path):
+    path = write(tmp_path, LAYOUTS["wpd_side_by_side"])
+    with pytest.raises(DigitiseError) as caught:
+        read_points(path, dataset="Series 9")
+    message = str(caught.value)
+    assert f"{path}, line 1:" in message
+    for word in ("'Series 9'", "'Series 1'", "'Series 2'", "'Series 3'"):
+        assert word in message
+    with pytest.raises(DigitiseError, match=r"3 datasets.*digitisation\.dataset"):
+        read_points(path)
+    with pytest.raises(DigitiseError, match="not a WebPlotDigitizer export of several"):
+        read_points(write(tmp_path, HEADED, "headed.csv"), dataset="Series 1")
+
+
+def test_side_by_side_row_with_half_a_point_is_refused(tmp_path):
+    path = write(tmp_path, "A,,B,\nX,Y,X,Y\n0,0.1,0,0.2\n1,,1,0.3\n")
+    with pytest.raises(DigitiseError, match=r"line 4: column attrited_fraction is missing"):
+        read_points(path, dataset="A")
+    assert read_points(path, dataset="B").fraction.tolist() == [0.2, 0.3]

@@ -158,3 +158,14 @@ def test_named_points_in_pixels_with_units(record_data, write_record, tmp_path):
 
 def test_records_round_trip_through_yaml(record_data):
     assert yaml.safe_load(yaml.safe_dump(record_data)) == record_data
+
+
+def test_record_names_the_webplotdigitizer_dataset(record_data, write_record, tmp_path):
+    (tmp_path / "wpd.csv").write_text("Blue,,Red,\nX,Y,X,Y\n0,0.1,0,0.3\n30,0.2,,\n")
+    record_data["points"] = "wpd.csv"
+    record_data["digitisation"] = {"format": "values", "dataset": "Red"}
+    series = series_dataset(load_record(write_record(record_data)), n_points=20)
+    np.testing.assert_allclose(series["attrited_fraction"], [0.3])
+    record_data["digitisation"]["dataset"] = "Green"
+    with pytest.raises(ValueError, match=r"wpd\.csv, line 1: no dataset 'Green'.*'Blue', 'Red'"):
+        series_dataset(load_record(write_record(record_data)), n_points=20)

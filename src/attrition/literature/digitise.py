@@ -10,11 +10,28 @@ A figure digitiser (WebPlotDigitizer, Engauge, ...) exports a CSV in one of two 
   A linear axis maps ``v = v1 + (p - p1) (v2 - v1) / (p2 - p1)``; a log axis does the same to
   ``log10 v``. Pixel rows may increase downwards: the calibration carries the sign.
 
-Blank lines and lines starting with ``#`` are skipped. Every row is checked at the door: a
-missing column, a non-number, a negative time, a fraction outside [0, 1] and a time that does not
-increase strictly from one row to the next each raise :class:`DigitiseError` naming the file,
-the line and the value. Fractions above Eq. 3's plateau 1/2 are legal data but are counted
-(``n_above_plateau``): Eq. 3 cannot reach them and its fit says so.
+The columns may also come as digitisers export them (read by :func:`_layout`):
+
+* **no header**: numbers on the first line, the columns in the order above (``time``,
+  ``attrited_fraction``[, ``sigma``], or ``x_pixel``, ``y_pixel`` with a calibration);
+* **WebPlotDigitizer, one dataset**: two columns x,y, with no header (WebPlotDigitizer 4 writes
+  none) or a header ``x,y``;
+* **WebPlotDigitizer, all datasets side by side**: a first row with each dataset's name over its
+  two columns (``Series 1,,Series 2,``), a second row ``X,Y,X,Y,...``, then the points, a
+  dataset with fewer points leaving its cells empty in the rows below its last. The record's
+  ``digitisation.dataset`` names the dataset that is this series; it may be left out only when
+  the file holds one dataset. This layout is assumed from WebPlotDigitizer 4's "export all
+  datasets" CSV as it is commonly described (names in the first row, each spanning two
+  columns, then ``X,Y`` pairs); the stored WebPlotDigitizer sources were not checked.
+
+x is the time and y the attrited fraction, in the units of ``axes`` (or pixels, with a
+calibration). Blank lines and lines starting with ``#`` are skipped.
+
+Every row is checked at the door: a missing column, a non-number, a negative time, a fraction
+outside [0, 1] and a time that does not increase strictly from one row to the next each raise
+:class:`DigitiseError` naming the file, the line and the value. Fractions above Eq. 3's plateau
+1/2 are legal data but are counted (``n_above_plateau``): Eq. 3 cannot reach them and its fit
+says so.
 
 A series without points becomes a ``reported_curve`` Dataset: Eq. 3 at the paper's reported D,
 sampled over the window stated in its metadata. It is labelled as such in the file and in every
@@ -145,7 +162,92 @@ def _rows(path: Path) -> tuple[int, list[str], list[tuple[int, list[str]]]]:
     if not numbered:
         raise DigitiseError(f"{path}: no header and no points")
     header_line, header = numbered[0]
-    return header_line, [c.strip().lower() for c in header], numbered[1:]
+    return header_line, [c.strip() for c in header], numbered[1:]
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _side_by_side(header: list[str], rows: list[tuple[int, list[str]]]) -> bool:
+    """A WebPlotDigitizer 'all datasets' export: names over column pairs, then X,Y,X,Y,..."""
+    if not rows:
+        return False
+    second = [c.strip().lower() for c in rows[0][1]]
+    while second and not second[-1]:
+        second.pop()
+    pairs = len(second) // 2
+    return (
+        pairs >= 1
+        and len(second) == 2 * pairs
+        and second == ["x", "y"] * pairs
+        and any(header[2 * i] for i in range(pairs) if 2 * i < len(header))
+        and not any(c for i, c in enumerate(header) if i % 2 == 1)
+    )
+
+
+def _layout(
+    source: Path,
+    header_line: int,
+    header: list[str],
+    rows: list[tuple[int, list[str]]],
+    columns: tuple[str, str],
+    dataset: str | None,
+) -> tuple[dict[str, int], list[tuple[int, list[str]]]]:
+    """({column: position}, data rows) for any of the accepted layouts (module docstring)."""
+    lowered = [c.lower() for c in header]
+    if _side_by_side(header, rows):
+        names = {header[i]: i for i in range(0, len(header), 2) if header[i]}
+        if dataset is None:
+            if len(names) != 1:
+                raise _error(
+                    source,
+                    header_line,
+                    f"WebPlotDigitizer export of {len(names)} datasets "
+                    f"({', '.join(repr(n) for n in names)}): say which one is this series "
+                    "(digitisation.dataset)",
+                )
+            (dataset,) = names
+        if dataset not in names:
+            raise _error(
+                source,
+                header_line,
+                f"no dataset {dataset!r} (digitisation.dataset) in this WebPlotDigitizer "
+                f"export; it holds {', '.join(repr(n) for n in names)}",
+            )
+        x = names[dataset]
+        kept = [
+            (line, cells) for line, cells in rows[1:] if any(c.strip() for c in cells[x : x + 2])
+        ]
+        return {columns[0]: x, columns[1]: x + 1}, kept
+    if dataset is not None:
+        raise _error(
+            source,
+            header_line,
+            f"digitisation.dataset = {dataset!r}, but this file is not a WebPlotDigitizer "
+            "export of several named datasets (first row: names, second row: X,Y,...)",
+        )
+    if header and all(_is_number(c) for c in header if c) and _is_number(header[0]):
+        index = {columns[0]: 0, columns[1]: 1}
+        if columns == _VALUE_COLUMNS and len(header) >= 3:
+            index["sigma"] = 2
+        return index, [(header_line, header), *rows]
+    if lowered[:2] == ["x", "y"] and not any(lowered[2:]):
+        return {columns[0]: 0, columns[1]: 1}, rows
+    missing = [c for c in columns if c not in lowered]
+    if missing:
+        raise _error(
+            source,
+            header_line,
+            f"header {','.join(lowered)!r} lacks column(s) {', '.join(missing)} "
+            f"(expected {','.join(columns)}{'' if columns == _PIXEL_COLUMNS else '[,sigma]'}"
+            ", x,y, or no header)",
+        )
+    return {name: lowered.index(name) for name in (*columns, "sigma") if name in lowered}, rows
 
 
 def read_points(
@@ -154,11 +256,13 @@ def read_points(
     time_units: str = "s",
     fraction_units: str = "1",
     calibration: Mapping[str, AxisCalibration] | None = None,
+    dataset: str | None = None,
 ) -> Points:
     """Read a digitised CSV, map pixels through ``calibration`` if given, and check every row.
 
     ``calibration`` (keys ``time`` and ``fraction``) switches to pixel columns; the calibrated
     values are then in ``time_units`` and ``fraction_units`` like a values export.
+    ``dataset`` names the dataset of a WebPlotDigitizer side-by-side export that is this series.
     """
     source = Path(path)
     if time_units not in TIME_UNITS:
@@ -169,15 +273,7 @@ def read_points(
         )
     header_line, header, rows = _rows(source)
     columns = _PIXEL_COLUMNS if calibration is not None else _VALUE_COLUMNS
-    missing = [c for c in columns if c not in header]
-    if missing:
-        raise _error(
-            source,
-            header_line,
-            f"header {','.join(header)!r} lacks column(s) {', '.join(missing)} "
-            f"(expected {','.join(columns)}{'' if calibration else '[,sigma]'})",
-        )
-    index = {name: header.index(name) for name in (*columns, "sigma") if name in header}
+    index, rows = _layout(source, header_line, header, rows, columns, dataset)
     time_scale = TIME_UNITS[time_units]
     fraction_scale = FRACTION_UNITS[fraction_units]
 
@@ -324,6 +420,7 @@ def series_dataset(record: Record, *, n_points: int) -> xr.Dataset:
         time_units=record.time_units,
         fraction_units=record.fraction_units,
         calibration=_calibration(record),
+        dataset=record.digitisation.get("dataset"),
     )
     return points_dataset(record, points)
 

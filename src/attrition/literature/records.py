@@ -140,6 +140,11 @@ _SCHEMA: Final[dict[str, Any]] = {
             "required": ["format"],
             "properties": {
                 "format": {"enum": ["values", "pixels"]},
+                "dataset": {
+                    "description": "the dataset of a WebPlotDigitizer side-by-side export",
+                    "type": "string",
+                    "minLength": 1,
+                },
                 "tool": {"type": "string"},
                 "digitised_by": {"type": "string"},
                 "date": {"type": "string"},
