@@ -25,6 +25,7 @@ VERB_MODULES: Final = {
     "plot-model": "attrition.cli.model",
     "evaluate": "attrition.cli.model",
     "digitise": "attrition.cli.literature",
+    "digitise-image": "attrition.cli.literature",
     "fit": "attrition.cli.literature",
     "plot-literature": "attrition.cli.literature",
     "gas-benchmark": "attrition.cli.gas",

@@ -1,11 +1,15 @@
-"""Verbs of the literature stage: ``digitise``, ``fit`` and ``plot-literature``.
+"""Verbs of the literature stage: ``digitise``, ``digitise-image``, ``fit``, ``plot-literature``.
 
 Each takes its part of the configuration as ``--settings JSON`` (as the rules pass it) or
 ``--config FILE`` (default ``config/config.yaml``):
 
 ``attrition digitise data/literature/<id>.yaml --settings '{"literature": {"reported_points": 60}}'
 --out results/literature/<id>.nc``
-    one series: its digitised CSV, checked, or (with no points yet) the paper's reported curve.
+    one series: its digitised CSV, checked, or (with no points yet) the paper's reported curve;
+    ``--points <csv>`` gives the CSV that ``digitise-image`` made (a series with an image).
+``attrition digitise-image data/literature/<id>.yaml --out results/literature/<id>_points.csv
+--diagnostic results/figures/digitised_<id>.png``
+    finds the series' markers in the image its record names and writes their points.
 ``attrition fit <csv or nc> ... --settings '{"literature": {"fit": {...}}}' [--out fits.nc]``
     fits each input (a series file from ``digitise``, or a user's own CSV with columns
     ``time,attrited_fraction[,sigma]``), prints a table and writes one netCDF of every fit.
@@ -56,7 +60,7 @@ def _digitise(args: argparse.Namespace) -> int:
     if reported_points is None:
         raise ValueError("the settings hold no literature.reported_points")
     record = records.load_record(args.metadata)
-    series = digitise.series_dataset(record, n_points=reported_points)
+    series = digitise.series_dataset(record, n_points=reported_points, points=args.points)
     kind = series.attrs["kind"]
     print(
         f"{record.id}: {series.sizes['point']} points, kind = {kind}"
@@ -70,9 +74,38 @@ def _digitise(args: argparse.Namespace) -> int:
         series,
         args.out,
         title=title,
-        config={"metadata": str(args.metadata), "reported_points": reported_points},
+        config={
+            "metadata": str(args.metadata),
+            "reported_points": reported_points,
+            **({"points": str(args.points)} if args.points is not None else {}),
+        },
         equations=("Eq. 3 (attrited fraction W', exact)",),
     )
+    return 0
+
+
+def _digitise_image(args: argparse.Namespace) -> int:
+    from attrition.literature import image
+
+    record = records.load_record(args.metadata)
+    spec = image.ImageSpec.from_record(record)
+    found = image.digitise_image(spec)
+    merged = int(np.count_nonzero(found.counts > 1))
+    summary = (
+        f"{found.time.size} markers of {spec.colour_text} (tolerance {spec.tolerance:g}) found "
+        f"in {spec.path.name}, crop {list(spec.crop)}: {merged} blob(s) of merged markers "
+        f"split, {found.specks} speck(s) dropped, one marker = {found.single_area:.0f} px"
+    )
+    image.write_points(
+        found,
+        args.out,
+        note=f"{record.id}: digitised by `attrition digitise-image {args.metadata}`\n{summary}\n"
+        f"time in {record.time_units}, attrited_fraction in {record.fraction_units!r}",
+    )
+    figure = image.diagnostic_figure(found, spec, title=record.id)
+    args.diagnostic.parent.mkdir(parents=True, exist_ok=True)
+    figure.savefig(args.diagnostic, dpi=100)
+    print(f"{record.id}: {summary}; wrote {args.out} and {args.diagnostic}", file=sys.stderr)
     return 0
 
 
@@ -170,7 +203,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="times at which a series without points samples the paper's reported curve "
         "(overrides literature.reported_points)",
     )
+    dig.add_argument(
+        "--points",
+        type=Path,
+        default=None,
+        help="the points CSV that `attrition digitise-image` made from the record's image",
+    )
     dig.set_defaults(handler=_digitise)
+
+    image_parser = subparsers.add_parser(
+        "digitise-image",
+        help="find one series' markers in its figure image (record's image:), write its points",
+    )
+    image_parser.add_argument("metadata", type=Path, help="data/literature/<id>.yaml")
+    image_parser.add_argument("--out", **out)
+    image_parser.add_argument(
+        "--diagnostic",
+        type=Path,
+        required=True,
+        help="PNG to write: what was found, drawn over the image",
+    )
+    image_parser.set_defaults(handler=_digitise_image)
 
     fit_parser = subparsers.add_parser(
         "fit", help="fit Eq. 3 (D), Gwyn (K, m) and/or first-order kinetics; table and netCDF"

@@ -410,19 +410,36 @@ def reported_curve_dataset(record: Record, n_points: int) -> xr.Dataset:
     )
 
 
-def series_dataset(record: Record, *, n_points: int) -> xr.Dataset:
-    """Digitised points when the series has a CSV, else the reported curve."""
+def series_dataset(
+    record: Record, *, n_points: int, points: str | os.PathLike[str] | None = None
+) -> xr.Dataset:
+    """Digitised points when the series has a CSV, else the reported curve.
+
+    ``points`` is the ``values`` CSV that ``attrition digitise-image`` made from the record's
+    image (in the record's axes units); a record with an image needs it.
+    """
+    if points is not None:
+        found = read_points(
+            points, time_units=record.time_units, fraction_units=record.fraction_units
+        )
+        return points_dataset(record, found)
+    if record.data.get("image"):
+        raise ValueError(
+            f"{record.path}: the points of this series come from its image "
+            f"{record.data['image']['file']}: run `attrition digitise-image` and pass its CSV "
+            "(--points)"
+        )
     csv_path = points_path(record)
     if csv_path is None:
         return reported_curve_dataset(record, n_points)
-    points = read_points(
+    found = read_points(
         csv_path,
         time_units=record.time_units,
         fraction_units=record.fraction_units,
         calibration=_calibration(record),
         dataset=record.digitisation.get("dataset"),
     )
-    return points_dataset(record, points)
+    return points_dataset(record, found)
 
 
 def user_dataset(points: Points, series_id: str) -> xr.Dataset:

@@ -29,6 +29,7 @@ __all__ = [
     "TIME_UNITS",
     "MetadataError",
     "Record",
+    "image_path",
     "load_record",
     "load_records",
     "points_path",
@@ -153,6 +154,38 @@ _SCHEMA: Final[dict[str, Any]] = {
                     "additionalProperties": False,
                     "required": ["time", "fraction"],
                     "properties": {"time": _CALIBRATION_AXIS, "fraction": _CALIBRATION_AXIS},
+                },
+            },
+        },
+        "image": {
+            "description": "the source figure as an image, its markers found by digitise-image",
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["file", "crop", "calibration", "markers"],
+            "properties": {
+                "file": {"type": "string", "pattern": "^[^/\\\\]+\\.(png|jpg|jpeg|PNG|JPG|JPEG)$"},
+                "crop": {
+                    "description": "plot area [x_min, y_min, x_max, y_max] in pixels, max excluded",
+                    "type": "array",
+                    "minItems": 4,
+                    "maxItems": 4,
+                    "items": {"type": "integer", "minimum": 0},
+                },
+                "calibration": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["time", "fraction"],
+                    "properties": {"time": _CALIBRATION_AXIS, "fraction": _CALIBRATION_AXIS},
+                },
+                "markers": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["colour", "tolerance"],
+                    "properties": {
+                        "colour": _TEXT,
+                        "tolerance": {"type": "number", "minimum": 0},
+                        "size": {"type": "number", "exclusiveMinimum": 0},
+                    },
                 },
             },
         },
@@ -293,29 +326,39 @@ def load_record(path: str | os.PathLike[str]) -> Record:
             None,
             "pixel coordinates need two calibration points per axis",
         )
-    calibration = digitisation.get("calibration") or {}
-    for axis, spec in calibration.items():
-        (p1, v1), (p2, v2) = spec["points"]
-        if p1 == p2:
-            raise _fail(
-                source, f"digitisation.calibration.{axis}.points", spec["points"], "same pixel"
-            )
-        if spec["scale"] == "log" and (v1 <= 0 or v2 <= 0):
-            raise _fail(
-                source,
-                f"digitisation.calibration.{axis}.points",
-                spec["points"],
-                "a log axis needs positive calibration values",
-            )
-        if v1 == v2:
-            raise _fail(
-                source, f"digitisation.calibration.{axis}.points", spec["points"], "same value"
-            )
+    image = data.get("image") or {}
+    for section, calibration in (
+        ("digitisation", digitisation.get("calibration") or {}),
+        ("image", image.get("calibration") or {}),
+    ):
+        for axis, spec in calibration.items():
+            field = f"{section}.calibration.{axis}.points"
+            (p1, v1), (p2, v2) = spec["points"]
+            if p1 == p2:
+                raise _fail(source, field, spec["points"], "same pixel: does not invert")
+            if spec["scale"] == "log" and (v1 <= 0 or v2 <= 0):
+                raise _fail(
+                    source, field, spec["points"], "a log axis needs positive calibration values"
+                )
+            if v1 == v2:
+                raise _fail(source, field, spec["points"], "same value: does not invert")
     record = Record(path=source, data=data)
     named = data["points"]
     if named is not None and not (source.parent / named).is_file():
         raise _fail(source, "points", named, f"no such file {source.parent / named}")
+    if image:
+        if named is not None:
+            raise _fail(source, "points", named, "a series has either points or an image, not both")
+        picture = source.parent / image["file"]
+        if not picture.is_file():
+            raise _fail(source, "image.file", image["file"], f"no such image {picture}")
     return record
+
+
+def image_path(record: Record) -> Path | None:
+    """The figure image of a series whose points come from ``attrition digitise-image``."""
+    image = record.data.get("image")
+    return record.path.parent / image["file"] if image else None
 
 
 def points_path(record: Record) -> Path | None:
