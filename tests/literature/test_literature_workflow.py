@@ -86,3 +86,29 @@ def test_new_csv_reruns_its_series_the_fit_and_the_figures_only(workflow_copy):
         "literature_fig2": 1,
         "literature_gwyn_comparison": 1,
     }
+
+
+def test_record_naming_an_image_digitises_it_first(workflow_copy):
+    """A record with `image:` makes its points CSV and diagnostic from the image
+    (literature_digitise_image), and that CSV, not a hand-made one, feeds literature_digitise."""
+    folder = workflow_copy / "data" / "literature"
+    (folder / "silica_shear_50kpa.png").write_bytes(b"\x89PNG\r\n\x1a\n")  # not read by -n
+    record = yaml.safe_load((folder / "silica_shear_50kpa.yaml").read_text())
+    record["image"] = {
+        "file": "silica_shear_50kpa.png",
+        "crop": [80, 60, 700, 540],
+        "calibration": {
+            "time": {"scale": "linear", "points": [[80, 0], [700, 300]]},
+            "fraction": {"scale": "linear", "points": [[540, 0], [60, 0.5]]},
+        },
+        "markers": {"colour": "#1f77b4", "tolerance": 100},
+    }
+    (folder / "silica_shear_50kpa.yaml").write_text(yaml.safe_dump(record, sort_keys=False))
+    assert dry_run(workflow_copy) == {
+        "literature_digitise_image": 1,
+        "literature_digitise": 1,
+        "literature_fit": 1,
+        "literature_fig1": 1,
+        "literature_fig2": 1,
+        "literature_gwyn_comparison": 1,
+    }

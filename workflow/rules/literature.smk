@@ -1,8 +1,24 @@
 # The literature stage (Figs. 1-2 of Lim & Wang 2005): one file per series (its digitised points,
-# or the paper's reported curve while it has none), one fit of them all, three figures.
+# or the paper's reported curve while it has none), one fit of them all, three figures. A series
+# whose record names an image has its points found in it first (digitise-image).
 
 
 include: "literature_inputs.smk"
+
+
+rule literature_digitise_image:
+    input:
+        unpack(literature_image_input),
+    output:
+        points="results/literature/{series}_points.csv",
+        png="results/figures/digitised_{series}.png",
+    log:
+        "results/logs/literature/digitise_image_{series}.log",
+    conda:
+        "../envs/attrition.yaml"
+    shell:
+        "attrition digitise-image {input.metadata} --out {output.points} "
+        "--diagnostic {output.png} > {log} 2>&1"
 
 
 rule literature_digitise:
@@ -16,9 +32,10 @@ rule literature_digitise:
         "../envs/attrition.yaml"
     params:
         settings=config_settings("literature.reported_points"),
+        points=literature_points_option,
     shell:
-        "attrition digitise {input.metadata} --settings '{params.settings}' --out {output.nc} "
-        "> {log} 2>&1"
+        "attrition digitise {input.metadata} --settings '{params.settings}' {params.points} "
+        "--out {output.nc} > {log} 2>&1"
 
 
 rule literature_fit:

@@ -8,8 +8,13 @@ points. The paper prints no data points, so until then ``points:`` is empty and 
 the paper's reported curve (Eq. 3 at the reported ``D``) over a time window chosen by this project
 and stated in the record.
 
+Instead of a CSV, a record may name an image of the source figure (``image:``: the file, the plot
+area, the axis calibration and the markers' colour), from which :mod:`attrition.literature.image`
+finds the points; a series has one or the other.
+
 :func:`load_record` reads one record and refuses a bad one with a message naming the file, the
-field and the value; :func:`points_path` says which CSV (if any) holds its digitised points.
+field and the value; :func:`points_path` says which CSV (if any) holds its digitised points,
+:func:`image_path` which image (if any) they are to be found in.
 """
 
 from __future__ import annotations
