@@ -8,8 +8,13 @@ points. The paper prints no data points, so until then ``points:`` is empty and 
 the paper's reported curve (Eq. 3 at the reported ``D``) over a time window chosen by this project
 and stated in the record.
 
+Instead of a CSV, a record may name an image of the source figure (``image:``: the file, the plot
+area, the axis calibration and the markers' colour), from which :mod:`attrition.literature.image`
+finds the points; a series has one or the other.
+
 :func:`load_record` reads one record and refuses a bad one with a message naming the file, the
-field and the value; :func:`points_path` says which CSV (if any) holds its digitised points.
+field and the value; :func:`points_path` says which CSV (if any) holds its digitised points,
+:func:`image_path` which image (if any) they are to be found in.
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ __all__ = [
     "TIME_UNITS",
     "MetadataError",
     "Record",
+    "image_path",
     "load_record",
     "load_records",
     "points_path",
@@ -140,6 +146,11 @@ _SCHEMA: Final[dict[str, Any]] = {
             "required": ["format"],
             "properties": {
                 "format": {"enum": ["values", "pixels"]},
+                "dataset": {
+                    "description": "the dataset of a WebPlotDigitizer side-by-side export",
+                    "type": "string",
+                    "minLength": 1,
+                },
                 "tool": {"type": "string"},
                 "digitised_by": {"type": "string"},
                 "date": {"type": "string"},
@@ -148,6 +159,38 @@ _SCHEMA: Final[dict[str, Any]] = {
                     "additionalProperties": False,
                     "required": ["time", "fraction"],
                     "properties": {"time": _CALIBRATION_AXIS, "fraction": _CALIBRATION_AXIS},
+                },
+            },
+        },
+        "image": {
+            "description": "the source figure as an image, its markers found by digitise-image",
+            "type": "object",
+            "additionalProperties": False,
+            "required": ["file", "crop", "calibration", "markers"],
+            "properties": {
+                "file": {"type": "string", "pattern": "^[^/\\\\]+\\.(png|jpg|jpeg|PNG|JPG|JPEG)$"},
+                "crop": {
+                    "description": "plot area [x_min, y_min, x_max, y_max] in pixels, max excluded",
+                    "type": "array",
+                    "minItems": 4,
+                    "maxItems": 4,
+                    "items": {"type": "integer", "minimum": 0},
+                },
+                "calibration": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["time", "fraction"],
+                    "properties": {"time": _CALIBRATION_AXIS, "fraction": _CALIBRATION_AXIS},
+                },
+                "markers": {
+                    "type": "object",
+                    "additionalProperties": False,
+                    "required": ["colour", "tolerance"],
+                    "properties": {
+                        "colour": _TEXT,
+                        "tolerance": {"type": "number", "minimum": 0},
+                        "size": {"type": "number", "exclusiveMinimum": 0},
+                    },
                 },
             },
         },
@@ -288,29 +331,39 @@ def load_record(path: str | os.PathLike[str]) -> Record:
             None,
             "pixel coordinates need two calibration points per axis",
         )
-    calibration = digitisation.get("calibration") or {}
-    for axis, spec in calibration.items():
-        (p1, v1), (p2, v2) = spec["points"]
-        if p1 == p2:
-            raise _fail(
-                source, f"digitisation.calibration.{axis}.points", spec["points"], "same pixel"
-            )
-        if spec["scale"] == "log" and (v1 <= 0 or v2 <= 0):
-            raise _fail(
-                source,
-                f"digitisation.calibration.{axis}.points",
-                spec["points"],
-                "a log axis needs positive calibration values",
-            )
-        if v1 == v2:
-            raise _fail(
-                source, f"digitisation.calibration.{axis}.points", spec["points"], "same value"
-            )
+    image = data.get("image") or {}
+    for section, calibration in (
+        ("digitisation", digitisation.get("calibration") or {}),
+        ("image", image.get("calibration") or {}),
+    ):
+        for axis, spec in calibration.items():
+            field = f"{section}.calibration.{axis}.points"
+            (p1, v1), (p2, v2) = spec["points"]
+            if p1 == p2:
+                raise _fail(source, field, spec["points"], "same pixel: does not invert")
+            if spec["scale"] == "log" and (v1 <= 0 or v2 <= 0):
+                raise _fail(
+                    source, field, spec["points"], "a log axis needs positive calibration values"
+                )
+            if v1 == v2:
+                raise _fail(source, field, spec["points"], "same value: does not invert")
     record = Record(path=source, data=data)
     named = data["points"]
     if named is not None and not (source.parent / named).is_file():
         raise _fail(source, "points", named, f"no such file {source.parent / named}")
+    if image:
+        if named is not None:
+            raise _fail(source, "points", named, "a series has either points or an image, not both")
+        picture = source.parent / image["file"]
+        if not picture.is_file():
+            raise _fail(source, "image.file", image["file"], f"no such image {picture}")
     return record
+
+
+def image_path(record: Record) -> Path | None:
+    """The figure image of a series whose points come from ``attrition digitise-image``."""
+    image = record.data.get("image")
+    return record.path.parent / image["file"] if image else None
 
 
 def points_path(record: Record) -> Path | None:
