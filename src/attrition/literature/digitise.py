@@ -40,7 +40,6 @@ figure, and never written to ``data/``.
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from collections.abc import Mapping
@@ -52,6 +51,7 @@ import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
 
+from attrition.io.csv_table import csv_number, csv_rows
 from attrition.io.netcdf import variable
 from attrition.literature.records import FRACTION_UNITS, TIME_UNITS, Record, points_path
 from attrition.model import PLATEAU, attrited_fraction
@@ -138,31 +138,12 @@ def _error(path: Path, line: int, message: str) -> DigitiseError:
 
 
 def _number(path: Path, line: int, column: str, text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise _error(path, line, f"{column} = {text!r} is not a number") from None
-    if not math.isfinite(value):
-        raise _error(path, line, f"{column} = {text!r} is not a finite number")
-    return value
+    return csv_number(path, line, column, text, error=DigitiseError)
 
 
 def _rows(path: Path) -> tuple[int, list[str], list[tuple[int, list[str]]]]:
     """(header line number, header, [(line number, cells)]) with blanks and comments dropped."""
-    try:
-        handle = path.open(newline="")
-    except FileNotFoundError:
-        raise FileNotFoundError(f"{path}: no such digitised CSV") from None
-    with handle:
-        numbered = [
-            (number, row)
-            for number, row in enumerate(csv.reader(handle), start=1)
-            if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#")
-        ]
-    if not numbered:
-        raise DigitiseError(f"{path}: no header and no points")
-    header_line, header = numbered[0]
-    return header_line, [c.strip() for c in header], numbered[1:]
+    return csv_rows(path, what="digitised CSV", error=DigitiseError, rows="points")
 
 
 def _is_number(text: str) -> bool:

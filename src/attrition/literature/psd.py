@@ -34,7 +34,6 @@ naming the file, the line and the value. A file with no distribution after t = 0
 
 from __future__ import annotations
 
-import csv
 import math
 import os
 from dataclasses import dataclass
@@ -44,6 +43,7 @@ from typing import Final
 import numpy as np
 from numpy.typing import NDArray
 
+from attrition.io.csv_table import csv_number, csv_rows
 from attrition.literature.records import FRACTION_UNITS, TIME_UNITS
 
 __all__ = [
@@ -104,21 +104,9 @@ def _error(path: Path, line: int, message: str) -> SizeDistributionError:
 
 
 def _rows(path: Path) -> tuple[int, list[str], list[tuple[int, list[str]]]]:
-    """(header line, header, [(line, cells)]) with blank lines and ``#`` comments dropped."""
-    try:
-        handle = path.open(newline="")
-    except FileNotFoundError:
-        raise FileNotFoundError(f"{path}: no such size-distribution CSV") from None
-    with handle:
-        numbered = [
-            (number, row)
-            for number, row in enumerate(csv.reader(handle), start=1)
-            if row and any(c.strip() for c in row) and not row[0].lstrip().startswith("#")
-        ]
-    if not numbered:
-        raise SizeDistributionError(f"{path}: no header and no rows")
-    header_line, header = numbered[0]
-    return header_line, [c.strip().lower() for c in header], numbered[1:]
+    """(header line, lower-case header, [(line, cells)]) with blank lines and comments dropped."""
+    line, header, rows = csv_rows(path, what="size-distribution CSV", error=SizeDistributionError)
+    return line, [c.lower() for c in header], rows
 
 
 def _units(name: str, value: str, table: dict[str, float]) -> float:
@@ -160,14 +148,7 @@ def read_size_distributions(
         position = index[name]
         if position >= len(cells) or not cells[position].strip():
             raise _error(source, line, f"column {name} is missing")
-        text = cells[position].strip()
-        try:
-            value = float(text)
-        except ValueError:
-            raise _error(source, line, f"{name} = {text!r} is not a number") from None
-        if not math.isfinite(value):
-            raise _error(source, line, f"{name} = {text!r} is not a finite number")
-        return value
+        return csv_number(source, line, name, cells[position].strip(), error=SizeDistributionError)
 
     blocks: list[tuple[float, list[tuple[int, float, float]]]] = []
     for line, cells in rows:
