@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import shutil
@@ -9,8 +10,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
+
+from attrition.model import attrited_fraction
 
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
@@ -112,3 +116,44 @@ def test_record_naming_an_image_digitises_it_first(workflow_copy):
         "literature_fig2": 1,
         "literature_gwyn_comparison": 1,
     }
+
+
+def test_a_dropped_figure_is_digitised_fitted_and_drawn_as_data(tmp_path):
+    """The issue's user: a source figure and its calibration dropped into data/literature/ (here
+    a figure rendered for the test from points on Eq. 3 at a known D, never shipped), and the
+    real `snakemake` digitises it, fits it and draws it as data."""
+    from test_image import COLOUR, D_TRUE, TOLERANCE, render, true_points
+
+    from attrition.io.netcdf import read_dataset
+
+    for name in ("workflow", "profiles", "config"):
+        shutil.copytree(ROOT / name, tmp_path / name)
+    shutil.copy(ROOT / "Snakefile", tmp_path / "Snakefile")
+    folder = tmp_path / "data" / "literature"
+    shutil.copytree(ROOT / "data" / "literature", folder, ignore=shutil.ignore_patterns("*.csv"))
+    t, _ = true_points(log=False)
+    crop, calibration, _ = render(
+        folder / "silica_shear_50kpa.png", t, np.asarray(attrited_fraction(t, D_TRUE)),
+        log=False, marker="o", size=8,
+    )  # fmt: skip
+    record = yaml.safe_load((folder / "silica_shear_50kpa.yaml").read_text())
+    record["image"] = json.loads(json.dumps({
+        "file": "silica_shear_50kpa.png", "crop": crop, "calibration": calibration,
+        "markers": {"colour": COLOUR, "tolerance": TOLERANCE},
+    }, default=float))  # fmt: skip
+    (folder / "silica_shear_50kpa.yaml").write_text(yaml.safe_dump(record, sort_keys=False))
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+    result = subprocess.run(
+        [str(BIN / "snakemake"), "--cores", "2", *TARGETS],
+        cwd=tmp_path, capture_output=True, text=True, env=env,
+    )  # fmt: skip
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    series = read_dataset(tmp_path / "results/literature/silica_shear_50kpa.nc")
+    assert series.attrs["kind"] == "digitised"
+    fits = read_dataset(tmp_path / "results/fits/literature.nc").sel(dataset="silica_shear_50kpa")
+    assert str(fits.kind.values) == "digitised"
+    assert int(fits.n_points) == t.size  # every marker found, none invented
+    D = float(fits.value.sel(model="diffusion", parameter="D"))
+    assert abs(D / D_TRUE - 1) < 0.01
+    assert (tmp_path / "results/figures/digitised_silica_shear_50kpa.png").is_file()
+    assert (tmp_path / "results/figures/fig1.png").is_file()

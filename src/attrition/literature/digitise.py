@@ -20,9 +20,10 @@ The columns may also come as digitisers export them (read by :func:`_layout`):
   two columns (``Series 1,,Series 2,``), a second row ``X,Y,X,Y,...``, then the points, a
   dataset with fewer points leaving its cells empty in the rows below its last. The record's
   ``digitisation.dataset`` names the dataset that is this series; it may be left out only when
-  the file holds one dataset. This layout is assumed from WebPlotDigitizer 4's "export all
-  datasets" CSV as it is commonly described (names in the first row, each spanning two
-  columns, then ``X,Y`` pairs); the stored WebPlotDigitizer sources were not checked.
+  the file holds one dataset. This is the layout WebPlotDigitizer's own exporter writes
+  (``generateCSV`` in ``app/javascript/services/dataExport.js`` of automeris-io/WebPlotDigitizer:
+  the names joined with an empty cell per further axis, then the axes' labels, ``X,Y`` for an
+  XY plot, then the rows, empty cells where a dataset has no more points).
 
 x is the time and y the attrited fraction, in the units of ``axes`` (or pixels, with a
 calibration). Blank lines and lines starting with ``#`` are skipped.
