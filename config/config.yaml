@@ -129,6 +129,7 @@ bend:
   transits: 1.5
   max_duration: 1.0
   record_interval: 1.0e-3
+  snapshot_interval: 5.0e-3
   chunk_interval: 1.0e-3
   gas_time_step: 2.0e-4
   overlap_limit: 0.9

@@ -650,7 +650,8 @@ properties:
       results/fits/bend.nc, Fig. 3).
     type: object
     additionalProperties: false
-    required: [duration, transits, max_duration, record_interval, chunk_interval, gas_time_step,
+    required: [duration, transits, max_duration, record_interval, snapshot_interval,
+               chunk_interval, gas_time_step,
                overlap_limit, impacts,
                comparison_impacts, comparison_seeds, fragments, pieces, ghadiri,
                near_wall_distance, histogram, fit, figures]
@@ -685,6 +686,13 @@ properties:
         exclusiveMinimum: 0
       record_interval:
         description: Simulated time between records of W'(t) and the near-wall diagnostics, s.
+        type: number
+        exclusiveMinimum: 0
+      snapshot_interval:
+        description: >-
+          Simulated time between snapshots of every particle in the flow (id, position,
+          velocity, diameter, whether it has chipped or is a piece), s; rounded to whole
+          records, t = 0 and the end always included (attrition export-vtk, attrition animate).
         type: number
         exclusiveMinimum: 0
       chunk_interval:

@@ -1,6 +1,7 @@
 """Small bend scenes for the tests: one or a few particles shot at the top wall, no gas."""
 
 import copy
+import dataclasses
 import math
 from pathlib import Path
 
@@ -9,7 +10,7 @@ import yaml
 
 from attrition.conveying import cfd_dem
 from attrition.dem.scene import Scene, new_state
-from attrition.io.settings import BendSettings, section
+from attrition.io.settings import BendSettings, DemSceneSettings, section
 
 ROOT = Path(__file__).resolve().parents[2]
 DIAMETER = 2.8e-3
@@ -103,3 +104,27 @@ def head_on_pair(relative_speed: float, *, length: float = 0.05):
     vel = np.array([[0.0, 0.0, 0.5 * relative_speed], [0.0, 0.0, -0.5 * relative_speed]])
     state = new_state(scene, pos, vel, np.full(2, r), DENSITY, impacts=True)
     return cfd_dem.CoupledState(state, None, np.zeros((2, 3))), cfd_dem.CoupledScene(scene, None)
+
+
+def dem_scene(scene: cfd_dem.CoupledScene) -> DemSceneSettings:
+    """The shipped ``dem.scene`` settings with the pipe of ``scene``, as a result file's config
+    records them."""
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    shipped = section(config, "dem.scene", DemSceneSettings, source="test")
+    return dataclasses.replace(
+        shipped, pipe_diameter=scene.particles.pipe_diameter, pipe_length=scene.particles.length
+    )
+
+
+def snapshot_bend(path, *, fragments: str = "fines", **overrides):
+    """A 6 ms bend of four particles shot at the wall (5, 14, 8 and 2 m/s: two chip, one
+    fragments, one does not break) with a snapshot every 2 ms, written to ``path`` as `attrition
+    bend` writes it (its config holds the pipe's size); returns the Dataset read back."""
+    from attrition.bend.run import run_bend_state
+    from attrition.io.netcdf import read_dataset, write_dataset
+
+    state, scene = shot([5.0, 14.0, 8.0, 2.0], seed=1)
+    bend = settings(duration=0.006, snapshot_interval=0.002, fragments=fragments, **overrides)
+    ds = run_bend_state(state, scene, bend, density=DENSITY)
+    write_dataset(ds, path, title="a small bend", config={"dem": dem_scene(scene), "bend": bend})
+    return read_dataset(path)

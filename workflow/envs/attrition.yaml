@@ -15,6 +15,7 @@ dependencies:
   - mpmath
   - pyyaml
   - jsonschema
+  - meshio
   - pip
   - pip:
       - "-e ../.."

@@ -4,8 +4,9 @@
 recorded series on the time grid since the wall was imposed, W'(t)
 (:data:`attrition.bend.fragments.ATTRITED_FRACTION_DEFINITION`), the pieces formed and the
 chipping (Eq. 19) and fragmentation (Eq. 20) events so far, the impact-speed histograms per
-target, each piece of the tally, each particle's size and speed at the end, and the run's
-settings, counters and mass balances as attributes.
+target, each piece of the tally, each particle's size and speed at the end, the snapshots of
+every particle in the flow (:func:`snapshot_dataset`), and the run's settings, counters and mass
+balances as attributes.
 """
 
 from __future__ import annotations
@@ -21,10 +22,18 @@ from attrition.bend.fragments import (
     FinesTally,
     attrited_fraction_series,
 )
-from attrition.bend.state import SERIES, TARGET_NAMES, BendRun, ImpactRecord
+from attrition.bend.state import (
+    CHIPPED,
+    INTACT,
+    PIECE,
+    SERIES,
+    TARGET_NAMES,
+    BendRun,
+    ImpactRecord,
+)
 from attrition.io.netcdf import text_variable, variable
 
-__all__ = ["PAIR_IMPACT_SPEED", "bend_dataset"]
+__all__ = ["PAIR_IMPACT_SPEED", "SNAPSHOT_VARIABLES", "bend_dataset", "snapshot_dataset"]
 
 PAIR_IMPACT_SPEED: Final = (
     "a particle-particle impact strikes both particles at their relative normal approach speed "
@@ -82,7 +91,9 @@ def bend_dataset(
         "m s-1",
         "speed of each particle in the flow at the end",
     )
+    ds = xr.merge([ds, snapshot_dataset(run.snapshots)], combine_attrs="override")
     ds.attrs.update(
+        snapshot_interval=settings.snapshot_interval,
         attrited_fraction_definition=ATTRITED_FRACTION_DEFINITION,
         impacts_counted=settings.impacts,
         impacts_counted_targets=", ".join(TARGET_NAMES[c] for c in run.targets),
@@ -240,3 +251,60 @@ def _first_rows(tally: FinesTally, order: np.ndarray) -> np.ndarray:
     if t.size > 1:
         first[1:] = (t[1:] != t[:-1]) | (parent[1:] != parent[:-1])
     return first
+
+
+SNAPSHOT_VARIABLES: Final = (
+    "snapshot_id",
+    "snapshot_position",
+    "snapshot_velocity",
+    "snapshot_diameter",
+    "snapshot_attrited",
+)
+"""The variables of the snapshots, along (``snapshot_time``, ``snapshot_slot``[, ``xyz``])."""
+
+_COMPRESSED: Final = {"zlib": True, "complevel": 4}
+
+
+def snapshot_dataset(snapshots: list[dict]) -> xr.Dataset:
+    """The ``snapshots`` of :func:`attrition.bend.state.record_snapshot` along
+    (``snapshot_time``, ``snapshot_slot``): the particle count changes, so each snapshot fills
+    its first slots and the rest are padded (NaN; id and flag -1). Stored compressed."""
+    times = np.array([s["time"] for s in snapshots], dtype=float)
+    slots = max((s["ids"].size for s in snapshots), default=0)
+    n = times.size
+    ids = np.full((n, slots), -1, np.int64)
+    flag = np.full((n, slots), -1, np.int8)
+    diameter = np.full((n, slots), np.nan)
+    position = np.full((n, slots, 3), np.nan)
+    velocity = np.full((n, slots, 3), np.nan)
+    for k, snap in enumerate(snapshots):
+        m = snap["ids"].size
+        ids[k, :m] = snap["ids"]
+        flag[k, :m] = snap["attrited"]
+        diameter[k, :m] = snap["diameter"]
+        position[k, :m] = snap["position"]
+        velocity[k, :m] = snap["velocity"]
+    dims = ("snapshot_time", "snapshot_slot")
+    variables = {
+        "snapshot_id": variable(dims, ids, "1", "particle id (-1: empty slot)"),
+        "snapshot_position": variable((*dims, "xyz"), position, "m", "particle centre"),
+        "snapshot_velocity": variable((*dims, "xyz"), velocity, "m s-1", "particle velocity"),
+        "snapshot_diameter": variable(dims, diameter, "m", "particle diameter"),
+        "snapshot_attrited": variable(
+            dims,
+            flag,
+            "1",
+            "whether the particle has lost mass: intact original, chipped original, or a "
+            "chip or fragment in the flow (-1: empty slot)",
+            flag_values=[INTACT, CHIPPED, PIECE],
+            flag_meanings="intact chipped piece",
+        ),
+    }
+    for var in variables.values():
+        var.encoding.update(_COMPRESSED)
+    coords = {
+        "snapshot_time": variable(
+            "snapshot_time", times, "s", "time of the snapshot since the wall was imposed"
+        )
+    }
+    return xr.Dataset(variables, coords=coords)

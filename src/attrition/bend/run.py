@@ -42,7 +42,10 @@ The result records W'(t) (:data:`attrition.bend.fragments.ATTRITED_FRACTION_DEFI
 of pieces and of chipping and fragmentation events, histograms of the impact speeds per target
 (pipe, bottom and top walls, particles), the impact rate above the chipping speed, and the granular
 temperature of the particles within ``near_wall_distance`` of the wall, on a time grid starting at
-the imposition of the wall (t = 0), and each particle's size and speed at the end.
+the imposition of the wall (t = 0), and each particle's size and speed at the end. Every
+``snapshot_interval`` s (whole records; t = 0 and the end included) it keeps a snapshot of every
+particle in the flow (id, position, velocity, diameter, whether it has chipped or is a piece) for
+:mod:`attrition.io.vtk` and :mod:`attrition.figures.animation`.
 
 This module holds the scene, the checks and the driver loop (:func:`run_bend_state`); the run's
 state and its steps are in :mod:`attrition.bend.state`, the result Dataset in
@@ -68,6 +71,7 @@ from attrition.bend.state import (
     ghadiri,
     near_wall_temperature,
     record_row,
+    record_snapshot,
     start_run,
 )
 from attrition.bend.variants import (
@@ -133,6 +137,7 @@ def check_settings(settings: BendSettings) -> None:
         *((("transits", settings.transits),) if settings.transits is not None else ()),
         *((("max_duration", settings.max_duration),) if settings.max_duration is not None else ()),
         ("record_interval", settings.record_interval),
+        ("snapshot_interval", settings.snapshot_interval),
         ("chunk_interval", settings.chunk_interval),
         ("near_wall_distance", settings.near_wall_distance),
         ("histogram.speed_max", settings.histogram.speed_max),
@@ -294,10 +299,12 @@ def run_bend_state(
     line = Progress(
         "bend", start=0.0, end=settings.duration, say=reporter(progress), every=progress_seconds
     )
+    per_snapshot = max(1, round(settings.snapshot_interval / (per_record * run.chunk_seconds)))
     record_row(run)
+    record_snapshot(run)
     start = _time.perf_counter()
     stopped = ""
-    for _ in range(n_records):
+    for record in range(1, n_records + 1):
         try:
             for _ in range(per_record):
                 bend_chunk(run)
@@ -309,6 +316,8 @@ def run_bend_state(
             reporter(progress)(f"bend: {stopped}")
             break
         record_row(run)
+        if record % per_snapshot == 0:
+            record_snapshot(run)
         line.update(
             run.rows["time"][-1],
             W=f"{run.tally.fines_mass / run.tally.initial_mass:.4g}",
@@ -317,6 +326,8 @@ def run_bend_state(
         )
         if run.state.particles.n_particles == 0:
             break
+    if float(run.state.particles.time) - run.t0 > run.snapshots[-1]["time"]:
+        record_snapshot(run)  # the end
     restitution = float((attrs or {}).get("restitution", math.nan))
     return bend_dataset(
         run,

@@ -14,7 +14,8 @@ it in place, and each can be called alone on a hand-made run:
 * :func:`remove_lost` takes out the destroyed particles and those that left through the inlet;
 * :func:`insert_pieces` adds the placed pieces as DEM particles (and shortens the time step for
   the lightest);
-* :func:`record_row` appends one row of the time series.
+* :func:`record_row` appends one row of the time series, :func:`record_snapshot` one snapshot
+  of every particle.
 
 :func:`bend_chunk` is one chunk of all of these, as :func:`attrition.bend.run.run_bend_state`
 drives them. The module docstring of :mod:`attrition.bend.run` says what the bend does.
@@ -37,7 +38,10 @@ from attrition.dem.scene import Scene
 from attrition.io.settings import BendSettings
 
 __all__ = [
+    "CHIPPED",
     "GROWTH_STEPS",
+    "INTACT",
+    "PIECE",
     "SERIES",
     "TARGET_NAMES",
     "BendRun",
@@ -49,6 +53,7 @@ __all__ = [
     "insert_pieces",
     "near_wall_temperature",
     "record_row",
+    "record_snapshot",
     "remove_lost",
     "start_run",
     "take_impacts",
@@ -156,8 +161,9 @@ class BendRun:
     ``t0``: the time (s) the wall was imposed; ``reference_mass`` (kg): the lightest original
     particle; ``chunk``: DEM steps per chunk, ``chunk_seconds`` its length at the first step;
     ``time_steps``: the DEM time steps used, in order; ``rows``: the recorded series
-    (:data:`SERIES`); the counters since the previous row (``hot``: counted impacts at or above
-    the chipping speed, ``counted``: all counted impacts) and since the start.
+    (:data:`SERIES`); ``snapshots``: every particle in the flow at the snapshot times
+    (:func:`record_snapshot`); the counters since the previous row (``hot``: counted impacts at
+    or above the chipping speed, ``counted``: all counted impacts) and since the start.
     """
 
     state: cfd_dem.CoupledState
@@ -176,6 +182,7 @@ class BendRun:
     targets: tuple[int, ...]
     time_steps: list[float]
     rows: dict[str, list[float]] = field(default_factory=lambda: {k: [] for k in SERIES})
+    snapshots: list[dict[str, np.ndarray | float]] = field(default_factory=list)
     hot: int = 0
     counted: int = 0
     left_inlet: int = 0
@@ -246,6 +253,36 @@ def record_row(run: BendRun) -> None:
     rows["impacts_above_chipping"].append(run.hot)
     rows["particle_mass"].append(float(p.mass.sum()))
     run.hot = run.counted = 0
+
+
+INTACT, CHIPPED, PIECE = 0, 1, 2
+"""Values of a snapshot's ``attrited`` flag: an original particle that has lost no mass, an
+original particle that has chipped (it has lost mass and is still in the flow; one that
+fragmented is gone), a chip or fragment that entered the flow as a particle."""
+
+
+def record_snapshot(run: BendRun) -> None:
+    """Append a snapshot of every particle in the flow at the current time (s since the wall):
+    ids, position (m), velocity (m/s), diameter (m) and the ``attrited`` flag
+    (:data:`INTACT`, :data:`CHIPPED`, :data:`PIECE`)."""
+    p = run.state.particles
+    tally = run.tally
+    if p.n_particles:
+        row, original = run.tally_index()
+        chipped = original & (tally.diameter[row] < tally.initial_diameter[row])
+        flag = np.where(original, np.where(chipped, CHIPPED, INTACT), PIECE).astype(np.int8)
+    else:
+        flag = np.zeros(0, np.int8)
+    run.snapshots.append(
+        {
+            "time": float(p.time) - run.t0,
+            "ids": np.array(p.ids, dtype=np.int64),
+            "position": np.array(p.position, dtype=float),
+            "velocity": np.array(p.velocity, dtype=float),
+            "diameter": 2.0 * np.array(p.radius, dtype=float),
+            "attrited": flag,
+        }
+    )
 
 
 def _advance(run: BendRun, n_steps: int) -> None:

@@ -40,6 +40,7 @@ VERB_MODULES: Final = {
     "plot-sweep": "attrition.cli.sweep",
     "compare": "attrition.cli.compare",
     "fit-psd": "attrition.cli.psd",
+    "export-vtk": "attrition.cli.export",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""
 

@@ -301,6 +301,7 @@ class BendSettings:
     ghadiri: GhadiriSettings
     near_wall_distance: float
     histogram: HistogramSettings
+    snapshot_interval: float
     transits: float | None = None
     max_duration: float | None = None
     comparison_impacts: str | None = None
