@@ -177,6 +177,7 @@ SETTINGS = {
     ),
     "fit-bend": (["bend.fit"], []),
     "plot-bend": (["bend.figures"], []),
+    "animate": (["bend.figures"], []),
     "sweep-summary": (
         ["dem.scene", "conveying.development", "bend"],
         ["bend.figures", "bend.comparison_impacts", "bend.comparison_seeds"],
@@ -282,6 +283,7 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
 ONE_SECTION = {
     "fit-bend": ("bend.fit", BendFitSettings),
     "plot-bend": ("bend.figures", FigureSettings),
+    "animate": ("bend.figures", FigureSettings),
     "plot-sweep": ("sweep.figures", FigureSettings),
 }
 
@@ -348,7 +350,8 @@ def test_a_new_sweep_velocity_runs_its_points_only(rules_project):
 
 
 BEND_FIGURES = {"bend_fig3", "bend_size_distribution", "bend_gwyn_comparison_all"}
-BEND_AND_AFTER = {"bend", "fit_bend", *BEND_FIGURES}
+BEND_FILMS = {"bend_animation"}  # from the bend files, not the fits
+BEND_AND_AFTER = {"bend", "fit_bend", *BEND_FIGURES, *BEND_FILMS}
 LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_comparison"}
 # (the bend's Gwyn figure also draws the literature fits)
 
@@ -398,7 +401,8 @@ LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_com
         ("bend.impacts", "top_wall", BEND_AND_AFTER),
         ("bend.fit.confidence", 0.9, {"fit_bend", *BEND_FIGURES}),
         ("bend.fit.sieve_size", 0.7, {"fit_bend", *BEND_FIGURES}),
-        ("bend.figures.dpi", 100, BEND_FIGURES),
+        ("bend.figures.dpi", 100, {*BEND_FIGURES, *BEND_FILMS}),
+        ("bend.snapshot_interval", 0.002, BEND_AND_AFTER),
     ],
 )
 def test_changing_a_key_reruns_exactly_the_rules_that_pass_it(rules_project, key, value, rerun):

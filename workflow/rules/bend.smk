@@ -105,3 +105,21 @@ rule bend_gwyn_comparison_all:
     shell:
         "attrition plot-bend gwyn-comparison-all {input.fits} --literature {input.literature} "
         "--settings '{params.settings}' --out {output.png} > {log} 2>&1"
+
+
+# A film of the first seed's bend at each restitution: the particles below the wall coloured by
+# speed, W'(t) beside them (attrition animate).
+rule bend_animation:
+    input:
+        bend=bend_film_input,
+    output:
+        gif="results/figures/bend_U{U}_e{e}.gif",
+    log:
+        "results/logs/bend/animation_U{U}_e{e}.log",
+    conda:
+        "../envs/attrition.yaml"
+    params:
+        settings=config_settings("bend.figures"),
+    shell:
+        "attrition animate {input.bend} --settings '{params.settings}' --out {output.gif} "
+        "> {log} 2>&1"

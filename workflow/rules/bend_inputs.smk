@@ -54,10 +54,27 @@ def bend_variant_settings(wildcards):
     return changes
 
 
+def bend_film_input(wildcards):
+    """The bend a film shows: the first seed's at {U} and {e}."""
+    return bend_file(wildcards.U, wildcards.e, config["conveying"]["seeds"][0])
+
+
+def bend_films(wildcards):
+    """A film of the first seed's bend at each restitution of the study:
+    results/figures/bend_U{U}_e{e}.gif."""
+    U = study_velocity()
+    return [
+        expand(rules.bend_animation.output.gif, U=U, e=e)[0]
+        for e in config["conveying"]["restitutions"]
+    ]
+
+
 def bend_targets(wildcards):
-    """Results of the bend stage: every bend run, the fits of D and the three figures."""
+    """Results of the bend stage: every bend run, the fits of D, the three figures and the
+    films."""
     return [
         *bend_files(wildcards),
+        *bend_films(wildcards),
         rules.fit_bend.output.nc,
         rules.bend_fig3.output.png,
         rules.bend_size_distribution.output.png,

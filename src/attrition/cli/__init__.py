@@ -35,6 +35,7 @@ VERB_MODULES: Final = {
     "bend": "attrition.cli.bend",
     "fit-bend": "attrition.cli.bend",
     "plot-bend": "attrition.cli.bend",
+    "animate": "attrition.cli.bend",
     "sweep-summary": "attrition.cli.sweep",
     "sweep-laws": "attrition.cli.sweep",
     "plot-sweep": "attrition.cli.sweep",

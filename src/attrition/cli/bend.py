@@ -10,6 +10,10 @@
 ``attrition plot-bend fig3 F.nc --settings '{"bend": {"figures": ...}}' --out fig3.png``
 ``attrition plot-bend gwyn-comparison-all F.nc --literature results/fits/literature.nc
 --out gwyn_comparison_all.png``
+``attrition animate results/bend/bend_U20_e0.3_s20051030.nc --settings '{"bend": {"figures":
+...}}' --out bend_U20_e0.3.gif``
+    a film of one bend: the particles below the wall coloured by speed, W'(t) beside them
+    (:func:`attrition.figures.animation.write_gif`).
 """
 
 from __future__ import annotations
@@ -24,11 +28,12 @@ from attrition.cli.common import (
     add_fit_options,
     fit_settings_from_args,
     save_figure,
+    section_from_args,
     settings_from_args,
 )
 from attrition.fitting.names import MODEL_EQUATIONS, MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import BendFitSettings
+from attrition.io.settings import BendFitSettings, FigureSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
@@ -157,6 +162,23 @@ def _plot_bend(args: argparse.Namespace) -> int:
     return 0
 
 
+def _animate(args: argparse.Namespace) -> int:
+    import time
+
+    from attrition.figures.animation import write_gif
+
+    bend = read_dataset(args.input)
+    dpi = args.dpi or section_from_args(args, "bend.figures", FigureSettings).dpi
+    start = time.perf_counter()
+    path = write_gif(bend, args.out, dpi=dpi, fps=args.fps)
+    print(
+        f"animate: {bend.sizes['snapshot_time']} frames at {dpi} dpi, "
+        f"{path.stat().st_size / 1e6:.2f} MB, {time.perf_counter() - start:.1f} s",
+        file=sys.stderr,
+    )
+    return 0
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
     run = subparsers.add_parser(
         "bend", help="the bend experiment: a wall imposed on a developed state, Eqs. 19-20"
@@ -202,3 +224,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
     add_config_source(plot, "bend.figures")
     plot.set_defaults(handler=_plot_bend)
+
+    film = subparsers.add_parser(
+        "animate",
+        help="a GIF of one bend: the particles below the wall coloured by speed, W'(t) beside",
+    )
+    film.add_argument("input", type=Path, help="a bend file of `attrition bend`")
+    film.add_argument("--out", type=Path, required=True, help="GIF file to write")
+    film.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    film.add_argument("--fps", type=int, default=8, help="frames per second")
+    add_config_source(film, "bend.figures")
+    film.set_defaults(handler=_animate)
