@@ -35,11 +35,13 @@ VERB_MODULES: Final = {
     "bend": "attrition.cli.bend",
     "fit-bend": "attrition.cli.bend",
     "plot-bend": "attrition.cli.bend",
+    "animate": "attrition.cli.bend",
     "sweep-summary": "attrition.cli.sweep",
     "sweep-laws": "attrition.cli.sweep",
     "plot-sweep": "attrition.cli.sweep",
     "compare": "attrition.cli.compare",
     "fit-psd": "attrition.cli.psd",
+    "export-vtk": "attrition.cli.export",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""
 
