@@ -39,6 +39,7 @@ VERB_MODULES: Final = {
     "sweep-laws": "attrition.cli.sweep",
     "plot-sweep": "attrition.cli.sweep",
     "compare": "attrition.cli.compare",
+    "inspect": "attrition.cli.inspect",
     "fit-psd": "attrition.cli.psd",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""
