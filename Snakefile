@@ -10,6 +10,11 @@ min_version("8.0")
 configfile: "config/config.yaml"
 
 
+# `snakemake --report results/report.html` (add `all sweep` for the sweep): every figure and D
+# table marked report() in the rules, with its caption from workflow/report/.
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/literature.smk"

@@ -204,3 +204,41 @@ def test_a_missing_or_foreign_file_is_an_error_that_names_it(tmp_path, capsys, c
     assert str(path) in err
     assert ("no such result file" if content is None else "not a netCDF result file") in err
 
+
+# --- the D tables of the report (`attrition report-table`) -------------------------------------
+
+
+BEND_COLUMNS = [
+    "restitution",
+    "D_rise mean (s-1)",
+    "D_rise seed std (s-1)",
+    "D_rise / paper",
+    "seeds",
+]
+
+
+@pytest.mark.parametrize(
+    ("make", "expected"),
+    [
+        (bend_fits, BEND_COLUMNS),
+        (sweep_summary, ["velocity", "restitution", "seed", "has_run", "attrites", "D_rise (s-1)"]),
+    ],
+)
+def test_the_report_table_of_a_fits_or_sweep_file(tmp_path, make, expected):
+    import pandas as pd
+
+    path = written(tmp_path, "in.nc", make())
+    for suffix in (".csv", ".html"):
+        out = tmp_path / f"table{suffix}"
+        assert cli.main(["report-table", str(path), "--out", str(out), "--title", "T"]) == 0
+    table = pd.read_csv(tmp_path / "table.csv")
+    assert list(table.columns) == expected
+    assert len(table) == (2 if make is bend_fits else 4)
+    page = (tmp_path / "table.html").read_text()
+    assert "<h3>T</h3>" in page and f"<code>{path}</code>" in page and "<table" in page
+
+
+def test_a_file_without_a_D_table_is_refused(tmp_path, capsys):
+    path = written(tmp_path, "model.nc", xr.Dataset({"x": variable((), 1.0, "1", "x")}))
+    assert cli.main(["report-table", str(path), "--out", str(tmp_path / "t.html")]) == 2
+    assert "no D table" in capsys.readouterr().err

@@ -183,7 +183,7 @@ SETTINGS = {
     ),
     "plot-sweep": (["sweep.figures"], []),
 }
-VERBS_WITHOUT_SETTINGS = {"plot-model", "sweep-laws"}
+VERBS_WITHOUT_SETTINGS = {"plot-model", "sweep-laws", "report-table"}
 
 
 def expected_settings(config: dict, paths: list[str], without: list[str]) -> dict:
@@ -343,12 +343,13 @@ def test_a_new_sweep_velocity_runs_its_points_only(rules_project):
     result = dry_run_with(rules_project, {"sweep.velocities": [20.0, 25.0, 30.0]}, "sweep")
     assert jobs(result) == {
         "develop": 2, "bend": 2, "sweep_summary": 1, "sweep_laws": 1, "sweep_figure": 2,
-        "sweep": 1,
+        "sweep_table": 1, "sweep": 1,
     }  # fmt: skip
 
 
 BEND_FIGURES = {"bend_fig3", "bend_size_distribution", "bend_gwyn_comparison_all"}
-BEND_AND_AFTER = {"bend", "fit_bend", *BEND_FIGURES}
+BEND_FIGURE_JOBS = dict.fromkeys(BEND_FIGURES, 1)
+BEND_AND_AFTER = {"bend", "fit_bend", "bend_table", *BEND_FIGURES}
 LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_comparison"}
 # (the bend's Gwyn figure also draws the literature fits)
 
@@ -364,6 +365,7 @@ LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_com
             {
                 "literature_digitise",
                 "literature_fit",
+                "literature_table",
                 *LITERATURE_FIGURES,
                 "bend_gwyn_comparison_all",
             },
@@ -371,7 +373,7 @@ LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_com
         (
             "literature.fit.confidence",
             0.9,
-            {"literature_fit", *LITERATURE_FIGURES, "bend_gwyn_comparison_all"},
+            {"literature_fit", "literature_table", *LITERATURE_FIGURES, "bend_gwyn_comparison_all"},
         ),
         ("literature.figures.dpi", 100, LITERATURE_FIGURES),
         ("gas.benchmark.coupled.steps", 10, {"gas_benchmark"}),
@@ -396,8 +398,8 @@ LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_com
         ("conveying.benchmark.cost_duration", 0.1, {"coupled_benchmark"}),
         ("bend.duration", 0.4, BEND_AND_AFTER),
         ("bend.impacts", "top_wall", BEND_AND_AFTER),
-        ("bend.fit.confidence", 0.9, {"fit_bend", *BEND_FIGURES}),
-        ("bend.fit.sieve_size", 0.7, {"fit_bend", *BEND_FIGURES}),
+        ("bend.fit.confidence", 0.9, {"fit_bend", "bend_table", *BEND_FIGURES}),
+        ("bend.fit.sieve_size", 0.7, {"fit_bend", "bend_table", *BEND_FIGURES}),
         ("bend.figures.dpi", 100, BEND_FIGURES),
     ],
 )
@@ -423,12 +425,12 @@ def dry_run_with(workdir, changes: dict, *targets: str):
 
 def test_more_comparison_bends_add_bends_and_rerun_none_of_the_others(rules_project):
     result = dry_run_with(rules_project, {"bend.comparison_seeds": "all_seeds"})
-    assert jobs(result) == {"bend": 2, "fit_bend": 1, **dict.fromkeys(BEND_FIGURES, 1)}
+    assert jobs(result) == {"bend": 2, "fit_bend": 1, "bend_table": 1, **BEND_FIGURE_JOBS}
 
 
 def test_other_comparison_impacts_bend_new_files_and_keep_the_ensemble(rules_project):
     result = dry_run_with(rules_project, {"bend.comparison_impacts": "top_wall"})
-    assert jobs(result) == {"bend": 2, "fit_bend": 1, **dict.fromkeys(BEND_FIGURES, 1)}
+    assert jobs(result) == {"bend": 2, "fit_bend": 1, "bend_table": 1, **BEND_FIGURE_JOBS}
     assert "bend_U20_e0.3_s1_topwall.nc" in result.stdout
 
 
@@ -503,6 +505,62 @@ def test_sweep_stage_builds_its_summary_laws_and_figures(project):
 
 def test_second_run_does_nothing(project):
     assert jobs(snakemake(project, "--dry-run", "all", "sweep")) == {}
+
+
+# --- the study report, of the tiny pipeline ----------------------------------------------------
+
+REPORT_TABLES = ("literature", "bend", "sweep")
+
+
+@pytest.fixture(scope="module")
+def study_report(project, tmp_path_factory) -> Path:
+    """`snakemake --report` of the study and the sweep, built once."""
+    report = tmp_path_factory.mktemp("report") / "report.html"
+    result = snakemake(project, "--report", str(report), "all", "sweep")
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
+    return report
+
+
+def test_the_report_holds_every_figure_and_D_table(project, study_report):
+    text = study_report.read_text()
+    figures = sorted(p.name for p in (project / "results/figures").glob("*.png"))
+    assert len(figures) == 11, figures  # 3 model, 3 literature, 3 bend, 2 sweep
+    for name in figures:
+        assert f'"results/figures/{name}"' in text, name
+    for stage in REPORT_TABLES:
+        table = project / f"results/tables/{stage}_D.html"
+        assert table.is_file(), table
+        assert f'"results/tables/{stage}_D.html"' in text, stage
+    assert "D_rise mean (s-1)" in (project / "results/tables/bend_D.html").read_text()
+    # the captions, rendered per figure of a rule with a wildcard
+    captions = ("Series benchmark", "Limits of Eq. 3", "D against gas velocity", "D of the bend")
+    for caption in captions:
+        assert caption in text, caption
+
+
+def chromium() -> str | None:
+    return shutil.which("chromium") or shutil.which("chromium-browser")
+
+
+def test_the_opened_report_is_not_blank(study_report, tmp_path):
+    browser = chromium()
+    if browser is None:
+        pytest.skip("chromium is not installed (scripts/install_test_tools.sh installs it as root)")
+    from PIL import Image
+
+    png = tmp_path / "report.png"
+    subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", f"--screenshot={png}",
+         "--window-size=1280,900", study_report.as_uri()],
+        capture_output=True, timeout=180, check=True,
+        env={"HOME": str(tmp_path), "PATH": "/usr/bin:/bin"},
+    )  # fmt: skip
+    with Image.open(png) as image:
+        assert image.size == (1280, 900)
+        pixels = np.asarray(image.convert("L"), dtype=float)
+    assert pixels.std() > 10.0  # text, a menu, a graph: not one flat colour
+    _, counts = np.unique(pixels, return_counts=True)
+    assert counts.max() < 0.9 * pixels.size
 
 
 def test_invalid_config_is_refused_before_anything_runs(rules_project, tmp_path):

@@ -62,7 +62,12 @@ rule bend_fig3:
     input:
         fits=rules.fit_bend.output.nc,
     output:
-        png="results/figures/fig3.png",
+        png=report(
+            "results/figures/fig3.png",
+            caption="../report/bend_fig3.rst",
+            category="bend",
+            subcategory="figures",
+        ),
     log:
         "results/logs/bend/fig3.log",
     conda:
@@ -78,7 +83,12 @@ rule bend_size_distribution:
     input:
         fits=rules.fit_bend.output.nc,
     output:
-        png="results/figures/bend_size_distribution.png",
+        png=report(
+            "results/figures/bend_size_distribution.png",
+            caption="../report/bend_size_distribution.rst",
+            category="bend",
+            subcategory="figures",
+        ),
     log:
         "results/logs/bend/size_distribution.log",
     conda:
@@ -95,7 +105,12 @@ rule bend_gwyn_comparison_all:
         fits=rules.fit_bend.output.nc,
         literature=rules.literature_fit.output.nc,
     output:
-        png="results/figures/gwyn_comparison_all.png",
+        png=report(
+            "results/figures/gwyn_comparison_all.png",
+            caption="../report/bend_gwyn_comparison_all.rst",
+            category="bend",
+            subcategory="figures",
+        ),
     log:
         "results/logs/bend/gwyn_comparison_all.log",
     conda:
@@ -105,3 +120,21 @@ rule bend_gwyn_comparison_all:
     shell:
         "attrition plot-bend gwyn-comparison-all {input.fits} --literature {input.literature} "
         "--settings '{params.settings}' --out {output.png} > {log} 2>&1"
+
+
+rule bend_table:
+    input:
+        nc=rules.fit_bend.output.nc,
+    output:
+        html=report(
+            "results/tables/bend_D.html",
+            caption="../report/bend_table.rst",
+            category="bend",
+            subcategory="tables",
+        ),
+    log:
+        "results/logs/bend/table.log",
+    conda:
+        "../envs/attrition.yaml"
+    shell:
+        "attrition report-table {input.nc} --title 'D of the bend per restitution' --out {output.html} > {log} 2>&1"

@@ -55,11 +55,13 @@ def bend_variant_settings(wildcards):
 
 
 def bend_targets(wildcards):
-    """Results of the bend stage: every bend run, the fits of D and the three figures."""
+    """Results of the bend stage: every bend run, the fits of D, the three figures and the D
+    table."""
     return [
         *bend_files(wildcards),
         rules.fit_bend.output.nc,
         rules.bend_fig3.output.png,
         rules.bend_size_distribution.output.png,
         rules.bend_gwyn_comparison_all.output.png,
+        rules.bend_table.output.html,
     ]

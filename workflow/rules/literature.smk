@@ -11,7 +11,12 @@ rule literature_digitise_image:
         unpack(literature_image_input),
     output:
         points="results/literature/{series}_points.csv",
-        png="results/figures/digitised_{series}.png",
+        png=report(
+            "results/figures/digitised_{series}.png",
+            caption="../report/literature_digitised.rst",
+            category="literature",
+            subcategory="figures",
+        ),
     log:
         "results/logs/literature/digitise_image_{series}.log",
     conda:
@@ -60,7 +65,12 @@ rule literature_fig1:
     input:
         fits=rules.literature_fit.output.nc,
     output:
-        png="results/figures/fig1.png",
+        png=report(
+            "results/figures/fig1.png",
+            caption="../report/literature_fig1.rst",
+            category="literature",
+            subcategory="figures",
+        ),
     log:
         "results/logs/literature/fig1.log",
     conda:
@@ -76,7 +86,12 @@ rule literature_fig2:
     input:
         fits=rules.literature_fit.output.nc,
     output:
-        png="results/figures/fig2.png",
+        png=report(
+            "results/figures/fig2.png",
+            caption="../report/literature_fig2.rst",
+            category="literature",
+            subcategory="figures",
+        ),
     log:
         "results/logs/literature/fig2.log",
     conda:
@@ -92,7 +107,12 @@ rule literature_gwyn_comparison:
     input:
         fits=rules.literature_fit.output.nc,
     output:
-        png="results/figures/gwyn_comparison.png",
+        png=report(
+            "results/figures/gwyn_comparison.png",
+            caption="../report/literature_gwyn_comparison.rst",
+            category="literature",
+            subcategory="figures",
+        ),
     log:
         "results/logs/literature/gwyn_comparison.log",
     conda:
@@ -102,3 +122,21 @@ rule literature_gwyn_comparison:
     shell:
         "attrition plot-literature gwyn-comparison {input.fits} --settings '{params.settings}' "
         "--out {output.png} > {log} 2>&1"
+
+
+rule literature_table:
+    input:
+        nc=rules.literature_fit.output.nc,
+    output:
+        html=report(
+            "results/tables/literature_D.html",
+            caption="../report/literature_table.rst",
+            category="literature",
+            subcategory="tables",
+        ),
+    log:
+        "results/logs/literature/table.log",
+    conda:
+        "../envs/attrition.yaml"
+    shell:
+        "attrition report-table {input.nc} --title 'D of the literature series' --out {output.html} > {log} 2>&1"

@@ -63,11 +63,13 @@ def literature_series_files(wildcards):
 
 
 def literature_targets(wildcards):
-    """Results of the literature stage: the fits of every series and the three figures."""
+    """Results of the literature stage: the fits of every series, the three figures and the D
+    table."""
     return [
         rules.literature_fit.output.nc,
         rules.literature_fig1.output.png,
         rules.literature_fig2.output.png,
         rules.literature_gwyn_comparison.output.png,
+        rules.literature_table.output.html,
         *literature_diagnostics(),
     ]

@@ -53,7 +53,12 @@ rule plot_model:
     input:
         nc=model_study_file,
     output:
-        png="results/figures/{study}.png",
+        png=report(
+            "results/figures/{study}.png",
+            caption="../report/model.rst",
+            category="model",
+            subcategory="figures",
+        ),
     log:
         "results/logs/model/plot_{study}.log",
     conda:

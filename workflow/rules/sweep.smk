@@ -52,7 +52,12 @@ rule sweep_figure:
         summary=rules.sweep_summary.output.nc,
         laws=rules.sweep_laws.output.nc,
     output:
-        png="results/figures/sweep_{figure}.png",
+        png=report(
+            "results/figures/sweep_{figure}.png",
+            caption="../report/sweep.rst",
+            category="sweep",
+            subcategory="figures",
+        ),
     log:
         "results/logs/sweep/figure_{figure}.log",
     wildcard_constraints:
@@ -64,6 +69,24 @@ rule sweep_figure:
     shell:
         "attrition plot-sweep {wildcards.figure} {input.summary} --laws {input.laws} "
         "--settings '{params.settings}' --out {output.png} > {log} 2>&1"
+
+
+rule sweep_table:
+    input:
+        nc=rules.sweep_summary.output.nc,
+    output:
+        html=report(
+            "results/tables/sweep_D.html",
+            caption="../report/sweep_table.rst",
+            category="sweep",
+            subcategory="tables",
+        ),
+    log:
+        "results/logs/sweep/table.log",
+    conda:
+        "../envs/attrition.yaml"
+    shell:
+        "attrition report-table {input.nc} --title 'D of the sweep' --out {output.html} > {log} 2>&1"
 
 
 rule sweep:

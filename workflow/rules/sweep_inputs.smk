@@ -29,9 +29,10 @@ SWEEP_FIGURES = ["temperature", "velocity"]
 
 
 def sweep_targets(wildcards):
-    """The sweep's summary, its analysis and its figures."""
+    """The sweep's summary, its analysis, its figures and its D table."""
     return [
         rules.sweep_summary.output.nc,
         rules.sweep_laws.output.nc,
         *expand(rules.sweep_figure.output.png, figure=SWEEP_FIGURES),
+        rules.sweep_table.output.html,
     ]

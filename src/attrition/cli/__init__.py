@@ -40,6 +40,7 @@ VERB_MODULES: Final = {
     "plot-sweep": "attrition.cli.sweep",
     "compare": "attrition.cli.compare",
     "inspect": "attrition.cli.inspect",
+    "report-table": "attrition.cli.report",
     "fit-psd": "attrition.cli.psd",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""
