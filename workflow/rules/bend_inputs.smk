@@ -70,8 +70,8 @@ def bend_films(wildcards):
 
 
 def bend_targets(wildcards):
-    """Results of the bend stage: every bend run, the fits of D, the three figures and the
-    films."""
+    """Results of the bend stage: every bend run, the fits of D, the three figures, the films
+    and the D table."""
     return [
         *bend_files(wildcards),
         *bend_films(wildcards),
@@ -79,4 +79,5 @@ def bend_targets(wildcards):
         rules.bend_fig3.output.png,
         rules.bend_size_distribution.output.png,
         rules.bend_gwyn_comparison_all.output.png,
+        rules.bend_table.output.html,
     ]

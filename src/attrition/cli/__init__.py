@@ -40,6 +40,8 @@ VERB_MODULES: Final = {
     "sweep-laws": "attrition.cli.sweep",
     "plot-sweep": "attrition.cli.sweep",
     "compare": "attrition.cli.compare",
+    "inspect": "attrition.cli.inspect",
+    "report-table": "attrition.cli.report",
     "fit-psd": "attrition.cli.psd",
     "export-vtk": "attrition.cli.export",
 }
