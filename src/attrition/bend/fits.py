@@ -89,6 +89,12 @@ _RUN_SCALARS: Final = {
 }
 
 
+def _finite_mean(values: np.ndarray) -> float:
+    """Mean of the finite ``values``; NaN if there are none (a run stopped at once)."""
+    finite = values[np.isfinite(values)]
+    return float(finite.mean()) if finite.size else math.nan
+
+
 def _last(times: np.ndarray) -> float:
     return float(times.max()) if times.size else math.nan
 
@@ -110,8 +116,8 @@ def _run_scalars(run: xr.Dataset) -> dict[str, float]:
         "particle_impacts": float(pair.impacts_logged),
         "particle_impacts_above_chipping": float(pair.impacts_above_chipping_speed),
         "pieces_inserted": float(run.attrs.get("pieces_inserted", 0)),
-        "mean_near_wall_granular_temperature": float(
-            np.nanmean(run.near_wall_granular_temperature.values)
+        "mean_near_wall_granular_temperature": _finite_mean(
+            run.near_wall_granular_temperature.values
         ),
         "last_piece_time": _last(run.piece_time.values) if "piece_time" in run else math.nan,
         "bend_wall_seconds": float(run.attrs.get("wall_seconds", math.nan)),

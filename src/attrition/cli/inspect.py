@@ -10,6 +10,8 @@
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 from pathlib import Path
 
 from attrition.io.inspect import WIDTH, summary
@@ -29,10 +31,11 @@ def open_result(path: Path):
 
 
 def _inspect(args: argparse.Namespace) -> int:
-    for i, path in enumerate(args.files):
-        if i:
-            print()
-        print(summary(open_result(path), name=str(path), width=args.width))
+    texts = [summary(open_result(path), name=str(path), width=args.width) for path in args.files]
+    try:
+        print("\n\n".join(texts))
+    except BrokenPipeError:  # `attrition inspect ... | head`: the reader has what it wanted
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
     return 0
 
 
