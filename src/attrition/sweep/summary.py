@@ -331,7 +331,8 @@ def sweep_summary(
     where = [tuple(_index(g, v) for g, v in zip((velocity, restitution, seed), key, strict=True))
              for key in keys]  # fmt: skip
 
-    fits = fit_bend_runs(list(runs), **fit_options(fit))
+    # the sweep keeps no size distributions: Eq. 2 snapshots would be work for nothing
+    fits = fit_bend_runs(list(runs), **{**fit_options(fit), "snapshot_times": ()})
     names = [*_FIT_PARAMETERS, *_FIT_RUN_VARIABLES, *SWEEP_VARIABLES]
     values = {name: np.full(shape, np.nan) for name in names}
     flags = {name: np.zeros(shape, np.int8) for name in FLAGS}
