@@ -1,5 +1,6 @@
 # The attrition study: `snakemake --cores 2` (from the project root) builds every result, figure
-# and benchmark; `snakemake --cores 2 sweep` the sweep of what sets D (workflow/rules/sweep.smk).
+# and benchmark; `snakemake --cores 2 sweep` the sweep of what sets D (workflow/rules/sweep.smk),
+# `snakemake --cores 2 stability` the stability atlas (workflow/rules/stability.smk).
 # Threads and resources come from the workflow profile profiles/default/ (beside this file;
 # Snakemake reads it by itself); the study itself is config/config.yaml.
 from snakemake.utils import min_version
@@ -23,6 +24,7 @@ include: "workflow/rules/dem.smk"
 include: "workflow/rules/conveying.smk"
 include: "workflow/rules/bend.smk"
 include: "workflow/rules/sweep.smk"
+include: "workflow/rules/stability.smk"
 
 
 rule all:

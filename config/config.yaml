@@ -165,3 +165,8 @@ sweep:
   seeds: [20051030, 20051031, 20051032]
   figures:
     dpi: 150
+
+stability:
+  scale: full
+  figures:
+    dpi: 150

@@ -4,7 +4,7 @@ description: >-
   is validated before any rule runs.
 type: object
 additionalProperties: false
-required: [model, literature, gas, dem, conveying, bend, sweep]
+required: [model, literature, gas, dem, conveying, bend, sweep, stability]
 properties:
   model:
     description: The diffusion model of Eqs. 1-3, its exact evaluation and its verification.
@@ -927,3 +927,28 @@ properties:
             description: Resolution of the PNG files.
             type: integer
             minimum: 10
+  stability:
+    description: >-
+      The stability atlas (`snakemake --cores 2 stability`): where each solver actually fails
+      against where its guard refuses or stops, one results/stability/<solver>.nc and one figure
+      each. The guards are switched off for the atlas by an option of the functions only, never
+      by this configuration.
+    type: object
+    additionalProperties: false
+    required: [scale, figures]
+    properties:
+      scale:
+        description: >-
+          full (the atlas of the README, under 10 minutes on two cores) or reduced (coarse
+          sweeps of the same ranges, seconds each: what CI and the tests run).
+        enum: [full, reduced]
+      figures:
+        description: Figures of the stability atlas.
+        type: object
+        additionalProperties: false
+        required: [dpi]
+        properties:
+          dpi:
+            description: Resolution of the PNG files.
+            type: integer
+            minimum: 50

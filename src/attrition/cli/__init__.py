@@ -44,6 +44,8 @@ VERB_MODULES: Final = {
     "report-table": "attrition.cli.report",
     "fit-psd": "attrition.cli.psd",
     "export-vtk": "attrition.cli.export",
+    "stability-atlas": "attrition.cli.stability",
+    "plot-stability": "attrition.cli.stability",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""
 

@@ -324,6 +324,17 @@ class SweepSettings:
     figures: FigureSettings | None = None
 
 
+# --- the stability atlas ---------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class StabilitySettings:
+    """The stability atlas: ``scale`` "full" (the README's atlas) or "reduced" (CI's)."""
+
+    scale: str
+    figures: FigureSettings | None = None
+
+
 # --- the whole study --------------------------------------------------------------------------
 
 
@@ -338,6 +349,7 @@ class StudySettings:
     conveying: ConveyingSettings | None = None
     bend: BendSettings | None = None
     sweep: SweepSettings | None = None
+    stability: StabilitySettings | None = None
 
 
 T = TypeVar("T")
