@@ -5,8 +5,11 @@
 # config means a change of machine reruns nothing: the config's keys reach the rules' params,
 # and a changed param reruns its rule.
 #
-# runtime in minutes, mem_mb in MB: generous bounds from the runs of the full pipeline on two
-# cores (a development run 45-75 s, a bend 20-45 s, the DEM benchmark 60-95 s).
+# runtime in minutes, mem_mb in MB, for every executor (the local one and profiles/slurm/):
+# the set-resources below are `python scripts/profile_resources.py results/benchmarks/rules
+# --min-memory 500` over the benchmark: files of a full run of the study and the sweep on a
+# two-core machine (2026-12-16): the largest wall time x 3 (at least 5 min), the largest
+# resident memory x 2 (at least 500 MB). Rerun it after a change that makes a rule slower.
 default-resources:
   mem_mb: 1000
   runtime: 10
@@ -17,25 +20,36 @@ set-threads:
   coupled_benchmark: 2
 
 set-resources:
-  develop:
-    mem_mb: 2000
-    runtime: 30
-  bend:
-    mem_mb: 2000
-    runtime: 20
-  sweep_summary:
-    mem_mb: 4000
-    runtime: 20
-  dem_benchmark:
-    mem_mb: 4000
-    runtime: 30
-  dem_benchmark_develop:
-    mem_mb: 2000
-    runtime: 20
-  coupled_benchmark:
-    mem_mb: 2000
-    runtime: 30
-  gas_benchmark:
-    runtime: 20
-  series_benchmark:
-    runtime: 20
+  bend:  # measured: 66 job(s), at most 28 s, 272 MB
+    runtime: 5
+    mem_mb: 600
+  coupled_benchmark:  # measured: 1 job(s), at most 19 s, 231 MB
+    runtime: 5
+    mem_mb: 500
+  dem_benchmark:  # measured: 1 job(s), at most 58 s, 447 MB
+    runtime: 5
+    mem_mb: 900
+  dem_benchmark_develop:  # measured: 3 job(s), at most 92 s, 275 MB
+    runtime: 5
+    mem_mb: 600
+  develop:  # measured: 60 job(s), at most 70 s, 243 MB
+    runtime: 5
+    mem_mb: 500
+  fit_bend:  # measured: 1 job(s), at most 10 s, 294 MB
+    runtime: 5
+    mem_mb: 600
+  gas_benchmark:  # measured: 1 job(s), at most 44 s, 237 MB
+    runtime: 5
+    mem_mb: 500
+  literature_fit:  # measured: 1 job(s), at most 4 s, 288 MB
+    runtime: 5
+    mem_mb: 600
+  pde_verification:  # measured: 1 job(s), at most 10 s, 227 MB
+    runtime: 5
+    mem_mb: 500
+  series_benchmark:  # measured: 1 job(s), at most 16 s, 251 MB
+    runtime: 5
+    mem_mb: 600
+  sweep_summary:  # measured: 1 job(s), at most 44 s, 344 MB
+    runtime: 5
+    mem_mb: 700

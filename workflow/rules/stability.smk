@@ -8,8 +8,8 @@ from attrition.stability import ATLASES
 
 def stability_settings(wildcards):
     """The configuration sections the solver's atlas reads (its module's SECTIONS), as JSON."""
-    module = importlib.import_module(f"attrition.stability.{wildcards.solver}")
-    return config_settings(*module.SECTIONS)(wildcards)
+    atlas = importlib.import_module(f"attrition.stability.{wildcards.solver}")
+    return config_settings(*atlas.SECTIONS)(wildcards)
 
 
 rule stability_atlas:
@@ -18,7 +18,7 @@ rule stability_atlas:
     log:
         "results/logs/stability/{solver}.log",
     benchmark:
-        "results/benchmarks/rules/stability_{solver}.tsv"
+        "results/benchmarks/rules/stability_atlas/{solver}.tsv"
     wildcard_constraints:
         solver="|".join(ATLASES),
     conda:
