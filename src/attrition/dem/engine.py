@@ -118,12 +118,22 @@ def advance(
     failure_checkpoint: str | os.PathLike[str] | None = None,
     timers: np.ndarray | None = None,
     parallel: bool = False,
+    largest_overlap: np.ndarray | None = None,
+    unguarded: bool = False,
 ) -> int:
     """Advance ``state`` in place by ``n_steps`` time steps; return the neighbour-list rebuilds.
 
     ``timers`` (uint64 array of ``kernels.N_TIMERS``; benchmarks only) compiles in cycle
     counters around the parts of a step. ``parallel`` runs the per-particle pass on
     ``numba.get_num_threads()`` threads (same result bit for bit; not with ``impacts``).
+    ``largest_overlap`` (a float64 array of shape (1,)) receives the largest overlap at a step
+    point during the call, in radii (of the smaller particle of a pair), if larger than its
+    value on entry.
+
+    ``unguarded = True`` (the stability atlas only, :mod:`attrition.stability`; never reachable
+    from a configuration) switches every guard off: the time step is not checked against
+    ``t_c/10``, no overlap stops the run, and a state that is no longer finite ends the call
+    (before ``n_steps``, at the end of a compiled chunk) instead of raising.
 
     Raises ValueError for bad arguments or a time step above ``t_c/10``, and
     :class:`SimulationError` when an overlap exceeds the scene's limit or the state is not finite.
@@ -135,7 +145,12 @@ def advance(
         return 0
     if not np.all(state.mass > 0) or not np.all(state.radius > 0):
         raise ValueError("every particle needs a positive radius and mass")
-    check_time_step(scene, float(state.mass.min()))
+    if not unguarded:
+        check_time_step(scene, float(state.mass.min()))
+    if largest_overlap is not None and (
+        largest_overlap.shape != (1,) or largest_overlap.dtype != np.float64
+    ):
+        raise ValueError("largest_overlap must be a float64 array of shape (1,)")
     if external_force is not None:
         external_force = np.asarray(external_force)
         if external_force.shape != (n, 3) or external_force.dtype != np.float64:
@@ -158,6 +173,8 @@ def advance(
     rotation = scene.has_friction
     particles, turning, domain = kernel_arrays(state, scene)
     params = scene.params()
+    if unguarded:
+        params[kernels.P_OVERLAP_LIMIT] = np.inf
     pipe = scene.pipe_array()
     end_walls = scene.end_wall_array()
     nl = state.neighbours
@@ -178,6 +195,8 @@ def advance(
         nl.offsets, nl.index = offsets, index
         if rotation:
             nl.pair_history, nl.pair_touch = pair_hist, pair_touch
+        if largest_overlap is not None:
+            largest_overlap[0] = max(largest_overlap[0], ratio[0])
         steps = int(info[kernels.I_STEPS])
         done += steps
         state.step += steps
@@ -197,6 +216,8 @@ def advance(
                 failure_checkpoint,
             )
         if not (np.isfinite(state.position).all() and np.isfinite(state.velocity).all()):
+            if unguarded:
+                break
             raise _fail(
                 state, f"non-finite positions or velocities at t = {state.time:.6g} s",
                 failure_checkpoint,
