@@ -39,7 +39,6 @@ from attrition.dem.spheres import sphere_mass
 from attrition.io.netcdf import text_variable, variable
 from attrition.io.settings import BendSettings, DemSceneSettings
 from attrition.stability.impacts import (
-    Column,
     exact_contact_time,
     pair_column,
     run_column,
@@ -95,17 +94,28 @@ def ranges(scale: str) -> DemAtlasRanges:
         return DemAtlasRanges(
             dt_ratios=tuple(np.geomspace(0.005, 0.5, 25)),
             restitutions=(0.01, 0.02, 0.03, 0.06, 0.1, 0.2, 0.3, 0.4, 0.6, 0.8, 0.9, 0.99),
-            speeds=(1.0, 3.0, 10.0, 30.0), phases=tuple(np.linspace(0.0, 1.0, 8, endpoint=False)),
-            pipe_dt_ratios=tuple(np.geomspace(0.02, 0.5, 12)), pipe_restitutions=(0.06, 0.3, 0.9),
-            pipe_particles=100, pipe_length=0.1, pipe_duration=8e-3, pipe_record=20,
-        )  # fmt: skip
+            speeds=(1.0, 3.0, 10.0, 30.0),
+            phases=tuple(np.linspace(0.0, 1.0, 8, endpoint=False)),
+            pipe_dt_ratios=tuple(np.geomspace(0.02, 0.5, 12)),
+            pipe_restitutions=(0.06, 0.3, 0.9),
+            pipe_particles=100,
+            pipe_length=0.1,
+            pipe_duration=8e-3,
+            pipe_record=20,
+        )
     if scale == "reduced":
         return DemAtlasRanges(
-            dt_ratios=tuple(np.geomspace(0.005, 0.5, 9)), restitutions=(0.01, 0.06, 0.3, 0.9),
-            speeds=(10.0, 30.0), phases=(0.0, 0.37, 0.74),
-            pipe_dt_ratios=(0.05, 0.1, 0.2, 0.4), pipe_restitutions=(0.3,),
-            pipe_particles=40, pipe_length=0.04, pipe_duration=3e-3, pipe_record=20,
-        )  # fmt: skip
+            dt_ratios=tuple(np.geomspace(0.005, 0.5, 9)),
+            restitutions=(0.01, 0.06, 0.3, 0.9),
+            speeds=(10.0, 30.0),
+            phases=(0.0, 0.37, 0.74),
+            pipe_dt_ratios=(0.05, 0.1, 0.2, 0.4),
+            pipe_restitutions=(0.3,),
+            pipe_particles=40,
+            pipe_length=0.04,
+            pipe_duration=3e-3,
+            pipe_record=20,
+        )
     raise ValueError(f"scale must be 'full' or 'reduced', got {scale!r}")
 
 
@@ -153,18 +163,24 @@ def head_on_atlas(
                 accepted[c, i, j] = dt <= guard
                 for s, speed in enumerate(ranges.speeds):
                     out = run_column(
-                        settings, _column(contact, r_full, r_piece, settings.density, speed),
-                        restitution=e, time_step=dt, phases=phases, contact_time=t_c_own,
-                    )  # fmt: skip
+                        settings,
+                        _column(contact, r_full, r_piece, settings.density, speed),
+                        restitution=e,
+                        time_step=dt,
+                        phases=phases,
+                        contact_time=t_c_own,
+                    )
                     worst = int(np.argmax(np.abs(out.restitution / e - 1.0)))
                     signed[c, i, j, s] = out.restitution[worst] / e - 1.0
                     error[c, i, j, s] = abs(signed[c, i, j, s])
                     energy[c, i, j, s] = float(np.max(out.restitution**2))
                     overlap[c, i, j, s] = out.largest_overlap
                     unstable[c, i, j, s] = not (
-                        out.finite and out.separated.all() and not out.passed_through.any()
+                        out.finite
+                        and out.separated.all()
+                        and not out.passed_through.any()
                         and energy[c, i, j, s] <= 1.0
-                    )  # fmt: skip
+                    )
     dims4 = ("contact", "restitution", "dt_ratio", "speed")
     dims3 = dims4[:3]
     blow_up = _first_true(unstable.any(axis=3), np.asarray(ranges.dt_ratios))
@@ -172,40 +188,80 @@ def head_on_atlas(
     guard_error = _at_guard(error.max(axis=3), np.asarray(ranges.dt_ratios), 0.1)
     return xr.Dataset(
         {
-            "restitution_error": variable(dims4, error, "1",
-                "largest |e_measured / e - 1| over the phases"),  # fmt: skip
-            "restitution_error_signed": variable(dims4, signed, "1",
-                "e_measured / e - 1 of the worst phase"),  # fmt: skip
-            "energy_ratio": variable(dims4, energy, "1",
+            "restitution_error": variable(
+                dims4, error, "1", "largest |e_measured / e - 1| over the phases"
+            ),
+            "restitution_error_signed": variable(
+                dims4, signed, "1", "e_measured / e - 1 of the worst phase"
+            ),
+            "energy_ratio": variable(
+                dims4,
+                energy,
+                "1",
                 "largest rebound over incident kinetic energy of the relative motion, "
-                "e_measured^2 (above 1: the contact created energy)"),  # fmt: skip
-            "largest_overlap": variable(dims4, overlap, "1",
-                "largest overlap at a step point over the smaller radius"),  # fmt: skip
-            "unstable": variable(dims4, unstable.astype(np.int8), "1",
+                "e_measured^2 (above 1: the contact created energy)",
+            ),
+            "largest_overlap": variable(
+                dims4, overlap, "1", "largest overlap at a step point over the smaller radius"
+            ),
+            "unstable": variable(
+                dims4,
+                unstable.astype(np.int8),
+                "1",
                 "1 where a phase blew up: non-finite, created energy, passed through or never "
-                "parted"),  # fmt: skip
-            "own_dt_ratio": variable(dims3, own_ratio, "1",
-                "time step over the contact time of the impact itself"),  # fmt: skip
-            "accepted": variable(dims3, accepted.astype(np.int8), "1",
+                "parted",
+            ),
+            "own_dt_ratio": variable(
+                dims3, own_ratio, "1", "time step over the contact time of the impact itself"
+            ),
+            "accepted": variable(
+                dims3,
+                accepted.astype(np.int8),
+                "1",
                 "1 where the engine's guard accepts the time step (dt <= t_c/10 of the run's "
-                "lightest particle pair)"),  # fmt: skip
-            "study_dt_ratio": variable(("contact", "restitution"), study_ratio, "1",
+                "lightest particle pair)",
+            ),
+            "study_dt_ratio": variable(
+                ("contact", "restitution"),
+                study_ratio,
+                "1",
                 "the study's dem.scene.time_step (following the lightest piece in the piece "
-                "runs) over the guard's contact time"),  # fmt: skip
-            "blow_up_dt_ratio": variable(("contact", "restitution"), blow_up, "1",
-                "smallest swept dt_ratio at which some speed or phase blew up"),  # fmt: skip
-            "wrong_dt_ratio": variable(("contact", "restitution"), wrong, "1",
-                f"smallest swept dt_ratio with a restitution error above {ACCURACY:g}"),  # fmt: skip
-            "restitution_error_at_guard": variable(("contact", "restitution"), guard_error, "1",
-                "largest restitution error at dt = t_c/10 (log-interpolated in dt_ratio)"),  # fmt: skip
+                "runs) over the guard's contact time",
+            ),
+            "blow_up_dt_ratio": variable(
+                ("contact", "restitution"),
+                blow_up,
+                "1",
+                "smallest swept dt_ratio at which some speed or phase blew up",
+            ),
+            "wrong_dt_ratio": variable(
+                ("contact", "restitution"),
+                wrong,
+                "1",
+                f"smallest swept dt_ratio with a restitution error above {ACCURACY:g}",
+            ),
+            "restitution_error_at_guard": variable(
+                ("contact", "restitution"),
+                guard_error,
+                "1",
+                "largest restitution error at dt = t_c/10 (log-interpolated in dt_ratio)",
+            ),
         },
         coords={
             "contact": text_variable("contact", list(CONTACTS), "impact"),
-            "restitution": variable("restitution", list(ranges.restitutions), "1",
-                "requested coefficient of restitution e"),  # fmt: skip
-            "dt_ratio": variable("dt_ratio", list(ranges.dt_ratios), "1",
+            "restitution": variable(
+                "restitution",
+                list(ranges.restitutions),
+                "1",
+                "requested coefficient of restitution e",
+            ),
+            "dt_ratio": variable(
+                "dt_ratio",
+                list(ranges.dt_ratios),
+                "1",
                 "time step over the contact time t_c of the run's lightest particle pair "
-                "(the guard's t_c)"),  # fmt: skip
+                "(the guard's t_c)",
+            ),
             "speed": variable("speed", list(ranges.speeds), "m s-1", "impact (closing) speed"),
         },
     )
@@ -249,7 +305,6 @@ def pipe_atlas(
             dt = x * time_step_limit(base, m_full)[0]
             scene = _pipe_scene(settings, bend, ranges, e, dt)
             n_steps = max(ranges.pipe_record, round(ranges.pipe_duration / dt))
-            every = max(1, min(ranges.pipe_record, n_steps))
             growth[i, j], overlap[i, j], finite[i, j] = _unguarded_pipe_run(
                 _pipe_state(settings, ranges, scene), scene, n_steps, ranges.pipe_record
             )
@@ -258,27 +313,54 @@ def pipe_atlas(
     dims = ("pipe_restitution", "pipe_dt_ratio")
     return xr.Dataset(
         {
-            "pipe_energy_growth": variable(dims, growth, "1",
+            "pipe_energy_growth": variable(
+                dims,
+                growth,
+                "1",
                 "largest rise of the total energy (kinetic, rotational, elastic, "
-                "gravitational) over the initial kinetic energy"),  # fmt: skip
-            "pipe_largest_overlap": variable(dims, overlap, "1",
-                "largest overlap at a step point over the smaller radius"),  # fmt: skip
-            "pipe_unstable": variable(dims, blew.astype(np.int8), "1",
+                "gravitational) over the initial kinetic energy",
+            ),
+            "pipe_largest_overlap": variable(
+                dims, overlap, "1", "largest overlap at a step point over the smaller radius"
+            ),
+            "pipe_unstable": variable(
+                dims,
+                blew.astype(np.int8),
+                "1",
                 f"1 where the energy grew by more than {ENERGY_TOLERANCE:g} of the initial "
-                "kinetic energy or the state was no longer finite"),  # fmt: skip
-            "pipe_guard_outcome": text_variable(dims, outcome.astype(str),
-                "what the guarded engine did: " + ", ".join(GUARD_OUTCOMES)),  # fmt: skip
-            "pipe_guard_stop_time": variable(dims, stop_time, "s",
-                "simulated time at which the guarded run stopped (NaN: ran or refused)"),  # fmt: skip
-            "pipe_blow_up_dt_ratio": variable("pipe_restitution",
-                _first_true(blew, np.asarray(ranges.pipe_dt_ratios)), "1",
-                "smallest swept pipe_dt_ratio at which the pipe scene blew up"),  # fmt: skip
+                "kinetic energy or the state was no longer finite",
+            ),
+            "pipe_guard_outcome": text_variable(
+                dims,
+                outcome.astype(str),
+                "what the guarded engine did: " + ", ".join(GUARD_OUTCOMES),
+            ),
+            "pipe_guard_stop_time": variable(
+                dims,
+                stop_time,
+                "s",
+                "simulated time at which the guarded run stopped (NaN: ran or refused)",
+            ),
+            "pipe_blow_up_dt_ratio": variable(
+                "pipe_restitution",
+                _first_true(blew, np.asarray(ranges.pipe_dt_ratios)),
+                "1",
+                "smallest swept pipe_dt_ratio at which the pipe scene blew up",
+            ),
         },
         coords={
-            "pipe_restitution": variable("pipe_restitution", list(ranges.pipe_restitutions),
-                "1", "coefficient of restitution of the pipe scene (both contact kinds)"),  # fmt: skip
-            "pipe_dt_ratio": variable("pipe_dt_ratio", list(ranges.pipe_dt_ratios), "1",
-                "time step over the guard's contact time t_c (particle pair)"),  # fmt: skip
+            "pipe_restitution": variable(
+                "pipe_restitution",
+                list(ranges.pipe_restitutions),
+                "1",
+                "coefficient of restitution of the pipe scene (both contact kinds)",
+            ),
+            "pipe_dt_ratio": variable(
+                "pipe_dt_ratio",
+                list(ranges.pipe_dt_ratios),
+                "1",
+                "time step over the guard's contact time t_c (particle pair)",
+            ),
         },
         attrs={
             "pipe_particles": ranges.pipe_particles,
@@ -291,22 +373,31 @@ def pipe_atlas(
 def _pipe_scene(settings, bend, ranges, e: float, dt: float) -> Scene:
     """The study's pipe, ``pipe_length`` long, closed at both ends (the bend's overlap limit)."""
     return Scene.from_settings(
-        settings, length=ranges.pipe_length, periodic=False, bottom_wall=True, top_wall=True,
-        restitution_pp=e, restitution_pw=e, time_step=dt, overlap_limit=bend.overlap_limit,
-    )  # fmt: skip
+        settings,
+        length=ranges.pipe_length,
+        periodic=False,
+        bottom_wall=True,
+        top_wall=True,
+        restitution_pp=e,
+        restitution_pw=e,
+        time_step=dt,
+        overlap_limit=bend.overlap_limit,
+    )
 
 
 def _pipe_state(settings: DemSceneSettings, ranges: DemAtlasRanges, scene: Scene):
     return insert_particles(
-        scene, n_particles=ranges.pipe_particles, diameter=settings.diameter,
-        density=settings.density, seed=settings.seed,
-        velocity_mean=tuple(settings.velocity_mean), velocity_spread=tuple(settings.velocity_spread),
-    )  # fmt: skip
+        scene,
+        n_particles=ranges.pipe_particles,
+        diameter=settings.diameter,
+        density=settings.density,
+        seed=settings.seed,
+        velocity_mean=tuple(settings.velocity_mean),
+        velocity_spread=tuple(settings.velocity_spread),
+    )
 
 
-def _unguarded_pipe_run(
-    state, scene: Scene, n_steps: int, every: int
-) -> tuple[float, float, bool]:
+def _unguarded_pipe_run(state, scene: Scene, n_steps: int, every: int) -> tuple[float, float, bool]:
     """Run unguarded; return the largest total-energy rise over the initial kinetic energy
     (at the records, every ``every`` steps), the largest overlap (radii) at any step, and
     whether the state stayed finite."""

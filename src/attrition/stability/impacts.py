@@ -27,6 +27,7 @@ zeta -> 1).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -34,7 +35,7 @@ import numpy as np
 
 from attrition.dem.contact import contact_time, damping_from_restitution, effective_mass
 from attrition.dem.contact import restitution_damping_factor as damping_ratio
-from attrition.dem.engine import advance
+from attrition.dem.engine import ImpactLog, SimulationError, advance
 from attrition.dem.scene import Scene, new_state
 from attrition.dem.spheres import sphere_mass
 from attrition.io.settings import DemSceneSettings
@@ -90,9 +91,14 @@ class Column:
 def wall_column(radius: float, density: float, speed: float, gap: float) -> Column:
     """A sphere of ``radius`` (m) falling at ``speed`` (m/s) on the wall, ``gap`` (m) above it."""
     return Column(
-        radius=(radius,), z=(radius + gap,), vz=(-speed,), wall=True,
-        m_eff=float(sphere_mass(radius, density)), closing_speed=speed, rebound="wall",
-    )  # fmt: skip
+        radius=(radius,),
+        z=(radius + gap,),
+        vz=(-speed,),
+        wall=True,
+        m_eff=float(sphere_mass(radius, density)),
+        closing_speed=speed,
+        rebound="wall",
+    )
 
 
 def pair_column(radius_a: float, radius_b: float, density: float, speed: float, gap: float):
@@ -100,10 +106,14 @@ def pair_column(radius_a: float, radius_b: float, density: float, speed: float, 
     m_a, m_b = sphere_mass(radius_a, density), sphere_mass(radius_b, density)
     z_a = 0.0
     return Column(
-        radius=(radius_a, radius_b), z=(z_a, z_a + radius_a + radius_b + gap),
-        vz=(speed * m_b / (m_a + m_b), -speed * m_a / (m_a + m_b)), wall=False,
-        m_eff=float(effective_mass(m_a, m_b)), closing_speed=speed, rebound="pair",
-    )  # fmt: skip
+        radius=(radius_a, radius_b),
+        z=(z_a, z_a + radius_a + radius_b + gap),
+        vz=(speed * m_b / (m_a + m_b), -speed * m_a / (m_a + m_b)),
+        wall=False,
+        m_eff=float(effective_mass(m_a, m_b)),
+        closing_speed=speed,
+        rebound="pair",
+    )
 
 
 def sandwich_column(
@@ -116,9 +126,13 @@ def sandwich_column(
     m_large = float(sphere_mass(radius_large, density))
     return Column(
         radius=(radius_small, radius_large),
-        z=(radius_small, 2.0 * radius_small + radius_large + gap), vz=(0.0, -speed), wall=True,
-        m_eff=0.5 * m_large, closing_speed=speed, rebound="top",
-    )  # fmt: skip
+        z=(radius_small, 2.0 * radius_small + radius_large + gap),
+        vz=(0.0, -speed),
+        wall=True,
+        m_eff=0.5 * m_large,
+        closing_speed=speed,
+        rebound="top",
+    )
 
 
 @dataclass(frozen=True)
@@ -130,7 +144,8 @@ class ImpactOutcome:
     the engine's own ``largest_overlap``); ``passed_through``: the spheres' order along z
     changed (or, in a sandwich, the large sphere reached the wall at a step, all copies
     together); ``separated``: the contact
-    had ended when the run stopped; ``finite``: the state stayed finite.
+    had ended when the run stopped; ``finite``: the state stayed finite; ``stopped``: a guarded
+    run was stopped by its overlap guard.
     """
 
     restitution: np.ndarray
@@ -138,29 +153,52 @@ class ImpactOutcome:
     passed_through: np.ndarray
     separated: np.ndarray
     finite: bool
+    stopped: bool = False
 
 
 def impact_scene(
-    settings: DemSceneSettings, *, restitution: float, time_step: float, wall: bool,
-    width: float, length: float,
-) -> Scene:  # fmt: skip
+    settings: DemSceneSettings,
+    *,
+    restitution: float,
+    time_step: float,
+    wall: bool,
+    width: float,
+    length: float,
+) -> Scene:
     """The study's scene (``dem.scene``: k_n, k_t, friction, damping ratio, skin) as a closed
     pipe of ``width`` and ``length`` (m) without gravity, restitution ``e`` for both contact
     kinds, a bottom wall if ``wall``."""
     return Scene.from_settings(
-        settings, geometry="pipe", length=length, pipe_diameter=width, periodic=False,
-        bottom_wall=wall, top_wall=False, restitution_pp=restitution,
-        restitution_pw=restitution, time_step=time_step, gravity=(0.0, 0.0, 0.0),
-    )  # fmt: skip
+        settings,
+        geometry="pipe",
+        length=length,
+        pipe_diameter=width,
+        periodic=False,
+        bottom_wall=wall,
+        top_wall=False,
+        restitution_pp=restitution,
+        restitution_pw=restitution,
+        time_step=time_step,
+        gravity=(0.0, 0.0, 0.0),
+    )
 
 
 def run_column(
-    settings: DemSceneSettings, column_of_gap, *, restitution: float, time_step: float,
-    phases: np.ndarray, contact_time: float,
-) -> ImpactOutcome:  # fmt: skip
+    settings: DemSceneSettings,
+    column_of_gap,
+    *,
+    restitution: float,
+    time_step: float,
+    phases: np.ndarray,
+    contact_time: float,
+    overlap_limit: float | None = None,
+) -> ImpactOutcome:
     """Run one copy of ``column_of_gap(gap)`` (a :class:`Column`) per phase in one unguarded
     scene. The measured contact begins ``3 + phase`` steps after the start; the run lasts until
-    2.5 ``contact_time`` (s) later plus three steps."""
+    2.5 ``contact_time`` (s) later plus three steps.
+
+    With ``overlap_limit`` the run is guarded instead, with that overlap limit: it may stop
+    early (``stopped``), and the outcome describes the state where it stopped."""
     dt = time_step
     columns = [column_of_gap((3.0 + p) * dt * column_of_gap(0.0).closing_speed) for p in phases]
     first = columns[0]
@@ -175,9 +213,13 @@ def run_column(
     travel = first.closing_speed * (3.0 * contact_time + 10.0 * dt)
     length = float(z0.max() + r_max + travel + 4.0 * (2.0 * r_max + settings.skin))
     scene = impact_scene(
-        settings, restitution=restitution, time_step=dt, wall=first.wall, width=width,
+        settings,
+        restitution=restitution,
+        time_step=dt,
+        wall=first.wall,
+        width=width,
         length=length,
-    )  # fmt: skip
+    )
     pos = np.zeros((len(columns) * n_spheres, 3))
     pos[:, 0] = np.repeat(x, n_spheres)
     pos[:, 2] = z0.ravel()
@@ -187,14 +229,17 @@ def run_column(
     state = new_state(scene, pos, vel, radius, settings.density)
     largest = np.zeros(1)
     n_steps = math.ceil(4.0 + phases.max() + 2.5 * contact_time / dt + 3.0)
-    lowest = math.inf  # lowest point of the top sphere (m), followed in a sandwich only
-    if first.rebound == "top":
-        for _ in range(n_steps):
-            advance(state, scene, n_steps=1, largest_overlap=largest, unguarded=True)
-            top = state.position[n_spheres - 1 :: n_spheres, 2] - first.radius[-1]
-            lowest = min(lowest, float(top.min()))
+    # in a sandwich the engine's impact log says whether the top sphere reached the wall
+    log = ImpactLog() if first.rebound == "top" else None
+    stopped = False
+    if overlap_limit is None:
+        advance(state, scene, n_steps=n_steps, impacts=log, largest_overlap=largest, unguarded=True)
     else:
-        advance(state, scene, n_steps=n_steps, largest_overlap=largest, unguarded=True)
+        scene = dataclasses.replace(scene, overlap_limit=overlap_limit)
+        try:
+            advance(state, scene, n_steps=n_steps, impacts=log, largest_overlap=largest)
+        except SimulationError:
+            stopped = True
     z = state.position[:, 2].reshape(len(columns), n_spheres)
     vz = state.velocity[:, 2].reshape(len(columns), n_spheres)
     finite = bool(np.isfinite(state.position).all() and np.isfinite(state.velocity).all())
@@ -211,8 +256,13 @@ def run_column(
     else:
         rebound = vz[:, -1] / v
         separated = z[:, 1] - z[:, 0] > r.sum()
-        passed = (z[:, 1] < z[:, 0]) | (lowest < 0.0)
+        struck = log.arrays()["particle"] % n_spheres == n_spheres - 1
+        passed = (z[:, 1] < z[:, 0]) | bool(struck.any())
     return ImpactOutcome(
-        restitution=rebound, largest_overlap=float(largest[0]), passed_through=passed,
-        separated=separated, finite=finite,
-    )  # fmt: skip
+        restitution=rebound,
+        largest_overlap=float(largest[0]),
+        passed_through=passed,
+        separated=separated,
+        finite=finite,
+        stopped=stopped,
+    )
