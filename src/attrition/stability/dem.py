@@ -451,6 +451,7 @@ def atlas_from_settings(section: Callable[[str, type], object], *, scale: str) -
         ],
         guard_dt_ratio=0.1,
         accuracy=ACCURACY,
+        pipe_energy_tolerance=ENERGY_TOLERANCE,
         pipe_particles=swept.pipe_particles,
         pipe_length_m=swept.pipe_length,
         pipe_duration_s=swept.pipe_duration,

@@ -1,0 +1,88 @@
+"""The DEM time-step atlas (:mod:`attrition.stability.dem`): restitution error and blow-up
+against dt / t_c, with the guard t_c/10 and the measured boundaries on one picture."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from matplotlib.colors import LogNorm
+from matplotlib.figure import Figure
+
+__all__ = ["plot"]
+
+
+def _edges(values: np.ndarray) -> np.ndarray:
+    """Cell edges (geometric midpoints) of log-spaced centres."""
+    logs = np.log(values)
+    mid = 0.5 * (logs[1:] + logs[:-1])
+    return np.exp(np.concatenate([[2 * logs[0] - mid[0]], mid, [2 * logs[-1] - mid[-1]]]))
+
+
+def plot(ds: xr.Dataset) -> Figure:
+    """Top: per impact, the worst restitution error (over speeds and phases) on dt / t_c x e,
+    the 1 % contour, the runs that blew up (x), the guard t_c/10 (dashed) and where the study's
+    time step sits (white dots). Bottom: the restitution error of two particles against dt / t_c
+    for each e; the largest overlap at the top speed; the pipe scene's energy growth."""
+    fig = Figure(figsize=(17, 9), layout="constrained")
+    top = fig.subfigures(2, 1, height_ratios=[1.1, 1])
+    heat = top[0].subplots(1, ds.sizes["contact"], sharey=True)
+    x = ds.dt_ratio.values
+    e = ds.restitution.values
+    guard = float(ds.attrs.get("guard_dt_ratio", 0.1))
+    accuracy = float(ds.attrs.get("accuracy", 0.01))
+    error = ds.restitution_error.max("speed").values
+    norm = LogNorm(1e-6, 1e2)
+    ey = np.arange(e.size)
+    mesh = None
+    for c, ax in enumerate(heat):
+        mesh = ax.pcolormesh(
+            _edges(x), np.arange(e.size + 1) - 0.5, np.clip(error[c], 1e-6, 1e2), norm=norm,
+            cmap="viridis", shading="flat",
+        )  # fmt: skip
+        ax.contour(x, ey, error[c], levels=[accuracy], colors="white", linewidths=1.5)
+        bad = ds.unstable.isel(contact=c).max("speed").values.astype(bool)
+        jj, ii = np.nonzero(bad.T)
+        ax.plot(x[jj], ii, "x", color="red", ms=4, mew=1.0)
+        ax.axvline(guard, color="black", ls="--", lw=1.5)
+        ax.plot(ds.study_dt_ratio.isel(contact=c).values, ey, "o", mfc="white", mec="k", ms=5)
+        ax.set(xscale="log", title=str(ds.contact.values[c]), xlabel="dt / t_c (lightest pair)")
+    heat[0].set(yticks=ey, yticklabels=[f"{v:g}" for v in e], ylabel="restitution e")
+    top[0].colorbar(mesh, ax=heat, label="restitution error |e_measured/e - 1| (worst)")
+    top[0].suptitle(
+        f"white line: {accuracy:.0%} error; red x: blew up (created energy, passed through, "
+        f"non-finite); dashed: guard dt = t_c/10; white dots: the study's dt"
+    )
+    lines, overlap, pipe = top[1].subplots(1, 3)
+    pair = list(ds.contact.values).index("particle-particle")
+    for i, value in enumerate(e):
+        lines.plot(x, ds.restitution_error.isel(contact=pair, restitution=i).max("speed"),
+                   marker=".", lw=1, label=f"e = {value:g}")  # fmt: skip
+    lines.axhline(accuracy, color="grey", lw=1)
+    lines.axvline(guard, color="black", ls="--", lw=1.5, label="guard t_c/10")
+    lines.set(xscale="log", yscale="log", xlabel="dt / t_c", ylabel="restitution error",
+              title="two particles, head on", ylim=(1e-8, 1e3))  # fmt: skip
+    lines.legend(fontsize=7, ncol=2)
+    fast = ds.isel(speed=-1)
+    for c, name in enumerate(ds.contact.values):
+        overlap.plot(x, fast.largest_overlap.isel(contact=c).max("restitution"), marker=".",
+                     label=str(name))  # fmt: skip
+    overlap.axvline(guard, color="black", ls="--", lw=1.5)
+    overlap.set(xscale="log", yscale="log", xlabel="dt / t_c",
+                ylabel="largest overlap / smaller radius (all e)",
+                title=f"largest overlap at {float(ds.speed[-1]):g} m/s")  # fmt: skip
+    overlap.legend(fontsize=7)
+    px = ds.pipe_dt_ratio.values
+    for i, value in enumerate(ds.pipe_restitution.values):
+        growth = np.maximum(ds.pipe_energy_growth.isel(pipe_restitution=i).values, 1e-12)
+        pipe.plot(px, growth, marker="o", label=f"pipe scene, e = {value:g}")
+    pipe.axhline(float(ds.attrs.get("pipe_energy_tolerance", 0.01)), color="grey", lw=1)
+    pipe.axvline(guard, color="black", ls="--", lw=1.5, label="guard t_c/10")
+    blow = ds.blow_up_dt_ratio.isel(contact=pair).values
+    if np.isfinite(blow).any():
+        pipe.axvline(np.nanmin(blow), color="red", lw=1, label="two-body blow-up (smallest)")
+    pipe.set(xscale="log", yscale="log", xlabel="dt / t_c", ylim=(1e-12, 1e3),
+             ylabel="largest total-energy rise / initial kinetic energy",
+             title=f"pipe scene: {ds.attrs.get('pipe_particles')} particles, "
+                   f"{1e3 * float(ds.attrs.get('pipe_duration_s', np.nan)):g} ms")  # fmt: skip
+    pipe.legend(fontsize=7)
+    return fig
