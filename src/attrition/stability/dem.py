@@ -92,11 +92,11 @@ def ranges(scale: str) -> DemAtlasRanges:
     """The sweep of ``scale`` "full" (the README's atlas) or "reduced" (CI)."""
     if scale == "full":
         return DemAtlasRanges(
-            dt_ratios=tuple(np.geomspace(0.005, 0.5, 25)),
+            dt_ratios=tuple(np.geomspace(0.005, 0.5, 41)),
             restitutions=(0.01, 0.02, 0.03, 0.06, 0.1, 0.2, 0.3, 0.4, 0.6, 0.8, 0.9, 0.99),
             speeds=(1.0, 3.0, 10.0, 30.0),
             phases=tuple(np.linspace(0.0, 1.0, 8, endpoint=False)),
-            pipe_dt_ratios=tuple(np.geomspace(0.02, 0.5, 12)),
+            pipe_dt_ratios=tuple(np.geomspace(0.02, 0.6, 16)),
             pipe_restitutions=(0.06, 0.3, 0.9),
             pipe_particles=100,
             pipe_length=0.1,
@@ -138,7 +138,6 @@ def head_on_atlas(
     k = settings.stiffness_normal
     phases = np.asarray(ranges.phases)
     shape = (len(CONTACTS), len(ranges.restitutions), len(ranges.dt_ratios), len(ranges.speeds))
-    error = np.full(shape, np.nan)
     signed = np.full(shape, np.nan)
     energy = np.full(shape, np.nan)
     overlap = np.full(shape, np.nan)
@@ -146,6 +145,8 @@ def head_on_atlas(
     own_ratio = np.full(shape[:3], np.nan)
     accepted = np.zeros(shape[:3], bool)
     study_ratio = np.full(shape[:2], np.nan)
+    study_error = np.full(shape[:2], np.nan)
+    guard_error = np.full(shape[:2], np.nan)
     for c, contact in enumerate(CONTACTS):
         piece = contact.startswith("piece")
         m_light = m_piece if piece else m_full
@@ -162,30 +163,19 @@ def head_on_atlas(
                 own_ratio[c, i, j] = dt / t_c_own
                 accepted[c, i, j] = dt <= guard
                 for s, speed in enumerate(ranges.speeds):
-                    out = run_column(
-                        settings,
-                        _column(contact, r_full, r_piece, settings.density, speed),
-                        restitution=e,
-                        time_step=dt,
-                        phases=phases,
-                        contact_time=t_c_own,
-                    )
-                    worst = int(np.argmax(np.abs(out.restitution / e - 1.0)))
-                    signed[c, i, j, s] = out.restitution[worst] / e - 1.0
-                    error[c, i, j, s] = abs(signed[c, i, j, s])
-                    energy[c, i, j, s] = float(np.max(out.restitution**2))
-                    overlap[c, i, j, s] = out.largest_overlap
-                    unstable[c, i, j, s] = not (
-                        out.finite
-                        and out.separated.all()
-                        and not out.passed_through.any()
-                        and energy[c, i, j, s] <= 1.0
-                    )
+                    column = _column(contact, r_full, r_piece, settings.density, speed)
+                    measured = _measure(settings, column, e, dt, phases, t_c_own)
+                    signed[c, i, j, s], energy[c, i, j, s] = measured[:2]
+                    overlap[c, i, j, s], unstable[c, i, j, s] = measured[2:]
+            column = _column(contact, r_full, r_piece, settings.density, ranges.speeds[0])
+            study_error[c, i] = abs(_measure(settings, column, e, study_dt, phases, t_c_own)[0])
+            guard_error[c, i] = abs(_measure(settings, column, e, guard, phases, t_c_own)[0])
+    error = np.abs(signed)
     dims4 = ("contact", "restitution", "dt_ratio", "speed")
     dims3 = dims4[:3]
     blow_up = _first_true(unstable.any(axis=3), np.asarray(ranges.dt_ratios))
     wrong = _first_true((error > ACCURACY).any(axis=3), np.asarray(ranges.dt_ratios))
-    guard_error = _at_guard(error.max(axis=3), np.asarray(ranges.dt_ratios), 0.1)
+    proposal, constant = proposed_guard(wrong, np.asarray(ranges.dt_ratios), ranges.restitutions)
     return xr.Dataset(
         {
             "restitution_error": variable(
@@ -244,7 +234,22 @@ def head_on_atlas(
                 ("contact", "restitution"),
                 guard_error,
                 "1",
-                "largest restitution error at dt = t_c/10 (log-interpolated in dt_ratio)",
+                "largest restitution error at the guard's largest time step, t_c/10",
+            ),
+            "restitution_error_at_study_dt": variable(
+                ("contact", "restitution"),
+                study_error,
+                "1",
+                "largest restitution error at the study's dem.scene.time_step (following the "
+                "lightest piece in the piece runs)",
+            ),
+            "proposed_guard_dt_ratio": variable(
+                "restitution",
+                proposal,
+                "1",
+                "largest dt / t_c of the form min(1/10, c / |ln e|) below every swept 1 % "
+                "boundary (c: attribute proposed_guard_constant)",
+                proposed_guard_constant=constant,
             ),
         },
         coords={
@@ -281,11 +286,37 @@ def _first_true(flags: np.ndarray, x: np.ndarray) -> np.ndarray:
     return np.where(flags.any(axis=-1), x[first], np.nan)
 
 
-def _at_guard(values: np.ndarray, x: np.ndarray, at: float) -> np.ndarray:
-    """``values`` along the last axis interpolated in log(x), log(value) at ``at``."""
-    logs = np.log(np.maximum(values, 1e-300))
-    out = np.array([np.interp(math.log(at), np.log(x), row) for row in logs.reshape(-1, x.size)])
-    return np.exp(out).reshape(values.shape[:-1])
+def _measure(settings, column, e: float, dt: float, phases, t_c_own: float):
+    """(signed restitution error of the worst phase, largest e_measured^2, largest overlap,
+    blew up) of one impact at time step ``dt`` (s)."""
+    out = run_column(
+        settings, column, restitution=e, time_step=dt, phases=phases, contact_time=t_c_own
+    )
+    worst = int(np.argmax(np.abs(out.restitution / e - 1.0)))
+    energy = float(np.max(out.restitution**2))
+    blew = not (
+        out.finite and out.separated.all() and not out.passed_through.any() and energy <= 1.0
+    )
+    return out.restitution[worst] / e - 1.0, energy, out.largest_overlap, blew
+
+
+def proposed_guard(
+    wrong: np.ndarray, dt_ratios: np.ndarray, restitutions: tuple[float, ...]
+) -> tuple[np.ndarray, float]:
+    """Per e, the guard ``min(1/10, c / |ln e|)``, and c, with the largest c that keeps below every
+    measured 1 % boundary: c is the least, over the impacts and e whose boundary ``wrong``
+    (contact, restitution) lies within the guard, of the last swept dt_ratio before that
+    boundary times |ln e| (|ln e| dt / t_c is gamma dt, the dashpot's decay in one step)."""
+    log_e = np.abs(np.log(np.asarray(restitutions)))
+    before = np.full(wrong.shape, np.nan)
+    for index, boundary in np.ndenumerate(wrong):
+        below = dt_ratios[dt_ratios < boundary]
+        if np.isfinite(boundary) and boundary <= 0.1 and below.size:
+            before[index] = below[-1]
+    if not np.isfinite(before).any():
+        return np.full(log_e.shape, 0.1), math.inf
+    constant = float(np.nanmin(before * log_e))
+    return np.minimum(0.1, constant / np.maximum(log_e, 1e-300)), constant
 
 
 def pipe_atlas(

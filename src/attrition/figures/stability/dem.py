@@ -44,13 +44,16 @@ def plot(ds: xr.Dataset) -> Figure:
         jj, ii = np.nonzero(bad.T)
         ax.plot(x[jj], ii, "x", color="red", ms=4, mew=1.0)
         ax.axvline(guard, color="black", ls="--", lw=1.5)
+        if "proposed_guard_dt_ratio" in ds:
+            ax.step(ds.proposed_guard_dt_ratio.values, ey, where="mid", color="orange", lw=1.5)
         ax.plot(ds.study_dt_ratio.isel(contact=c).values, ey, "o", mfc="white", mec="k", ms=5)
         ax.set(xscale="log", title=str(ds.contact.values[c]), xlabel="dt / t_c (lightest pair)")
     heat[0].set(yticks=ey, yticklabels=[f"{v:g}" for v in e], ylabel="restitution e")
     top[0].colorbar(mesh, ax=heat, label="restitution error |e_measured/e - 1| (worst)")
     top[0].suptitle(
         f"white line: {accuracy:.0%} error; red x: blew up (created energy, passed through, "
-        f"non-finite); dashed: guard dt = t_c/10; white dots: the study's dt"
+        f"non-finite); dashed: guard dt = t_c/10; orange: a guard min(1/10, c/|ln e|) within "
+        f"every 1 % boundary; white dots: the study's dt"
     )
     lines, overlap, pipe = top[1].subplots(1, 3)
     pair = list(ds.contact.values).index("particle-particle")
@@ -77,11 +80,21 @@ def plot(ds: xr.Dataset) -> Figure:
         pipe.plot(px, growth, marker="o", label=f"pipe scene, e = {value:g}")
     pipe.axhline(float(ds.attrs.get("pipe_energy_tolerance", 0.01)), color="grey", lw=1)
     pipe.axvline(guard, color="black", ls="--", lw=1.5, label="guard t_c/10")
-    blow = ds.blow_up_dt_ratio.isel(contact=pair).values
-    if np.isfinite(blow).any():
-        pipe.axvline(np.nanmin(blow), color="red", lw=1, label="two-body blow-up (smallest)")
+    for i, value in enumerate(ds.pipe_restitution.values):
+        if value in e:
+            blow = float(ds.blow_up_dt_ratio.sel(contact="particle-particle", restitution=value))
+            if np.isfinite(blow):
+                pipe.axvline(blow, color=f"C{i}", lw=1, ls=":",
+                             label=f"two particles blow up, e = {value:g}")  # fmt: skip
+        stopped = np.char.startswith(
+            ds.pipe_guard_outcome.isel(pipe_restitution=i).values.astype(str), "stopped"
+        )
+        if stopped.any():
+            pipe.plot(px[stopped], np.full(stopped.sum(), 3e-12), "v", color=f"C{i}", ms=5,
+                      label=f"guarded run stopped (overlap), e = {value:g}")  # fmt: skip
     pipe.set(xscale="log", yscale="log", xlabel="dt / t_c", ylim=(1e-12, 1e3),
-             ylabel="largest total-energy rise / initial kinetic energy",
+             xlim=(min(x.min(), px.min()), max(x.max(), px.max()) * 1.1),
+             ylabel="largest total-energy rise / initial kinetic energy (0 at 1e-12)",
              title=f"pipe scene: {ds.attrs.get('pipe_particles')} particles, "
                    f"{1e3 * float(ds.attrs.get('pipe_duration_s', np.nan)):g} ms")  # fmt: skip
     pipe.legend(fontsize=7)
