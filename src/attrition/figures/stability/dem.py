@@ -7,6 +7,7 @@ import numpy as np
 import xarray as xr
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
+from matplotlib.ticker import LogLocator, NullLocator
 
 __all__ = ["plot"]
 
@@ -98,4 +99,7 @@ def plot(ds: xr.Dataset) -> Figure:
              title=f"pipe scene: {ds.attrs.get('pipe_particles')} particles, "
                    f"{1e3 * float(ds.attrs.get('pipe_duration_s', np.nan)):g} ms")  # fmt: skip
     pipe.legend(fontsize=7)
+    for ax in (lines, pipe):  # a decade per tick on these wide axes (minor ticks cost seconds)
+        ax.yaxis.set_major_locator(LogLocator(numticks=8))
+        ax.yaxis.set_minor_locator(NullLocator())
     return fig
