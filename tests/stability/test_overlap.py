@@ -56,10 +56,13 @@ def test_a_piece_at_the_wall_is_overrun_near_one_reduced_speed(atlas):
 
 
 def test_every_guard_stops_a_run_before_the_spheres_pass_through(atlas):
+    """Wherever one step is shorter than a radius (the guard cannot see a pass-through within
+    a step, which here needs v dt > 1.1 r: hundreds of m/s)."""
     first = atlas.guard_stops_first.values
-    passed = atlas.passed_through.values.astype(bool)
-    assert passed.any()
-    assert np.all(first[passed] == 1) and np.all(first[~passed] == -1)
+    passed = np.broadcast_to(atlas.passed_through.values.astype(bool)[..., None], first.shape)
+    short = np.broadcast_to((atlas.step_travel.values < 1.0)[..., None], first.shape)
+    assert (short & passed).any()
+    assert np.all(first[short & passed] == 1) and np.all(first[~passed] == -1)
     guards = atlas.guard_reduced_speed.values
     failures = atlas.failure_reduced_speed.values[..., None]
     assert np.all(~np.isfinite(failures) | (guards <= failures))

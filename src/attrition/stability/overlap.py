@@ -114,6 +114,7 @@ def overlap_atlas(
     passed = np.zeros(shape, bool)
     rebound = np.full(shape, np.nan)
     speed = np.full(shape[::2], np.nan)
+    travel = np.full(shape, np.nan)
     exact = np.full(shape[1:], np.nan)
     for i, e in enumerate(ranges.restitutions):
         exact[i] = x * exact_overlap_factor(damping_ratio(e))
@@ -126,6 +127,7 @@ def overlap_atlas(
             scene = Scene.from_settings(settings, restitution_pp=e, restitution_pw=e)
             dt = ranges.dt_ratio * time_step_limit(scene, m_light)[0]
             t_c = exact_contact_time(e, m_eff, k)
+            travel[c, i] = speed[c] * dt / r_small
             for j, v in enumerate(speed[c]):
                 out = run_column(
                     settings,
@@ -184,6 +186,13 @@ def overlap_atlas(
                 rebound,
                 "1",
                 "rebound over approach speed of the measured contact (median over phases)",
+            ),
+            "step_travel": variable(
+                dims,
+                travel,
+                "1",
+                "approach in one time step over the smaller radius, v dt / r_small (a guard "
+                "cannot see a pass-through that happens within one step)",
             ),
             "impact_speed": variable(
                 ("contact", "reduced_speed"),
