@@ -28,6 +28,11 @@ def plot(ds: xr.Dataset) -> Figure:
             ax.plot(x[passed], measured[passed], "o", ms=3.5, color=colour, label=f"e = {e:g}")
             if contact != "piece-at-wall":
                 ax.plot(x, ds.exact_overlap.isel(restitution=i), color=colour, lw=0.8)
+            if "guard_stops_first" in ds:
+                missed = (ds.guard_stops_first.isel(contact=c, restitution=i) == 0).any("guard")
+                label = "guard missed: passed within one step" if i == 0 else None
+                ax.plot(x[missed.values], measured[missed.values], "x", color="red", ms=7,
+                        label=label)  # fmt: skip
             fail = float(ds.failure_reduced_speed.isel(contact=c, restitution=i))
             if np.isfinite(fail):
                 ax.axvline(fail, color=colour, lw=0.8, ls=":")
@@ -44,6 +49,7 @@ def plot(ds: xr.Dataset) -> Figure:
     axes[0].set_ylabel("largest overlap / smaller radius")
     fig.suptitle(
         "filled: passed through (piece at the wall: the particle reached the wall through it); "
-        "lines: exact x f(zeta); dotted verticals: first pass-through; dashed: overlap guards"
+        "lines: exact x f(zeta); dotted verticals: first pass-through; dashed: overlap guards; "
+        "red x: passed through before a guard could stop the run"
     )
     return fig
