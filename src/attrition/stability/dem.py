@@ -52,6 +52,7 @@ __all__ = [
     "atlas_from_settings",
     "head_on_atlas",
     "pipe_atlas",
+    "ranges",
 ]
 
 SECTIONS = ("dem.scene", "bend")

@@ -49,7 +49,14 @@ from attrition.stability.impacts import (
     wall_column,
 )
 
-__all__ = ["CONTACTS", "SECTIONS", "OverlapRanges", "atlas_from_settings", "overlap_atlas"]
+__all__ = [
+    "CONTACTS",
+    "SECTIONS",
+    "OverlapRanges",
+    "atlas_from_settings",
+    "overlap_atlas",
+    "ranges",
+]
 
 SECTIONS = ("dem.scene", "bend")
 

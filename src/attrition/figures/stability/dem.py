@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import xarray as xr
+from matplotlib import colormaps
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 from matplotlib.ticker import LogLocator, NullLocator
@@ -58,9 +59,10 @@ def plot(ds: xr.Dataset) -> Figure:
     )
     lines, overlap, pipe = top[1].subplots(1, 3)
     pair = list(ds.contact.values).index("particle-particle")
+    shades = colormaps["plasma"](np.linspace(0.0, 0.9, e.size))
     for i, value in enumerate(e):
         lines.plot(x, ds.restitution_error.isel(contact=pair, restitution=i).max("speed"),
-                   marker=".", lw=1, label=f"e = {value:g}")  # fmt: skip
+                   marker=".", lw=1, color=shades[i], label=f"e = {value:g}")  # fmt: skip
     lines.axhline(accuracy, color="grey", lw=1)
     lines.axvline(guard, color="black", ls="--", lw=1.5, label="guard t_c/10")
     lines.set(xscale="log", yscale="log", xlabel="dt / t_c", ylabel="restitution error",
