@@ -20,6 +20,12 @@ Two sweeps, both run by the engine's own kernels with its guards off
   a few ms: the growth of the total energy (which a dissipative system without gas cannot
   gain), the largest overlap, and what the guarded engine does at the same step (runs, refuses
   the step, or stops on an overlap, a NaN or runaway energy).
+
+Beside the guard t_c/10 the atlas gives, from its own 1 % boundaries, the guard of the form
+``dt <= t_c min(1/10, c / |ln e|)`` (|ln e| dt / t_c = gamma dt, the dashpot's decay in one
+step) with the largest c that keeps every swept run it accepts within 1 %
+(:func:`proposed_guard`): the restitution error of the damped contact, not the stability,
+sets the step at low e.
 """
 
 from __future__ import annotations
