@@ -57,7 +57,6 @@ def run(
     progress: bool | Callable[[str], None] = False,
     progress_seconds: float = 10.0,
     failure_checkpoint: str | os.PathLike[str] | None = None,
-    unguarded: bool = False,
 ) -> RunRecord:
     """Advance ``n_steps`` steps, recording diagnostics every ``record_every`` steps.
 
@@ -65,10 +64,6 @@ def run(
     of ``record_every``). Progress (simulated time, particle-steps per second, time left) goes to
     ``progress`` (a callable taking a line, or True for standard error) every
     ``progress_seconds``.
-
-    ``unguarded = True`` (the stability atlas only) switches the guards off: those of
-    :func:`~attrition.dem.engine.advance` and the runaway-energy stop; a run whose state is no
-    longer finite then ends early, with that state recorded last.
     """
     if not (isinstance(record_every, int | np.integer) and record_every > 0):
         raise ValueError(f"record_every must be a positive integer, got {record_every!r}")
@@ -98,16 +93,14 @@ def run(
         chunk = min(record_every, n_steps - done)
         advance(
             state, scene, n_steps=chunk, external_force=external_force, impacts=impacts,
-            failure_checkpoint=failure_checkpoint, unguarded=unguarded,
+            failure_checkpoint=failure_checkpoint,
         )  # fmt: skip
         done += chunk
         d = diagnostics(state, scene)
         record.times.append(state.time)
         record.diagnostics.append(d)
         energy = d["kinetic_energy"] + d["rotational_energy"]
-        if unguarded and not math.isfinite(energy):
-            break
-        if not unguarded and not energy <= scene.max_energy_ratio * reference:
+        if not math.isfinite(energy) or energy > scene.max_energy_ratio * reference:
             raise _fail(
                 state,
                 f"runaway energy at t = {state.time:.6g} s: kinetic energy {energy:.4g} J "
