@@ -23,7 +23,7 @@ def _develop_only(args: argparse.Namespace, dem, particles: list[int], steps: in
 
     if len(particles) != 1:
         raise ValueError(f"--develop-only develops one particle count, got {particles}")
-    scene, insertion = benchmark.benchmark_scene(dem.scene, particles[0])
+    scene, insertion = benchmark.benchmark_scene(dem.scene, particles[0], dem.contact)
     state, figures = benchmark.develop(
         scene, insertion, steps=steps, threads=1, sort_every=dem.benchmark.sort_every
     )
@@ -54,7 +54,7 @@ def _dem_benchmark(args: argparse.Namespace) -> int:
         developed[state.n_particles] = (state, figures)
     results = {}
     for n in particles:
-        scene, insertion = benchmark.benchmark_scene(dem.scene, n)
+        scene, insertion = benchmark.benchmark_scene(dem.scene, n, dem.contact)
         r = benchmark.throughput(
             scene, insertion, steps=steps, threads=threads, timed_steps=bench.timed_steps,
             timed_particle_steps=bench.timed_particle_steps, sort_every=bench.sort_every,

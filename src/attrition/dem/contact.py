@@ -34,6 +34,36 @@ linearised overlap ``delta(t) = delta_n + delta_dot (t - t_n)``, counting only t
 the spring sees the mean overlap ``delta_eff`` and the dashpot the in-contact fraction ``w``. Away
 from onset and separation (``|delta| >= |delta_dot| dt / 2``) this is the plain law exactly.
 
+Choices (:class:`attrition.io.settings.DemContactSettings`, config ``dem.contact``; the defaults
+are the paper's law above, which every study result uses). Other codes write the same linear law
+with other details; each detail LIGGGHTS 3.8 (``pair_style gran model hooke/stiffness
+tangential history``, ``fix nve/sphere``) does differently is a choice here, so that the two can
+be compared with the same law (:mod:`attrition.dem.liggghts`):
+
+* ``coulomb_normal``: the normal force of Coulomb's bound, ``elastic`` (``k_n delta``, Eq. 9's
+  f_cn) or ``total`` (``|k_n delta + eta_n delta_dot|``, LIGGGHTS's ``xmu * fabs(Fn)``). The
+  time integrals differ: near separation the total force turns attractive (the dashpot pulls),
+  and its absolute value adds friction impulse that the elastic force does not.
+* ``sliding_force``: what the bound caps, ``spring_and_dashpot`` (the whole of Eqs. 7 + 9; the
+  spring reset so that spring and dashpot together carry the bound) or ``spring`` (LIGGGHTS: the
+  spring force ``k_t |xi|`` is compared with the bound; sliding, the force is the spring force
+  scaled to the bound, the dashpot dropped and the spring truncated to carry it alone; sticking,
+  spring plus dashpot, uncapped).
+* ``lever_arm``: the arm of the tangential force about the centre, ``radius`` (r) or
+  ``less_half_overlap`` (``r - delta/2``, LIGGGHTS, for pairs and walls alike; also in the slip
+  velocity).
+* ``force_velocity``: the velocity the dashpots and the spring increment see, ``predicted`` (the
+  step-point prediction of :mod:`attrition.dem.kernels`) or ``half_step`` (``v_{n+1/2}``, as
+  velocity Verlet codes evaluate forces, LIGGGHTS among them).
+* ``contact_onset``: ``resolved`` (:func:`window_overlap`) or ``step`` (a contact is on exactly
+  when the overlap at the step is positive, as in LIGGGHTS).
+
+The rest is the same in both: a tangential spring per contact (pairs and walls), projected into
+the current tangent plane at every step, kept for as long as the contact lasts and zeroed when
+it ends (for the pipe wall, one spring per particle: LIGGGHTS's primitive ``zcylinder`` wall
+keeps one per particle too); no rolling resistance (LIGGGHTS's ``rolling_friction off``, its
+default); the normal force may turn attractive near separation (``limitForce off``, its default).
+
 All functions are Numba-compiled so that the kernels call the very same code; they also accept
 plain Python floats.
 """
@@ -45,8 +75,12 @@ import math
 import numba
 
 from attrition.io.checks import positive
+from attrition.io.settings import DemContactSettings
 
 __all__ = [
+    "CONTACT_CHOICES",
+    "PAPER_CONTACT",
+    "check_contact_choices",
     "contact_time",
     "damping_coefficient",
     "damping_from_restitution",
@@ -57,6 +91,29 @@ __all__ = [
     "tangential_force",
     "window_overlap",
 ]
+
+
+CONTACT_CHOICES: dict[str, tuple[str, ...]] = {
+    "coulomb_normal": ("elastic", "total"),
+    "sliding_force": ("spring_and_dashpot", "spring"),
+    "lever_arm": ("radius", "less_half_overlap"),
+    "force_velocity": ("predicted", "half_step"),
+    "contact_onset": ("resolved", "step"),
+}
+"""Each choice of the contact law and its values, the paper's (the default) first."""
+
+PAPER_CONTACT = DemContactSettings()
+"""The paper's law (Eqs. 6-9 as this module's docstring writes them): every default."""
+
+
+def check_contact_choices(choices: DemContactSettings) -> None:
+    """Refuse a value of a contact choice that is not one of :data:`CONTACT_CHOICES`."""
+    for name, allowed in CONTACT_CHOICES.items():
+        value = getattr(choices, name)
+        if value not in allowed:
+            raise ValueError(
+                f"dem.contact.{name} must be one of {', '.join(allowed)}; got {value!r}"
+            )
 
 
 @numba.njit(cache=True, inline="always")
@@ -138,17 +195,33 @@ def normal_force(delta_eff, w, delta_dot, k_n, eta_n):
 
 
 @numba.njit(cache=True, inline="always")
-def tangential_force(xi, v_t, w, spring_normal, k_t, eta_t, tan_phi, cohesion):
+def tangential_force(xi, v_t, w, coulomb_normal, k_t, eta_t, tan_phi, cohesion, spring_only):
     """Eqs. 7 + 9 with Coulomb sliding, for one component triple (all float tuples of 3).
 
     ``xi`` is the spring displacement already advanced to this step, ``v_t`` the tangential
-    relative velocity of the contact points (m/s), ``spring_normal = k_n delta_eff`` (N). Returns
-    ``(f_t, xi_new, sliding)``, with ``f_t`` the force on the particle (N).
+    relative velocity of the contact points (m/s), ``coulomb_normal`` the normal force of the
+    bound (N; ``k_n delta_eff`` in the paper's law, see ``dem.contact.coulomb_normal``).
+    ``spring_only`` (``dem.contact.sliding_force = spring``) compares the spring force alone with
+    the bound and drops the dashpot while sliding. Returns ``(f_t, xi_new, sliding)``, with
+    ``f_t`` the force on the particle (N).
     """
+    bound = tan_phi * abs(coulomb_normal) + cohesion * w
+    if spring_only:
+        sx = -k_t * xi[0]
+        sy = -k_t * xi[1]
+        sz = -k_t * xi[2]
+        s2 = sx * sx + sy * sy + sz * sz
+        if s2 > bound * bound:
+            scale = bound / math.sqrt(s2)
+            return (
+                (sx * scale, sy * scale, sz * scale),
+                (xi[0] * scale, xi[1] * scale, xi[2] * scale),
+                True,
+            )
+        return (sx - eta_t * v_t[0] * w, sy - eta_t * v_t[1] * w, sz - eta_t * v_t[2] * w), xi, False
     fx = -k_t * xi[0] - eta_t * v_t[0] * w
     fy = -k_t * xi[1] - eta_t * v_t[1] * w
     fz = -k_t * xi[2] - eta_t * v_t[2] * w
-    bound = tan_phi * abs(spring_normal) + cohesion * w
     f2 = fx * fx + fy * fy + fz * fz
     if f2 > bound * bound:
         scale = bound / math.sqrt(f2)

@@ -136,9 +136,13 @@ class PairImpacts(NamedTuple):
     count: np.ndarray  #: int64 (1,)
 
 
-# params layout
+# params layout; the last five are the contact choices of attrition.dem.contact (1.0: the
+# value other than the paper's), read once per pass: a branch on a constant per contact
 P_KN, P_KT, P_TAN_PHI, P_COHESION, P_BETA_PP, P_BETA_PW, P_ETA_T_RATIO, P_OVERLAP_LIMIT = range(8)
-N_PARAMS = 8
+P_COULOMB_TOTAL, P_SPRING_ONLY, P_HALF_OVERLAP_LEVER, P_HALF_STEP_VELOCITY, P_STEP_ONSET = range(
+    8, 13
+)
+N_PARAMS = 13
 # neighbour-list bookkeeping (float64 array)
 NL_ACCUM, NL_VREF_X, NL_VREF_Y, NL_VREF_Z, NL_SKIN, NL_DEV = range(6)
 N_NL = 6
@@ -240,35 +244,40 @@ def _slip_velocity(vx, vy, vz, scale, wx, wy, wz, nx, ny, nz):
 
 @numba.njit(cache=True, inline="always")
 def _tangential_spring(
-    hx, hy, hz, nx, ny, nz, vt, w, dt, spring_normal, kt, eta_t, tan_phi, cohesion
+    hx, hy, hz, nx, ny, nz, vt, w, dt, coulomb_normal, kt, eta_t, tan_phi, cohesion, spring_only
 ):  # fmt: skip
     """Eqs. 7 and 9 for one contact: the stored spring ``h`` (m) projected into the tangent plane
     of normal ``n``, advanced by the slip ``vt dt w`` (``w`` the in-contact fraction of the step)
     and capped by Coulomb's rule (:func:`~attrition.dem.contact.tangential_force`, with
-    ``spring_normal = k_n delta_eff``, N). Returns ``(f_t, xi_new)``: the tangential force on the
-    particle (N) and the spring to store (m), float triples."""
+    ``coulomb_normal`` the normal force of the bound, N: ``k_n delta_eff`` in the paper's law).
+    Returns ``(f_t, xi_new)``: the tangential force on the particle (N) and the spring to store
+    (m), float triples."""
     hn = hx * nx + hy * ny + hz * nz
     xi = (
         hx - hn * nx + vt[0] * dt * w,
         hy - hn * ny + vt[1] * dt * w,
         hz - hn * nz + vt[2] * dt * w,
     )
-    ft, xi_new, _ = tangential_force(xi, vt, w, spring_normal, kt, eta_t, tan_phi, cohesion)
+    ft, xi_new, _ = tangential_force(
+        xi, vt, w, coulomb_normal, kt, eta_t, tan_phi, cohesion, spring_only
+    )
     return ft, xi_new
 
 
 @numba.njit(cache=True, inline="always")
 def _wall_force(
-    delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, eta_n, dt, kn, kt, eta_t_ratio,
-    tan_phi, cohesion, friction, hx, hy, hz,
+    delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, eta_n, dt, window, kn, kt, eta_t_ratio,
+    tan_phi, cohesion, friction, hx, hy, hz, coulomb_total, spring_only, half_overlap_lever,
 ):  # fmt: skip
     """Force and torque of a wall on a particle (scalars in, scalars out; no arrays, so that the
     inlined code carries no reference counting). ``n`` points from the particle to the wall,
     ``op`` is the predicted angular velocity and ``h`` the tangential spring (both used if
-    ``friction``, which brings rotation with it). Returns ``(fx, fy, fz, tx, ty, tz, hx, hy, hz,
-    w, rate)``; ``w = 0`` means no contact."""
+    ``friction``, which brings rotation with it). ``window`` is the kick window of the onset
+    (``dt``, or 0 for ``dem.contact.contact_onset = step``); the last three flags are the other
+    contact choices (:mod:`attrition.dem.contact`). Returns ``(fx, fy, fz, tx, ty, tz, hx, hy,
+    hz, w, rate)``; ``w = 0`` means no contact."""
     rate = vpx * nx + vpy * ny + vpz * nz
-    de, w = window_overlap(delta, rate, dt)
+    de, w = window_overlap(delta, rate, window)
     if w == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, rate
     fn = normal_force(de, w, rate, kn, eta_n)
@@ -279,11 +288,17 @@ def _wall_force(
     ty = 0.0
     tz = 0.0
     if friction:
+        arm = r
+        if half_overlap_lever:
+            arm = r - 0.5 * delta
         # contact-point velocity v + omega x (r n)
-        vt = _slip_velocity(vpx, vpy, vpz, r, opx, opy, opz, nx, ny, nz)
+        vt = _slip_velocity(vpx, vpy, vpz, arm, opx, opy, opz, nx, ny, nz)
+        cn = kn * de
+        if coulomb_total:
+            cn = fn
         ft, xi_new = _tangential_spring(
-            hx, hy, hz, nx, ny, nz, vt, w, dt, kn * de, kt, eta_t_ratio * eta_n, tan_phi,
-            cohesion,
+            hx, hy, hz, nx, ny, nz, vt, w, dt, cn, kt, eta_t_ratio * eta_n, tan_phi, cohesion,
+            spring_only,
         )  # fmt: skip
         hx = xi_new[0]
         hy = xi_new[1]
@@ -292,9 +307,9 @@ def _wall_force(
         fy += ft[1]
         fz += ft[2]
         tx, ty, tz = _cross(nx, ny, nz, ft[0], ft[1], ft[2])
-        tx = r * tx
-        ty = r * ty
-        tz = r * tz
+        tx = arm * tx
+        ty = arm * ty
+        tz = arm * tz
     return fx, fy, fz, tx, ty, tz, hx, hy, hz, w, rate
 
 
@@ -339,7 +354,12 @@ def _pair_pass(
     kn = params[P_KN]
     beta = params[P_BETA_PP]
     limit = params[P_OVERLAP_LIMIT]
-    h = 0.5 * dt
+    coulomb_total = params[P_COULOMB_TOTAL] != 0.0
+    spring_only = params[P_SPRING_ONLY] != 0.0
+    half_overlap_lever = params[P_HALF_OVERLAP_LEVER] != 0.0
+    # the prediction's half step (0: the half-step velocity) and the onset's window (0: none)
+    h = 0.0 if params[P_HALF_STEP_VELOCITY] != 0.0 else 0.5 * dt
+    window = 0.0 if params[P_STEP_ONSET] != 0.0 else dt
     hx_ = 0.5 * period[0]
     hy_ = 0.5 * period[1]
     hz_ = 0.5 * period[2]
@@ -384,7 +404,7 @@ def _pair_pass(
         rvy = viy - vjy
         rvz = viz - vjz
         rate = rvx * nx + rvy * ny + rvz * nz
-        de, w = window_overlap(delta, rate, dt)
+        de, w = window_overlap(delta, rate, window)
         if w == 0.0:
             if rotation is not None:
                 pair_touch[k] = 0
@@ -420,15 +440,23 @@ def _pair_pass(
                     pair_impacts.count[0] = c + 1
             oix, oiy, oiz = _predict(omega, alpha, alpha_prev, 3 * i, h)
             ojx, ojy, ojz = _predict(omega, alpha, alpha_prev, 3 * j, h)
+            ai = ri
+            aj = rj
+            if half_overlap_lever:
+                ai = ri - 0.5 * delta
+                aj = rj - 0.5 * delta
             # v_c,i - v_c,j = v_i - v_j + (r_i w_i + r_j w_j) x n  (Eq. 9's rotation term)
             vt = _slip_velocity(
-                rvx, rvy, rvz, 1.0, ri * oix + rj * ojx, ri * oiy + rj * ojy,
-                ri * oiz + rj * ojz, nx, ny, nz,
+                rvx, rvy, rvz, 1.0, ai * oix + aj * ojx, ai * oiy + aj * ojy,
+                ai * oiz + aj * ojz, nx, ny, nz,
             )  # fmt: skip
+            cn = kn * de
+            if coulomb_total:
+                cn = fn
             ft, xi_new = _tangential_spring(
                 pair_hist[k, 0], pair_hist[k, 1], pair_hist[k, 2], nx, ny, nz, vt, w, dt,
-                kn * de, params[P_KT], params[P_ETA_T_RATIO] * eta_n, params[P_TAN_PHI],
-                params[P_COHESION],
+                cn, params[P_KT], params[P_ETA_T_RATIO] * eta_n, params[P_TAN_PHI],
+                params[P_COHESION], spring_only,
             )  # fmt: skip
             pair_hist[k, 0] = xi_new[0]
             pair_hist[k, 1] = xi_new[1]
@@ -437,12 +465,12 @@ def _pair_pass(
             fy += ft[1]
             fz += ft[2]
             cx, cy, cz = _cross(nx, ny, nz, ft[0], ft[1], ft[2])
-            torque[3 * i] += ri * cx
-            torque[3 * i + 1] += ri * cy
-            torque[3 * i + 2] += ri * cz
-            torque[3 * j] += rj * cx
-            torque[3 * j + 1] += rj * cy
-            torque[3 * j + 2] += rj * cz
+            torque[3 * i] += ai * cx
+            torque[3 * i + 1] += ai * cy
+            torque[3 * i + 2] += ai * cz
+            torque[3 * j] += aj * cx
+            torque[3 * j + 1] += aj * cy
+            torque[3 * j + 2] += aj * cz
         busy[i] |= 1
         busy[j] |= 1
         force[3 * i] += fx
@@ -512,6 +540,12 @@ def _particle_pass(
     tan_phi = params[P_TAN_PHI]
     cohesion = params[P_COHESION]
     overlap_limit = params[P_OVERLAP_LIMIT]
+    coulomb_total = params[P_COULOMB_TOTAL] != 0.0
+    spring_only = params[P_SPRING_ONLY] != 0.0
+    half_overlap_lever = params[P_HALF_OVERLAP_LEVER] != 0.0
+    # the wall forces' prediction half step (0: the half-step velocity), onset window (0: none)
+    hp = 0.0 if params[P_HALF_STEP_VELOCITY] != 0.0 else h
+    window = 0.0 if params[P_STEP_ONSET] != 0.0 else dt
     dev2 = 0.0
     inner_free = -1.0
     if pipe is not None:
@@ -568,7 +602,7 @@ def _particle_pass(
                     continue
                 r = radius[i]
                 delta = reach - radius_max + r
-            vpx, vpy, vpz = _predict(vel, acc, acc_prev, q, h)
+            vpx, vpy, vpz = _predict(vel, acc, acc_prev, q, hp)
             new = True
             if wall_touch is not None:
                 new = touch[q + wall] == 0
@@ -581,14 +615,15 @@ def _particle_pass(
             hy = 0.0
             hz = 0.0
             if rotation is not None:
-                opx, opy, opz = _predict(omega, alpha, alpha_prev, q, h)
+                opx, opy, opz = _predict(omega, alpha, alpha_prev, q, hp)
                 if not new:
                     hx = wall_hist[9 * i + 3 * wall + 0]
                     hy = wall_hist[9 * i + 3 * wall + 1]
                     hz = wall_hist[9 * i + 3 * wall + 2]
             wf = _wall_force(
-                delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
-                eta_t_ratio, tan_phi, cohesion, rotation is not None, hx, hy, hz,
+                delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, window, kn,
+                kt, eta_t_ratio, tan_phi, cohesion, rotation is not None, hx, hy, hz,
+                coulomb_total, spring_only, half_overlap_lever,
             )  # fmt: skip
             if wf[9] == 0.0:
                 if wall_touch is not None:

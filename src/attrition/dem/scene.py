@@ -24,6 +24,8 @@ import numpy as np
 
 from attrition.dem import kernels
 from attrition.dem.contact import (
+    PAPER_CONTACT,
+    check_contact_choices,
     contact_time,
     damping_from_restitution,
     restitution_damping_factor,
@@ -32,7 +34,7 @@ from attrition.dem.neighbours import build_neighbour_list
 from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState
 from attrition.io.checks import positive
-from attrition.io.settings import DemSceneSettings
+from attrition.io.settings import DemContactSettings, DemSceneSettings
 
 __all__ = [
     "Scene",
@@ -68,6 +70,8 @@ class Scene:
         overlap_limit: a run stops when an overlap exceeds this fraction of the (smaller) radius.
         max_energy_ratio: a run stops when its kinetic energy exceeds this multiple of the
             reference (initial kinetic energy plus the work gravity can do across the domain).
+        contact: the choices of the contact law (:mod:`attrition.dem.contact`; the default is
+            the paper's law).
     """
 
     geometry: str = "pipe"
@@ -89,6 +93,7 @@ class Scene:
     skin: float = 2.8e-3
     overlap_limit: float = 0.1
     max_energy_ratio: float = 100.0
+    contact: DemContactSettings = PAPER_CONTACT
 
     def __post_init__(self) -> None:
         if self.geometry not in ("pipe", "box"):
@@ -122,6 +127,7 @@ class Scene:
         positive("max_energy_ratio", self.max_energy_ratio)
         if len(self.gravity) != 3 or not all(math.isfinite(g) for g in self.gravity):
             raise ValueError(f"gravity must be three finite numbers, got {self.gravity!r}")
+        check_contact_choices(self.contact)
 
     @classmethod
     def from_settings(cls, settings: DemSceneSettings, **overrides: Any) -> Scene:
@@ -186,6 +192,12 @@ class Scene:
         p[kernels.P_BETA_PW] = restitution_damping_factor(self.restitution_pw)
         p[kernels.P_ETA_T_RATIO] = self.tangential_damping_ratio
         p[kernels.P_OVERLAP_LIMIT] = self.overlap_limit
+        c = self.contact
+        p[kernels.P_COULOMB_TOTAL] = c.coulomb_normal == "total"
+        p[kernels.P_SPRING_ONLY] = c.sliding_force == "spring"
+        p[kernels.P_HALF_OVERLAP_LEVER] = c.lever_arm == "less_half_overlap"
+        p[kernels.P_HALF_STEP_VELOCITY] = c.force_velocity == "half_step"
+        p[kernels.P_STEP_ONSET] = c.contact_onset == "step"
         return p
 
     def pipe_array(self) -> np.ndarray | None:

@@ -28,6 +28,8 @@ __all__ = [
     "CoupledBenchmarkSettings",
     "DemAccuracySettings",
     "DemBenchmarkSettings",
+    "DemContactSettings",
+    "DemCrosscheckSettings",
     "DemSceneSettings",
     "DemSettings",
     "DevelopmentSettings",
@@ -229,9 +231,30 @@ class DemBenchmarkSettings:
 
 
 @dataclass(frozen=True)
+class DemContactSettings:
+    """Choices of the contact law (:mod:`attrition.dem.contact`); the defaults are the paper's."""
+
+    coulomb_normal: str = "elastic"
+    sliding_force: str = "spring_and_dashpot"
+    lever_arm: str = "radius"
+    force_velocity: str = "predicted"
+    contact_onset: str = "resolved"
+
+
+@dataclass(frozen=True)
+class DemCrosscheckSettings:
+    duration: float
+    record_interval: float
+    replicas: int
+    perturbation: float
+
+
+@dataclass(frozen=True)
 class DemSettings:
     scene: DemSceneSettings
     benchmark: DemBenchmarkSettings | None = None
+    contact: DemContactSettings | None = None
+    crosscheck: DemCrosscheckSettings | None = None
 
 
 # --- conveying (the coupled CFD-DEM development runs) -----------------------------------------
