@@ -1,6 +1,8 @@
 # The attrition study: `snakemake --cores 2` (from the project root) builds every result, figure
 # and benchmark; `snakemake --cores 2 sweep` the sweep of what sets D (workflow/rules/sweep.smk),
-# `snakemake --cores 2 stability` the stability atlas (workflow/rules/stability.smk).
+# `snakemake --cores 2 stability` the stability atlas (workflow/rules/stability.smk),
+# `snakemake --cores 2 crosscheck` this DEM engine against LIGGGHTS
+# (workflow/rules/crosscheck.smk).
 # Threads and resources come from the workflow profile profiles/default/ (beside this file;
 # Snakemake reads it by itself); the study itself is config/config.yaml.
 from snakemake.utils import min_version
@@ -25,6 +27,7 @@ include: "workflow/rules/conveying.smk"
 include: "workflow/rules/bend.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/stability.smk"
+include: "workflow/rules/crosscheck.smk"
 
 
 rule all:

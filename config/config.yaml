@@ -104,6 +104,17 @@ dem:
       dt_fractions: [0.05, 0.02, 0.01, 0.005]
       box_particles: 60
       box_contact_times: 400
+  contact:
+    coulomb_normal: elastic
+    sliding_force: spring_and_dashpot
+    lever_arm: radius
+    force_velocity: predicted
+    contact_onset: resolved
+  crosscheck:
+    duration: 0.2
+    record_interval: 5.0e-3
+    replicas: 4
+    perturbation: 1.0e-6
 
 conveying:
   restitutions: [0.06, 0.3, 0.4]

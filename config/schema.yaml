@@ -535,6 +535,79 @@ properties:
                 description: Simulated time of each box run, in contact times.
                 type: number
                 exclusiveMinimum: 0
+      contact:
+        description: >-
+          Choices of the contact law (attrition.dem.contact), each a detail that other codes
+          (LIGGGHTS 3.8 among them) write differently; the defaults are the paper's law (Eqs.
+          6-9) that every result of the study uses. Read by the DEM stage (dem-benchmark) and
+          the LIGGGHTS cross-check (as the study's law); the conveying and bend stages run the
+          paper's law (their rules pass dem.scene only). Absent: the paper's law.
+        type: object
+        additionalProperties: false
+        required: [coulomb_normal, sliding_force, lever_arm, force_velocity, contact_onset]
+        properties:
+          coulomb_normal:
+            description: >-
+              Normal force of the Coulomb bound tan(phi) |f| + c: elastic (k_n delta, Eq. 9's
+              f_cn, the paper) or total (|k_n delta + eta_n delta_dot|, LIGGGHTS).
+            enum: [elastic, total]
+          sliding_force:
+            description: >-
+              What the bound caps: spring_and_dashpot (the whole tangential force, the spring
+              reset so that spring and dashpot carry the bound) or spring (LIGGGHTS: the spring
+              force is compared with the bound; sliding drops the dashpot and truncates the
+              spring to carry the bound alone; sticking keeps spring plus dashpot uncapped).
+            enum: [spring_and_dashpot, spring]
+          lever_arm:
+            description: >-
+              Arm of the tangential force and of the spin in the slip velocity: radius (r) or
+              less_half_overlap (r - delta/2, LIGGGHTS's contact radius, pairs and walls).
+            enum: [radius, less_half_overlap]
+          force_velocity:
+            description: >-
+              Velocity the dashpots and the tangential spring see: predicted (the second-order
+              step-point prediction, attrition.dem.kernels) or half_step (v at the half step,
+              as velocity Verlet codes such as LIGGGHTS evaluate forces).
+            enum: [predicted, half_step]
+          contact_onset:
+            description: >-
+              resolved (contact start and end resolved inside the kick window,
+              attrition.dem.contact.window_overlap) or step (a contact is on exactly when the
+              overlap at the step is positive, as in LIGGGHTS).
+            enum: [resolved, step]
+      crosscheck:
+        description: >-
+          This engine against LIGGGHTS 3.8 on the pipe scene of dem.scene without gas (the
+          1000-particle insertion, the same initial state in both):
+          `snakemake --cores 2 crosscheck` writes results/crosscheck/liggghts.nc and
+          results/figures/crosscheck_liggghts.png (not part of the study's default target;
+          needs the liggghts program, scripts/install_liggghts.sh).
+        type: object
+        additionalProperties: false
+        required: [duration, record_interval, replicas, perturbation]
+        properties:
+          duration:
+            description: Simulated time of each run (s); the issue's 0.2 s.
+            type: number
+            exclusiveMinimum: 0
+          record_interval:
+            description: Time between recorded states (s), a whole number of time steps.
+            type: number
+            exclusiveMinimum: 0
+          replicas:
+            description: >-
+              Runs of each case: the first from the exact initial state, the others from it
+              with the velocities perturbed (perturbation); their spread is the run-to-run
+              spread a difference between the engines is judged against.
+            type: integer
+            minimum: 1
+          perturbation:
+            description: >-
+              Standard deviation (m/s) of the normal perturbation added to every velocity
+              component of a replica after the first; 1e-6 m/s changes no statistic of the
+              initial state, and the chaotic flow turns it into a different run.
+            type: number
+            exclusiveMinimum: 0
   conveying:
     description: >-
       The paper's CFD-DEM of pneumatic conveying (the dem.scene particles in the gas of the gas

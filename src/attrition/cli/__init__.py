@@ -46,6 +46,8 @@ VERB_MODULES: Final = {
     "export-vtk": "attrition.cli.export",
     "stability-atlas": "attrition.cli.stability",
     "plot-stability": "attrition.cli.stability",
+    "crosscheck-liggghts": "attrition.cli.crosscheck",
+    "plot-crosscheck": "attrition.cli.crosscheck",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""
 
