@@ -1,5 +1,6 @@
 """The contact laws of Eqs. 6-9 alone: damping from restitution, contact time, sub-step window."""
 
+import dataclasses
 import math
 
 import pytest
@@ -7,6 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from attrition.dem.contact import (
+    CONTACT_CHOICES,
+    PAPER_CONTACT,
+    check_contact_choices,
     contact_time,
     damping_from_restitution,
     restitution_from_damping,
@@ -64,9 +68,44 @@ def test_window_is_the_plain_law_away_from_onset():
 def test_coulomb_bound_caps_the_tangential_force_and_resets_the_spring():
     xi = (1e-2, 0.0, 0.0)
     v_t = (0.0, 0.0, 0.0)
-    f, xi_new, sliding = tangential_force(xi, v_t, 1.0, 2.0, 100.0, 0.0, 0.3, 0.05)
+    f, xi_new, sliding = tangential_force(xi, v_t, 1.0, 2.0, 100.0, 0.0, 0.3, 0.05, False)
     assert sliding
     assert math.hypot(*f) == pytest.approx(0.3 * 2.0 + 0.05)
     assert xi_new[0] == pytest.approx(-f[0] / 100.0)
-    f, xi_same, sliding = tangential_force((1e-4, 0.0, 0.0), v_t, 1.0, 2.0, 100.0, 0.0, 0.3, 0.0)
+    f, xi_same, sliding = tangential_force(
+        (1e-4, 0.0, 0.0), v_t, 1.0, 2.0, 100.0, 0.0, 0.3, 0.0, False
+    )
     assert not sliding and f[0] == pytest.approx(-0.01) and xi_same == (1e-4, 0.0, 0.0)
+
+
+_vec = st.tuples(*[st.floats(-1e-2, 1e-2)] * 3)
+_vel = st.tuples(*[st.floats(-5.0, 5.0)] * 3)
+
+
+@settings(deadline=None)
+@given(xi=_vec, v_t=_vel, normal=st.floats(-5.0, 5.0), eta=st.floats(0.0, 0.05))
+def test_both_sliding_forces_respect_the_bound_and_agree_without_damping(xi, v_t, normal, eta):
+    """Sliding, either way the force is the bound; ``spring`` caps the spring alone (its force
+    with the dashpot may exceed the bound only while sticking), and without a dashpot the two
+    are the same law."""
+    k, mu = 100.0, 0.3
+    bound = mu * abs(normal)
+    tiny = 1e-100  # squares of forces below ~1e-154 N underflow: nothing to compare there
+    f1, _, _ = tangential_force(xi, v_t, 1.0, normal, k, eta, mu, 0.0, False)
+    f2, xi2, s2 = tangential_force(xi, v_t, 1.0, normal, k, eta, mu, 0.0, True)
+    assert math.hypot(*f1) <= bound * (1 + 1e-12) + tiny
+    if s2:
+        assert math.hypot(*f2) == pytest.approx(bound, rel=1e-12, abs=tiny)
+        assert xi2 == pytest.approx(tuple(-b / k for b in f2), rel=1e-12, abs=tiny)
+    else:
+        assert math.hypot(*(-k * x for x in xi)) <= bound * (1 + 1e-12) + tiny
+    g1, _, _ = tangential_force(xi, v_t, 1.0, normal, k, 0.0, mu, 0.0, False)
+    g2, _, _ = tangential_force(xi, v_t, 1.0, normal, k, 0.0, mu, 0.0, True)
+    assert g1 == pytest.approx(g2, rel=1e-12, abs=tiny)
+
+
+def test_the_default_contact_law_is_the_papers_and_a_bad_choice_is_refused():
+    for name, allowed in CONTACT_CHOICES.items():
+        assert getattr(PAPER_CONTACT, name) == allowed[0]
+    with pytest.raises(ValueError, match="coulomb_normal"):
+        check_contact_choices(dataclasses.replace(PAPER_CONTACT, coulomb_normal="spring"))

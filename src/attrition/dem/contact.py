@@ -218,7 +218,8 @@ def tangential_force(xi, v_t, w, coulomb_normal, k_t, eta_t, tan_phi, cohesion, 
                 (xi[0] * scale, xi[1] * scale, xi[2] * scale),
                 True,
             )
-        return (sx - eta_t * v_t[0] * w, sy - eta_t * v_t[1] * w, sz - eta_t * v_t[2] * w), xi, False
+        damped = (sx - eta_t * v_t[0] * w, sy - eta_t * v_t[1] * w, sz - eta_t * v_t[2] * w)
+        return damped, xi, False
     fx = -k_t * xi[0] - eta_t * v_t[0] * w
     fy = -k_t * xi[1] - eta_t * v_t[1] * w
     fz = -k_t * xi[2] - eta_t * v_t[2] * w

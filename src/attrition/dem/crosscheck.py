@@ -165,8 +165,8 @@ def crosscheck(
     """Both engines from ``state`` in ``scene`` (whose ``contact`` is the study's law), each case
     ``settings.replicas`` times; the Dataset of the series and of the comparison at the end."""
     dt = scene.time_step
-    record_every = max(int(round(settings.record_interval / dt)), 1)
-    steps = int(round(settings.duration / dt)) // record_every * record_every
+    record_every = max(round(settings.record_interval / dt), 1)
+    steps = round(settings.duration / dt) // record_every * record_every
     states = perturbed_states(
         state, replicas=settings.replicas, perturbation=settings.perturbation, seed=seed
     )
@@ -234,53 +234,73 @@ def _dataset(
             "run time of the time steps (this engine: advance(); LIGGGHTS: its loop time)",
         ),
         final_axial_velocity=variable(
-            "case", v[:, :, -1].mean(axis=1), "m s-1", "mean axial velocity at the end, replica mean"
+            "case", v[:, :, -1].mean(axis=1), "m s-1", "final mean axial velocity, replica mean"
         ),
         final_axial_velocity_spread=variable(
-            "case", v[:, :, -1].std(axis=1, ddof=ddof), "m s-1",
+            "case",
+            v[:, :, -1].std(axis=1, ddof=ddof),
+            "m s-1",
             "run-to-run standard deviation of the mean axial velocity at the end",
-        ),  # fmt: skip
+        ),
         axial_velocity_difference=variable(
-            "case", v[:, :, -1].mean(axis=1) / v[lig, :, -1].mean() - 1.0, "1",
+            "case",
+            v[:, :, -1].mean(axis=1) / v[lig, :, -1].mean() - 1.0,
+            "1",
             "relative difference of the final mean axial velocity from LIGGGHTS's",
-        ),  # fmt: skip
+        ),
         deceleration_beyond_gravity=variable(
-            "case", loss.mean(axis=1), "m s-2",
+            "case",
+            loss.mean(axis=1),
+            "m s-2",
             "mean axial deceleration beyond gravity over the run (wall friction), replica mean",
-        ),  # fmt: skip
+        ),
         late_wall_contacts=variable(
-            "case", wall_late.mean(axis=1), "1",
+            "case",
+            wall_late.mean(axis=1),
+            "1",
             "wall contacts averaged over the second half of the run, replica mean",
-        ),  # fmt: skip
+        ),
         late_wall_contacts_spread=variable(
-            "case", wall_late.std(axis=1, ddof=ddof), "1",
+            "case",
+            wall_late.std(axis=1, ddof=ddof),
+            "1",
             "run-to-run standard deviation of the second half's mean wall contacts",
-        ),  # fmt: skip
+        ),
         gravity_axial=variable((), g_axial, "m s-2", "gravity along -z (the pipe axis)"),
         final_wall_contacts_spread=variable(
-            "case", wall[:, :, -1].std(axis=1, ddof=ddof), "1",
+            "case",
+            wall[:, :, -1].std(axis=1, ddof=ddof),
+            "1",
             "run-to-run standard deviation of the wall contacts at the end",
-        ),  # fmt: skip
+        ),
     )
     same = names.index("liggghts_choices")
     study = names.index("study")
     data.update(
         axial_velocity_difference_same_choices=variable(
-            (), data["axial_velocity_difference"].values[same], "1",
+            (),
+            data["axial_velocity_difference"].values[same],
+            "1",
             "final mean axial velocity, this engine with LIGGGHTS's choices / LIGGGHTS - 1",
-        ),  # fmt: skip
+        ),
         axial_velocity_difference_study_law=variable(
-            (), data["axial_velocity_difference"].values[study], "1",
+            (),
+            data["axial_velocity_difference"].values[study],
+            "1",
             "final mean axial velocity, this engine with the study's law / LIGGGHTS - 1",
-        ),  # fmt: skip
+        ),
         late_wall_contacts_difference_same_choices=variable(
-            (), wall_late[same].mean() - wall_late[lig].mean(), "1",
+            (),
+            wall_late[same].mean() - wall_late[lig].mean(),
+            "1",
             "second-half mean wall contacts, this engine with LIGGGHTS's choices - LIGGGHTS",
-        ),  # fmt: skip
+        ),
         late_wall_contacts_difference_study_law=variable(
-            (), wall_late[study].mean() - wall_late[lig].mean(), "1",
+            (),
+            wall_late[study].mean() - wall_late[lig].mean(),
+            "1",
             "second-half mean wall contacts, this engine with the study's law - LIGGGHTS",
-        ),  # fmt: skip
+        ),
     )
     laws = [cases[c] if c in cases else liggghts.LIGGGHTS_CONTACT for c in names]
     for choice in CONTACT_CHOICES:

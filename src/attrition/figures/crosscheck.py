@@ -6,7 +6,6 @@ returns a :class:`matplotlib.figure.Figure` (no pyplot state).
 
 from __future__ import annotations
 
-import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
 
