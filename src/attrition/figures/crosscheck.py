@@ -12,15 +12,17 @@ from matplotlib.figure import Figure
 __all__ = ["crosscheck_figure"]
 
 _STYLE = {
-    "liggghts": {"color": "k", "lw": 2.2, "label": "LIGGGHTS 3.8"},
-    "liggghts_choices": {"color": "C3", "lw": 1.4, "ls": "--",
+    "liggghts": {"color": "k", "lw": 2.6, "label": "LIGGGHTS 3.8"},
+    "liggghts_choices": {"color": "C3", "lw": 1.4, "ls": (0, (4, 3)),
                          "label": "this engine, LIGGGHTS's choices"},
     "study": {"color": "C0", "lw": 1.4, "label": "this engine, the study's law (paper)"},
 }  # fmt: skip
 
 
-def _style(case: str) -> dict:
-    return _STYLE.get(case, {"lw": 0.8, "alpha": 0.8, "label": f"this engine, study + {case}"})
+def _style(case: str, n: int = 0) -> dict:
+    """The line style of ``case``; the ``n``-th single-choice case gets colour C(n + 4)."""
+    single = {"lw": 0.9, "color": f"C{(n + 4) % 10}", "label": f"this engine, study + {case}"}
+    return _STYLE.get(case, single)
 
 
 def crosscheck_figure(ds: xr.Dataset) -> Figure:
@@ -42,28 +44,30 @@ def crosscheck_figure(ds: xr.Dataset) -> Figure:
         (axes[1, 0], ds.wall_contacts.values, "particles on the pipe wall", "(c) wall contacts"),
         (axes[1, 1], ds.pair_contacts.values, "touching pairs", "(d) pair contacts"),
     ]  # fmt: skip
-    order = [c for c in cases if c not in ("liggghts", "liggghts_choices", "study")]
-    order += ["study", "liggghts_choices", "liggghts"]
-    for ax, values, ylabel, title in panels:
-        for case in order:
+    main = ["study", "liggghts", "liggghts_choices"]
+    single = [c for c in cases if c not in main]
+    for n, (ax, values, ylabel, title) in enumerate(panels):
+        # the single choices on the velocity panel only; LIGGGHTS's choices dashed over LIGGGHTS
+        for m, case in enumerate((single if n == 0 else []) + main):
             k = cases.index(case)
             mean = values[k].mean(axis=0)
-            ax.plot(t, mean, **_style(case))
+            ax.plot(t, mean, **_style(case, m))
             if case in ("liggghts", "liggghts_choices") and values.shape[1] > 1:
                 sd = values[k].std(axis=0, ddof=1)
                 ax.fill_between(t, mean - sd, mean + sd, color=_style(case)["color"], alpha=0.15)
         ax.set(xlabel="time (s)", ylabel=ylabel, title=title)
         ax.grid(alpha=0.3)
-    axes[0, 0].legend(fontsize=7, loc="lower left")
+    axes[0, 0].legend(fontsize=7, loc="upper right")
     diff = ds.axial_velocity_difference.values
     k_choice = cases.index("liggghts_choices")
     k_study = cases.index("study")
     fig.suptitle(
-        f"Pipe scene without gas, {ds.sizes['replica']} replicas: mean axial velocity at "
-        f"{t[-1]:.3g} s, LIGGGHTS {float(ds.final_axial_velocity[lig]):.4f} m/s; this engine "
-        f"{float(ds.final_axial_velocity[k_choice]):.4f} with LIGGGHTS's choices "
-        f"({100 * diff[k_choice]:+.2f} %), {float(ds.final_axial_velocity[k_study]):.4f} with "
-        f"the paper's law ({100 * diff[k_study]:+.2f} %)",
+        f"Pipe scene without gas, same initial state, {ds.sizes['replica']} replicas a case. "
+        f"Mean axial velocity at {t[-1]:.3g} s: LIGGGHTS {float(ds.final_axial_velocity[lig]):.4f}"
+        f" m/s;\nthis engine {float(ds.final_axial_velocity[k_choice]):.4f} with LIGGGHTS's "
+        f"choices ({100 * diff[k_choice]:+.4f} %), "
+        f"{float(ds.final_axial_velocity[k_study]):.4f} with the study's law "
+        f"({100 * diff[k_study]:+.4f} %)",
         fontsize=10,
     )
     return fig
