@@ -105,7 +105,17 @@ def test_both_sliding_forces_respect_the_bound_and_agree_without_damping(xi, v_t
 
 
 def test_the_default_contact_law_is_the_papers_and_a_bad_choice_is_refused():
+    from attrition.dem.scene import Scene
+
     for name, allowed in CONTACT_CHOICES.items():
         assert getattr(PAPER_CONTACT, name) == allowed[0]
+    # the paper's law passes no flags: the kernels compile the choices out
+    assert Scene().contact_array() is None
+    assert (
+        Scene(
+            contact=dataclasses.replace(PAPER_CONTACT, lever_arm="less_half_overlap")
+        ).contact_array()
+        is not None
+    )
     with pytest.raises(ValueError, match="coulomb_normal"):
         check_contact_choices(dataclasses.replace(PAPER_CONTACT, coulomb_normal="spring"))

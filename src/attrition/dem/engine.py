@@ -160,6 +160,7 @@ def advance(
     params = scene.params()
     pipe = scene.pipe_array()
     end_walls = scene.end_wall_array()
+    contact = scene.contact_array()
     nl = state.neighbours
     info = np.zeros(kernels.N_INFO, np.int64)
     ratio = np.zeros(1)
@@ -173,7 +174,7 @@ def advance(
             nl.pair_history if rotation else _EMPTY_HIST,
             nl.pair_touch if rotation else _EMPTY_TOUCH,
             *buffers, params, nl.bookkeeping, info, ratio, timers,
-            _PARALLEL if parallel else None,
+            _PARALLEL if parallel else None, contact,
         )  # fmt: skip
         nl.offsets, nl.index = offsets, index
         if rotation:

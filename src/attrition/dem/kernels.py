@@ -136,13 +136,13 @@ class PairImpacts(NamedTuple):
     count: np.ndarray  #: int64 (1,)
 
 
-# params layout; the last five are the contact choices of attrition.dem.contact (1.0: the
-# value other than the paper's), read once per pass: a branch on a constant per contact
+# params layout
 P_KN, P_KT, P_TAN_PHI, P_COHESION, P_BETA_PP, P_BETA_PW, P_ETA_T_RATIO, P_OVERLAP_LIMIT = range(8)
-P_COULOMB_TOTAL, P_SPRING_ONLY, P_HALF_OVERLAP_LEVER, P_HALF_STEP_VELOCITY, P_STEP_ONSET = range(
-    8, 13
-)
-N_PARAMS = 13
+N_PARAMS = 8
+# the contact choices of attrition.dem.contact (float64 array, 1.0: the value other than the
+# paper's), passed as `contact`; None for the paper's law, which compiles the choices out
+C_COULOMB_TOTAL, C_SPRING_ONLY, C_HALF_OVERLAP_LEVER, C_HALF_STEP_VELOCITY, C_STEP_ONSET = range(5)
+N_CONTACT = 5
 # neighbour-list bookkeeping (float64 array)
 NL_ACCUM, NL_VREF_X, NL_VREF_Y, NL_VREF_Z, NL_SKIN, NL_DEV = range(6)
 N_NL = 6
@@ -326,7 +326,7 @@ def pair_rows(offsets, m):
 @numba.njit(cache=True)
 def _pair_pass(
     dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params, margin, busy,
-    info, ratio, time, pair_impacts,
+    info, ratio, time, pair_impacts, contact,
 ):  # fmt: skip
     """Eqs. 6-9 for every listed pair, accumulated into ``particles.force`` (and
     ``rotation.torque``); marks both particles of a touching pair in ``busy`` (bit 0).
@@ -336,6 +336,7 @@ def _pair_pass(
     ``pair_impacts`` (None unless pair impacts are logged, which needs friction: the contact flag
     ``pair_touch`` says when a contact is new) receives one entry per new pair contact at its
     first step: time ``time`` (s), the two particles, and the normal approach speed (m/s).
+    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags).
 
     One flat loop over the list's entries (``rows[k]``, ``index[k]``), in row order: no branch
     on empty rows, which with 10^5 particles the branch predictor could not learn."""
@@ -354,12 +355,21 @@ def _pair_pass(
     kn = params[P_KN]
     beta = params[P_BETA_PP]
     limit = params[P_OVERLAP_LIMIT]
-    coulomb_total = params[P_COULOMB_TOTAL] != 0.0
-    spring_only = params[P_SPRING_ONLY] != 0.0
-    half_overlap_lever = params[P_HALF_OVERLAP_LEVER] != 0.0
-    # the prediction's half step (0: the half-step velocity) and the onset's window (0: none)
-    h = 0.0 if params[P_HALF_STEP_VELOCITY] != 0.0 else 0.5 * dt
-    window = 0.0 if params[P_STEP_ONSET] != 0.0 else dt
+    h = 0.5 * dt
+    # the contact choices: constants of the paper's law unless ``contact`` is given; the
+    # prediction's half step (0: the half-step velocity) and the onset's window (0: none)
+    coulomb_total = False
+    spring_only = False
+    half_overlap_lever = False
+    window = dt
+    if contact is not None:
+        coulomb_total = contact[C_COULOMB_TOTAL] != 0.0
+        spring_only = contact[C_SPRING_ONLY] != 0.0
+        half_overlap_lever = contact[C_HALF_OVERLAP_LEVER] != 0.0
+        if contact[C_HALF_STEP_VELOCITY] != 0.0:
+            h = 0.0
+        if contact[C_STEP_ONSET] != 0.0:
+            window = 0.0
     hx_ = 0.5 * period[0]
     hy_ = 0.5 * period[1]
     hz_ = 0.5 * period[2]
@@ -484,7 +494,7 @@ def _pair_pass(
 @numba.njit(cache=True)
 def _particle_pass(
     last, full, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
-    wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max,
+    wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max, contact,
 ):  # fmt: skip
     """Walls, external force, gravity; the kick that ends this step; unless ``last``, the next
     step's kick and drift, periodic wrap and the largest speed relative to the list's reference.
@@ -499,7 +509,8 @@ def _particle_pass(
 
     ``rotation`` (None without friction) brings the wall springs and the angular update;
     ``wall_touch`` (None unless friction or impacts) flags each particle's wall contacts;
-    ``wall_impacts`` (None unless logged) receives one entry per new wall contact.
+    ``wall_impacts`` (None unless logged) receives one entry per new wall contact;
+    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags).
     """
     pos = _flat(particles.position)
     vel = _flat(particles.velocity)
@@ -540,12 +551,20 @@ def _particle_pass(
     tan_phi = params[P_TAN_PHI]
     cohesion = params[P_COHESION]
     overlap_limit = params[P_OVERLAP_LIMIT]
-    coulomb_total = params[P_COULOMB_TOTAL] != 0.0
-    spring_only = params[P_SPRING_ONLY] != 0.0
-    half_overlap_lever = params[P_HALF_OVERLAP_LEVER] != 0.0
-    # the wall forces' prediction half step (0: the half-step velocity), onset window (0: none)
-    hp = 0.0 if params[P_HALF_STEP_VELOCITY] != 0.0 else h
-    window = 0.0 if params[P_STEP_ONSET] != 0.0 else dt
+    # the contact choices, as in _pair_pass; hp is the wall forces' prediction half step
+    coulomb_total = False
+    spring_only = False
+    half_overlap_lever = False
+    hp = h
+    window = dt
+    if contact is not None:
+        coulomb_total = contact[C_COULOMB_TOTAL] != 0.0
+        spring_only = contact[C_SPRING_ONLY] != 0.0
+        half_overlap_lever = contact[C_HALF_OVERLAP_LEVER] != 0.0
+        if contact[C_HALF_STEP_VELOCITY] != 0.0:
+            hp = 0.0
+        if contact[C_STEP_ONSET] != 0.0:
+            window = 0.0
     dev2 = 0.0
     inner_free = -1.0
     if pipe is not None:
@@ -839,7 +858,7 @@ def reference_velocity(vel, nl):
 def run_chunk(
     n_steps, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
     offsets, index, pair_hist, pair_touch, wall_impacts, pair_impacts, params, nl, info, ratio,
-    timers, parallel,
+    timers, parallel, contact=None,
 ):  # fmt: skip
     """Advance ``n_steps`` steps from a whole-step state; return the (possibly rebuilt) list.
 
@@ -853,7 +872,9 @@ def run_chunk(
     frictionless scene, and that is what switches tangential forces off at compile time.
     ``wall_impacts``/``pair_impacts`` (None unless logged) receive the impacts; ``timers``
     (uint64, ``N_TIMERS``) compiles cycle counters in; ``parallel`` (not None) runs the
-    per-particle pass on Numba's threads (then ``wall_impacts`` must be None).
+    per-particle pass on Numba's threads (then ``wall_impacts`` must be None). ``contact``
+    (float64, ``N_CONTACT``) holds the contact law's choices; None, the paper's law, compiles
+    them out.
 
     Stops early, at a whole step, when an overlap exceeds ``params[P_OVERLAP_LIMIT]`` times the
     radius (``info[I_STATUS] = STATUS_OVERLAP``) or when the event buffer could overflow in the
@@ -906,7 +927,7 @@ def run_chunk(
             timers[T_NEIGHBOURS] += c1 - c0
         _pair_pass(
             dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params,
-            margin_pair, busy, info, ratio, t, pair_impacts,
+            margin_pair, busy, info, ratio, t, pair_impacts, contact,
         )  # fmt: skip
         if timers is not None:
             c2 = cycle_counter()
@@ -925,12 +946,13 @@ def run_chunk(
             dev = _particle_pass_parallel(
                 last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
                 wall_touch, None, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max,
+                contact,
             )  # fmt: skip
         else:
             dev = _particle_pass(
                 last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
                 wall_touch, wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf,
-                radius_max,
+                radius_max, contact,
             )  # fmt: skip
         if timers is not None:
             timers[T_PARTICLES] += cycle_counter() - c2

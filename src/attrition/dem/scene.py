@@ -192,13 +192,21 @@ class Scene:
         p[kernels.P_BETA_PW] = restitution_damping_factor(self.restitution_pw)
         p[kernels.P_ETA_T_RATIO] = self.tangential_damping_ratio
         p[kernels.P_OVERLAP_LIMIT] = self.overlap_limit
-        c = self.contact
-        p[kernels.P_COULOMB_TOTAL] = c.coulomb_normal == "total"
-        p[kernels.P_SPRING_ONLY] = c.sliding_force == "spring"
-        p[kernels.P_HALF_OVERLAP_LEVER] = c.lever_arm == "less_half_overlap"
-        p[kernels.P_HALF_STEP_VELOCITY] = c.force_velocity == "half_step"
-        p[kernels.P_STEP_ONSET] = c.contact_onset == "step"
         return p
+
+    def contact_array(self) -> np.ndarray | None:
+        """The contact choices as the kernels' flags (``kernels.C_*``), or None for the paper's
+        law (which compiles them out of the kernels)."""
+        c = self.contact
+        if c == PAPER_CONTACT:
+            return None
+        flags = np.zeros(kernels.N_CONTACT)
+        flags[kernels.C_COULOMB_TOTAL] = c.coulomb_normal == "total"
+        flags[kernels.C_SPRING_ONLY] = c.sliding_force == "spring"
+        flags[kernels.C_HALF_OVERLAP_LEVER] = c.lever_arm == "less_half_overlap"
+        flags[kernels.C_HALF_STEP_VELOCITY] = c.force_velocity == "half_step"
+        flags[kernels.C_STEP_ONSET] = c.contact_onset == "step"
+        return flags
 
     def pipe_array(self) -> np.ndarray | None:
         return np.array([self.half_width()]) if self.geometry == "pipe" else None
