@@ -243,6 +243,8 @@ class DemContactSettings:
 
 @dataclass(frozen=True)
 class DemCrosscheckSettings:
+    """The cross-check against LIGGGHTS (:mod:`attrition.dem.crosscheck`)."""
+
     duration: float
     record_interval: float
     replicas: int
