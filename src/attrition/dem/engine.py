@@ -177,6 +177,7 @@ def advance(
         params[kernels.P_OVERLAP_LIMIT] = np.inf
     pipe = scene.pipe_array()
     end_walls = scene.end_wall_array()
+    contact = scene.contact_array()
     nl = state.neighbours
     info = np.zeros(kernels.N_INFO, np.int64)
     ratio = np.zeros(1)
@@ -190,7 +191,7 @@ def advance(
             nl.pair_history if rotation else _EMPTY_HIST,
             nl.pair_touch if rotation else _EMPTY_TOUCH,
             *buffers, params, nl.bookkeeping, info, ratio, timers,
-            _PARALLEL if parallel else None,
+            _PARALLEL if parallel else None, contact,
         )  # fmt: skip
         nl.offsets, nl.index = offsets, index
         if rotation:

@@ -139,6 +139,10 @@ class PairImpacts(NamedTuple):
 # params layout
 P_KN, P_KT, P_TAN_PHI, P_COHESION, P_BETA_PP, P_BETA_PW, P_ETA_T_RATIO, P_OVERLAP_LIMIT = range(8)
 N_PARAMS = 8
+# the contact choices of attrition.dem.contact (float64 array, 1.0: the value other than the
+# paper's), passed as `contact`; None for the paper's law, which compiles the choices out
+C_COULOMB_TOTAL, C_SPRING_ONLY, C_HALF_OVERLAP_LEVER, C_HALF_STEP_VELOCITY, C_STEP_ONSET = range(5)
+N_CONTACT = 5
 # neighbour-list bookkeeping (float64 array)
 NL_ACCUM, NL_VREF_X, NL_VREF_Y, NL_VREF_Z, NL_SKIN, NL_DEV = range(6)
 N_NL = 6
@@ -240,35 +244,40 @@ def _slip_velocity(vx, vy, vz, scale, wx, wy, wz, nx, ny, nz):
 
 @numba.njit(cache=True, inline="always")
 def _tangential_spring(
-    hx, hy, hz, nx, ny, nz, vt, w, dt, spring_normal, kt, eta_t, tan_phi, cohesion
+    hx, hy, hz, nx, ny, nz, vt, w, dt, coulomb_normal, kt, eta_t, tan_phi, cohesion, spring_only
 ):  # fmt: skip
     """Eqs. 7 and 9 for one contact: the stored spring ``h`` (m) projected into the tangent plane
     of normal ``n``, advanced by the slip ``vt dt w`` (``w`` the in-contact fraction of the step)
     and capped by Coulomb's rule (:func:`~attrition.dem.contact.tangential_force`, with
-    ``spring_normal = k_n delta_eff``, N). Returns ``(f_t, xi_new)``: the tangential force on the
-    particle (N) and the spring to store (m), float triples."""
+    ``coulomb_normal`` the normal force of the bound, N: ``k_n delta_eff`` in the paper's law).
+    Returns ``(f_t, xi_new)``: the tangential force on the particle (N) and the spring to store
+    (m), float triples."""
     hn = hx * nx + hy * ny + hz * nz
     xi = (
         hx - hn * nx + vt[0] * dt * w,
         hy - hn * ny + vt[1] * dt * w,
         hz - hn * nz + vt[2] * dt * w,
     )
-    ft, xi_new, _ = tangential_force(xi, vt, w, spring_normal, kt, eta_t, tan_phi, cohesion)
+    ft, xi_new, _ = tangential_force(
+        xi, vt, w, coulomb_normal, kt, eta_t, tan_phi, cohesion, spring_only
+    )
     return ft, xi_new
 
 
 @numba.njit(cache=True, inline="always")
 def _wall_force(
-    delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, eta_n, dt, kn, kt, eta_t_ratio,
-    tan_phi, cohesion, friction, hx, hy, hz,
+    delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, eta_n, dt, window, kn, kt, eta_t_ratio,
+    tan_phi, cohesion, friction, hx, hy, hz, coulomb_total, spring_only, half_overlap_lever,
 ):  # fmt: skip
     """Force and torque of a wall on a particle (scalars in, scalars out; no arrays, so that the
     inlined code carries no reference counting). ``n`` points from the particle to the wall,
     ``op`` is the predicted angular velocity and ``h`` the tangential spring (both used if
-    ``friction``, which brings rotation with it). Returns ``(fx, fy, fz, tx, ty, tz, hx, hy, hz,
-    w, rate)``; ``w = 0`` means no contact."""
+    ``friction``, which brings rotation with it). ``window`` is the kick window of the onset
+    (``dt``, or 0 for ``dem.contact.contact_onset = step``); the last three flags are the other
+    contact choices (:mod:`attrition.dem.contact`). Returns ``(fx, fy, fz, tx, ty, tz, hx, hy,
+    hz, w, rate)``; ``w = 0`` means no contact."""
     rate = vpx * nx + vpy * ny + vpz * nz
-    de, w = window_overlap(delta, rate, dt)
+    de, w = window_overlap(delta, rate, window)
     if w == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, rate
     fn = normal_force(de, w, rate, kn, eta_n)
@@ -279,11 +288,17 @@ def _wall_force(
     ty = 0.0
     tz = 0.0
     if friction:
+        arm = r
+        if half_overlap_lever:
+            arm = r - 0.5 * delta
         # contact-point velocity v + omega x (r n)
-        vt = _slip_velocity(vpx, vpy, vpz, r, opx, opy, opz, nx, ny, nz)
+        vt = _slip_velocity(vpx, vpy, vpz, arm, opx, opy, opz, nx, ny, nz)
+        cn = kn * de
+        if coulomb_total:
+            cn = fn
         ft, xi_new = _tangential_spring(
-            hx, hy, hz, nx, ny, nz, vt, w, dt, kn * de, kt, eta_t_ratio * eta_n, tan_phi,
-            cohesion,
+            hx, hy, hz, nx, ny, nz, vt, w, dt, cn, kt, eta_t_ratio * eta_n, tan_phi, cohesion,
+            spring_only,
         )  # fmt: skip
         hx = xi_new[0]
         hy = xi_new[1]
@@ -292,9 +307,9 @@ def _wall_force(
         fy += ft[1]
         fz += ft[2]
         tx, ty, tz = _cross(nx, ny, nz, ft[0], ft[1], ft[2])
-        tx = r * tx
-        ty = r * ty
-        tz = r * tz
+        tx = arm * tx
+        ty = arm * ty
+        tz = arm * tz
     return fx, fy, fz, tx, ty, tz, hx, hy, hz, w, rate
 
 
@@ -311,7 +326,7 @@ def pair_rows(offsets, m):
 @numba.njit(cache=True)
 def _pair_pass(
     dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params, margin, busy,
-    info, ratio, time, pair_impacts,
+    info, ratio, time, pair_impacts, contact,
 ):  # fmt: skip
     """Eqs. 6-9 for every listed pair, accumulated into ``particles.force`` (and
     ``rotation.torque``); marks both particles of a touching pair in ``busy`` (bit 0).
@@ -321,6 +336,7 @@ def _pair_pass(
     ``pair_impacts`` (None unless pair impacts are logged, which needs friction: the contact flag
     ``pair_touch`` says when a contact is new) receives one entry per new pair contact at its
     first step: time ``time`` (s), the two particles, and the normal approach speed (m/s).
+    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags).
 
     One flat loop over the list's entries (``rows[k]``, ``index[k]``), in row order: no branch
     on empty rows, which with 10^5 particles the branch predictor could not learn."""
@@ -340,6 +356,20 @@ def _pair_pass(
     beta = params[P_BETA_PP]
     limit = params[P_OVERLAP_LIMIT]
     h = 0.5 * dt
+    # the contact choices: constants of the paper's law unless ``contact`` is given; the
+    # prediction's half step (0: the half-step velocity) and the onset's window (0: none)
+    coulomb_total = False
+    spring_only = False
+    half_overlap_lever = False
+    window = dt
+    if contact is not None:
+        coulomb_total = contact[C_COULOMB_TOTAL] != 0.0
+        spring_only = contact[C_SPRING_ONLY] != 0.0
+        half_overlap_lever = contact[C_HALF_OVERLAP_LEVER] != 0.0
+        if contact[C_HALF_STEP_VELOCITY] != 0.0:
+            h = 0.0
+        if contact[C_STEP_ONSET] != 0.0:
+            window = 0.0
     hx_ = 0.5 * period[0]
     hy_ = 0.5 * period[1]
     hz_ = 0.5 * period[2]
@@ -384,7 +414,7 @@ def _pair_pass(
         rvy = viy - vjy
         rvz = viz - vjz
         rate = rvx * nx + rvy * ny + rvz * nz
-        de, w = window_overlap(delta, rate, dt)
+        de, w = window_overlap(delta, rate, window)
         if w == 0.0:
             if rotation is not None:
                 pair_touch[k] = 0
@@ -420,15 +450,23 @@ def _pair_pass(
                     pair_impacts.count[0] = c + 1
             oix, oiy, oiz = _predict(omega, alpha, alpha_prev, 3 * i, h)
             ojx, ojy, ojz = _predict(omega, alpha, alpha_prev, 3 * j, h)
+            ai = ri
+            aj = rj
+            if half_overlap_lever:
+                ai = ri - 0.5 * delta
+                aj = rj - 0.5 * delta
             # v_c,i - v_c,j = v_i - v_j + (r_i w_i + r_j w_j) x n  (Eq. 9's rotation term)
             vt = _slip_velocity(
-                rvx, rvy, rvz, 1.0, ri * oix + rj * ojx, ri * oiy + rj * ojy,
-                ri * oiz + rj * ojz, nx, ny, nz,
+                rvx, rvy, rvz, 1.0, ai * oix + aj * ojx, ai * oiy + aj * ojy,
+                ai * oiz + aj * ojz, nx, ny, nz,
             )  # fmt: skip
+            cn = kn * de
+            if coulomb_total:
+                cn = fn
             ft, xi_new = _tangential_spring(
                 pair_hist[k, 0], pair_hist[k, 1], pair_hist[k, 2], nx, ny, nz, vt, w, dt,
-                kn * de, params[P_KT], params[P_ETA_T_RATIO] * eta_n, params[P_TAN_PHI],
-                params[P_COHESION],
+                cn, params[P_KT], params[P_ETA_T_RATIO] * eta_n, params[P_TAN_PHI],
+                params[P_COHESION], spring_only,
             )  # fmt: skip
             pair_hist[k, 0] = xi_new[0]
             pair_hist[k, 1] = xi_new[1]
@@ -437,12 +475,12 @@ def _pair_pass(
             fy += ft[1]
             fz += ft[2]
             cx, cy, cz = _cross(nx, ny, nz, ft[0], ft[1], ft[2])
-            torque[3 * i] += ri * cx
-            torque[3 * i + 1] += ri * cy
-            torque[3 * i + 2] += ri * cz
-            torque[3 * j] += rj * cx
-            torque[3 * j + 1] += rj * cy
-            torque[3 * j + 2] += rj * cz
+            torque[3 * i] += ai * cx
+            torque[3 * i + 1] += ai * cy
+            torque[3 * i + 2] += ai * cz
+            torque[3 * j] += aj * cx
+            torque[3 * j + 1] += aj * cy
+            torque[3 * j + 2] += aj * cz
         busy[i] |= 1
         busy[j] |= 1
         force[3 * i] += fx
@@ -456,7 +494,7 @@ def _pair_pass(
 @numba.njit(cache=True)
 def _particle_pass(
     last, full, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
-    wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max,
+    wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max, contact,
 ):  # fmt: skip
     """Walls, external force, gravity; the kick that ends this step; unless ``last``, the next
     step's kick and drift, periodic wrap and the largest speed relative to the list's reference.
@@ -471,7 +509,8 @@ def _particle_pass(
 
     ``rotation`` (None without friction) brings the wall springs and the angular update;
     ``wall_touch`` (None unless friction or impacts) flags each particle's wall contacts;
-    ``wall_impacts`` (None unless logged) receives one entry per new wall contact.
+    ``wall_impacts`` (None unless logged) receives one entry per new wall contact;
+    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags).
     """
     pos = _flat(particles.position)
     vel = _flat(particles.velocity)
@@ -512,6 +551,20 @@ def _particle_pass(
     tan_phi = params[P_TAN_PHI]
     cohesion = params[P_COHESION]
     overlap_limit = params[P_OVERLAP_LIMIT]
+    # the contact choices, as in _pair_pass; hp is the wall forces' prediction half step
+    coulomb_total = False
+    spring_only = False
+    half_overlap_lever = False
+    hp = h
+    window = dt
+    if contact is not None:
+        coulomb_total = contact[C_COULOMB_TOTAL] != 0.0
+        spring_only = contact[C_SPRING_ONLY] != 0.0
+        half_overlap_lever = contact[C_HALF_OVERLAP_LEVER] != 0.0
+        if contact[C_HALF_STEP_VELOCITY] != 0.0:
+            hp = 0.0
+        if contact[C_STEP_ONSET] != 0.0:
+            window = 0.0
     dev2 = 0.0
     inner_free = -1.0
     if pipe is not None:
@@ -568,7 +621,7 @@ def _particle_pass(
                     continue
                 r = radius[i]
                 delta = reach - radius_max + r
-            vpx, vpy, vpz = _predict(vel, acc, acc_prev, q, h)
+            vpx, vpy, vpz = _predict(vel, acc, acc_prev, q, hp)
             new = True
             if wall_touch is not None:
                 new = touch[q + wall] == 0
@@ -581,14 +634,15 @@ def _particle_pass(
             hy = 0.0
             hz = 0.0
             if rotation is not None:
-                opx, opy, opz = _predict(omega, alpha, alpha_prev, q, h)
+                opx, opy, opz = _predict(omega, alpha, alpha_prev, q, hp)
                 if not new:
                     hx = wall_hist[9 * i + 3 * wall + 0]
                     hy = wall_hist[9 * i + 3 * wall + 1]
                     hz = wall_hist[9 * i + 3 * wall + 2]
             wf = _wall_force(
-                delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, kn, kt,
-                eta_t_ratio, tan_phi, cohesion, rotation is not None, hx, hy, hz,
+                delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, window, kn,
+                kt, eta_t_ratio, tan_phi, cohesion, rotation is not None, hx, hy, hz,
+                coulomb_total, spring_only, half_overlap_lever,
             )  # fmt: skip
             if wf[9] == 0.0:
                 if wall_touch is not None:
@@ -804,7 +858,7 @@ def reference_velocity(vel, nl):
 def run_chunk(
     n_steps, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
     offsets, index, pair_hist, pair_touch, wall_impacts, pair_impacts, params, nl, info, ratio,
-    timers, parallel,
+    timers, parallel, contact=None,
 ):  # fmt: skip
     """Advance ``n_steps`` steps from a whole-step state; return the (possibly rebuilt) list.
 
@@ -818,7 +872,9 @@ def run_chunk(
     frictionless scene, and that is what switches tangential forces off at compile time.
     ``wall_impacts``/``pair_impacts`` (None unless logged) receive the impacts; ``timers``
     (uint64, ``N_TIMERS``) compiles cycle counters in; ``parallel`` (not None) runs the
-    per-particle pass on Numba's threads (then ``wall_impacts`` must be None).
+    per-particle pass on Numba's threads (then ``wall_impacts`` must be None). ``contact``
+    (float64, ``N_CONTACT``) holds the contact law's choices; None, the paper's law, compiles
+    them out.
 
     Stops early, at a whole step, when an overlap exceeds ``params[P_OVERLAP_LIMIT]`` times the
     radius (``info[I_STATUS] = STATUS_OVERLAP``) or when the event buffer could overflow in the
@@ -871,7 +927,7 @@ def run_chunk(
             timers[T_NEIGHBOURS] += c1 - c0
         _pair_pass(
             dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params,
-            margin_pair, busy, info, ratio, t, pair_impacts,
+            margin_pair, busy, info, ratio, t, pair_impacts, contact,
         )  # fmt: skip
         if timers is not None:
             c2 = cycle_counter()
@@ -890,12 +946,13 @@ def run_chunk(
             dev = _particle_pass_parallel(
                 last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
                 wall_touch, None, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max,
+                contact,
             )  # fmt: skip
         else:
             dev = _particle_pass(
                 last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
                 wall_touch, wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf,
-                radius_max,
+                radius_max, contact,
             )  # fmt: skip
         if timers is not None:
             timers[T_PARTICLES] += cycle_counter() - c2
