@@ -127,13 +127,15 @@ def advance(
     failure_checkpoint=None,
     timers: dict[str, float] | None = None,
     parallel: bool = False,
+    check_stability: bool = True,
 ) -> CoupledState:
     """Advance ``n_steps`` DEM steps (a multiple of ``scene.interval`` when there is gas).
 
     The particle state is advanced in place; the returned state holds the new gas and drag.
     ``timers`` (benchmarks only) accumulates wall seconds under ``particles``, ``gas`` and
     ``coupling``. ``parallel`` runs the DEM's per-particle pass on Numba's threads where that
-    pays (:func:`threaded`).
+    pays (:func:`threaded`). ``check_stability=False`` skips the gas step's CFL/viscous check
+    (:func:`attrition.gas.gas_step`; only for the stability atlas).
     """
     clock = _Clock(timers)
     parallel = threaded(state.particles.n_particles, parallel)
@@ -170,7 +172,14 @@ def advance(
             grid, particles.position, particles.radius, drag
         )
         clock.lap("coupling")
-        gas, info = gas_step(scene.gas, gas, scene.gas_time_step, porosity=porosity, source=source)
+        gas, info = gas_step(
+            scene.gas,
+            gas,
+            scene.gas_time_step,
+            porosity=porosity,
+            source=source,
+            check_stability=check_stability,
+        )
         clock.lap("gas")
         drag = fresh_drag(scene, gas, particles, cells)
         clock.lap("coupling")

@@ -203,6 +203,7 @@ def gas_step(
     *,
     porosity: np.ndarray | None = None,
     source: np.ndarray | None = None,
+    check_stability: bool = True,
 ) -> tuple[GasState, GasStepInfo]:
     """Advance the gas by ``dt`` (s); return the new state and the step's diagnostics.
 
@@ -210,7 +211,8 @@ def gas_step(
     ``[nx, ny, nz, 3]``: F of Eq. 16 (N/m^3) over the step (none if omitted). ``state`` is not
     modified. Raises :class:`GasStabilityError` (dt above the CFL/viscous limit),
     :class:`PorosityError` (eps outside (0, 1]) or :class:`PressureSolveError`, each carrying
-    ``state`` so that the caller can save it.
+    ``state`` so that the caller can save it. ``check_stability=False`` skips the CFL/viscous
+    check (only for :mod:`attrition.stability.gas`, which measures where the step fails).
     """
     positive("dt", dt)
     grid, params = model.grid, model.params
@@ -219,7 +221,8 @@ def gas_step(
     force = _validate_source(grid, source)
 
     ux, uy, uz, rates, faces = _predict(model, state, eps_new, force, dt)
-    _check_dt(model, dt, rates, state)
+    if check_stability:
+        _check_dt(model, dt, rates, state)
     target = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
     potential, alpha, iterations, status, residual, flow = pressure_kernels.project_step(
         ux, uy, uz, state.porosity, eps_new, faces, porosity is not None, model.poisson.pattern,
