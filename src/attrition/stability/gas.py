@@ -344,9 +344,8 @@ def _largest(values: np.ndarray, where: np.ndarray) -> float:
     return float(values[where].max()) if where.any() else float("nan")
 
 
-def gas_atlas(scene: DemSceneSettings, gas: GasSettings, *, scale: str) -> xr.Dataset:
-    """Both sweeps of the module docstring at ``scale`` ("full" or "reduced")."""
-    ranges = GasAtlasRanges.of_scale(scale)
+def gas_atlas(scene: DemSceneSettings, gas: GasSettings, ranges: GasAtlasRanges) -> xr.Dataset:
+    """Both sweeps of the module docstring over ``ranges`` (:meth:`GasAtlasRanges.of_scale`)."""
     flows = {
         "uniform flow": uniform_flow(scene, gas) + (None, None),
         "developed suspension (frozen particles)": frozen_suspension(scene, gas),
@@ -435,7 +434,6 @@ def gas_atlas(scene: DemSceneSettings, gas: GasSettings, *, scale: str) -> xr.Da
         unguarded_maxiter=UNGUARDED_MAXITER,
         window_s=ranges.window,
         perturbation_amplitude=ranges.amplitude,
-        scale=scale,
     )
     return ds
 
@@ -444,4 +442,4 @@ def atlas_from_settings(section: Callable[[str, type], object], *, scale: str) -
     """The gas atlas from the ``gas`` and ``dem.scene`` settings."""
     gas = section("gas", GasSettings)
     scene = section("dem.scene", DemSceneSettings)
-    return gas_atlas(scene, gas, scale=scale)
+    return gas_atlas(scene, gas, GasAtlasRanges.of_scale(scale))
