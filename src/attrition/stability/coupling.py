@@ -155,15 +155,21 @@ def _run(small, coupled, *, steps: int, sample: int, check_stability: bool) -> d
 
 
 def coupled_run(
-    scene: DemSceneSettings, gas: GasSettings, interval: int, *, n_particles: int, steps: int,
+    scene: DemSceneSettings,
+    gas: GasSettings,
+    interval: int,
+    *,
+    n_particles: int,
+    steps: int,
     sample: int,
-) -> CoupledRun:  # fmt: skip
+) -> CoupledRun:
     """The reduced coupled run at ``interval``: guarded, and unguarded where the guard refuses.
     ``steps`` and ``sample`` must be multiples of ``interval``."""
     small, coupled = _interval_scene(scene, gas, interval, n_particles)
     try:
-        return CoupledRun(_run(small, coupled, steps=steps, sample=sample,
-                               check_stability=True), False, "")  # fmt: skip
+        return CoupledRun(
+            _run(small, coupled, steps=steps, sample=sample, check_stability=True), False, ""
+        )
     except GasStabilityError:
         refused = True
     try:
@@ -178,8 +184,9 @@ def coupled_sweep(
 ) -> list[CoupledRun]:
     """:func:`coupled_run` at every interval of ``ranges``."""
     return [
-        coupled_run(scene, gas, n, n_particles=ranges.n_particles, steps=ranges.steps,
-                    sample=ranges.sample)  # fmt: skip
+        coupled_run(
+            scene, gas, n, n_particles=ranges.n_particles, steps=ranges.steps, sample=ranges.sample
+        )
         for n in ranges.intervals
     ]
 
@@ -229,20 +236,34 @@ def held_drag_bound(dt: float, tau_linear: float) -> float:
 
 
 def held_drag_amplification(
-    scene: DemSceneSettings, gas: GasSettings, interval: int, *, cycles: int,
+    scene: DemSceneSettings,
+    gas: GasSettings,
+    interval: int,
+    *,
+    cycles: int,
     perturbation: float = 1.0e-4,
-) -> float:  # fmt: skip
+) -> float:
     """Measured amplification per interval of a slip perturbation (``perturbation`` w*) of one
     particle in the study's uniform gas, the drag held ``interval`` DEM steps (geometric mean
     over the cycles after the first two)."""
     coupled = development.coupled_scene(scene, gas, restitution=float(scene.restitution_pp))
     gas_state = init_gas(coupled.gas)
-    particles = insert_particles(coupled.particles, n_particles=1, diameter=float(scene.diameter),
-                                 density=float(scene.density), seed=int(scene.seed))  # fmt: skip
+    particles = insert_particles(
+        coupled.particles,
+        n_particles=1,
+        diameter=float(scene.diameter),
+        density=float(scene.density),
+        seed=int(scene.seed),
+    )
     particles.position[0] = (0.0, 0.0, 0.5 * coupled.particles.length)
     u, _ = coupling.gas_at_particles(coupled.gas.grid, gas_state, particles.position)
-    slip = terminal_velocity(float(scene.diameter), float(scene.density),
-                             float(gas.fluid_density), float(gas.viscosity), float(gas.gravity))  # fmt: skip
+    slip = terminal_velocity(
+        float(scene.diameter),
+        float(scene.density),
+        float(gas.fluid_density),
+        float(gas.viscosity),
+        float(gas.gravity),
+    )
     settled = u[0, 2] - slip
     particles.velocity[0] = (0.0, 0.0, settled + perturbation * slip)
     drag = cfd_dem.fresh_drag(coupled, gas_state, particles)
@@ -256,9 +277,11 @@ def held_drag_amplification(
 
 
 def measured_bound(
-    intervals: np.ndarray, amplification: np.ndarray, measure: Callable[[int], float],
+    intervals: np.ndarray,
+    amplification: np.ndarray,
+    measure: Callable[[int], float],
     bisections: int,
-) -> tuple[int, int]:  # fmt: skip
+) -> tuple[int, int]:
     """The bracket ``(stable, unstable)`` of intervals around the first measured
     amplification >= 1, narrowed by ``bisections`` more measurements (``measure(N)``, the
     amplification at N); ``(-1, -1)`` when the sweep never reaches 1."""
@@ -286,8 +309,11 @@ def _guard_interval(intervals: np.ndarray, refused: np.ndarray) -> float:
     return float(intervals[refused].min()) if refused.any() else float("nan")
 
 
-def coupling_atlas(scene: DemSceneSettings, gas: GasSettings, ranges: CouplingAtlasRanges) -> xr.Dataset:
-    """Both sweeps of the module docstring over ``ranges`` (:meth:`CouplingAtlasRanges.of_scale`)."""
+def coupling_atlas(
+    scene: DemSceneSettings, gas: GasSettings, ranges: CouplingAtlasRanges
+) -> xr.Dataset:
+    """Both sweeps of the module docstring over ``ranges`` (see
+    :meth:`CouplingAtlasRanges.of_scale`)."""
     runs = coupled_sweep(scene, gas, ranges)
     intervals = np.array(ranges.intervals)
     refused = np.array([r.refused for r in runs])
@@ -299,8 +325,9 @@ def coupling_atlas(scene: DemSceneSettings, gas: GasSettings, ranges: CouplingAt
         error = np.abs(values - values[0]) / abs(values[0])
         errors.append(error)
         data[name] = variable("interval", values, units, long_name)
-        data[f"{name}_error"] = variable("interval", error, "1",
-                                         f"relative error against interval 1: {long_name}")  # fmt: skip
+        data[f"{name}_error"] = variable(
+            "interval", error, "1", f"relative error against interval 1: {long_name}"
+        )
     worst = np.max(np.array(errors), axis=0)
     wrong = failed | ~(worst <= ACCURACY)
     times = linear_response_time(scene, gas)
@@ -308,50 +335,69 @@ def coupling_atlas(scene: DemSceneSettings, gas: GasSettings, ranges: CouplingAt
     held = np.array(ranges.held_intervals)
 
     def measure(n: int) -> float:
-        return held_drag_amplification(scene, gas, n, cycles=ranges.cycles,
-                                       perturbation=ranges.perturbation)  # fmt: skip
+        return held_drag_amplification(
+            scene, gas, n, cycles=ranges.cycles, perturbation=ranges.perturbation
+        )
 
     measured = np.array([measure(int(n)) for n in held])
     stable, unstable = measured_bound(held, measured, measure, ranges.bisections)
     theory = np.array([held_drag_root(int(n), dt, times.linear) for n in held])
     data.update(
         worst_error=variable("interval", worst, "1", "largest relative error of the diagnostics"),
-        guard_refuses=variable("interval", refused.astype(np.int8), "1",
-                               "1 where the gas step's CFL check refuses the run"),
-        failed=variable("interval", failed.astype(np.int8), "1",
-                        "1 where the unguarded run stopped (error or not finite)"),
-        failure_interval=variable((), _guard_interval(intervals, wrong), "1",
-                                  f"smallest interval that fails or is more than {ACCURACY:.0%} "
-                                  "wrong"),
-        unstable_interval=variable((), _guard_interval(intervals, failed), "1",
-                                   "smallest interval whose run stopped"),
-        guard_interval=variable((), _guard_interval(intervals, refused), "1",
-                                "smallest interval the CFL check refuses"),
-        held_amplification=variable("held_interval", measured, "1",
-                                    "measured amplification of the slip per interval"),
-        held_amplification_theory=variable("held_interval", theory, "1",
-                                           "dominant root of the held-drag recursion"),
-        held_bound_stable=variable((), stable, "1",
-                                   "largest interval measured stable below the bound"),
-        held_bound_unstable=variable((), unstable, "1",
-                                     "smallest interval measured unstable (amplification >= 1)"),
-        held_bound_theory=variable((), held_drag_bound(dt, times.linear), "1",
-                                   "N* = 1 + 2 tau_lin / dt"),
+        guard_refuses=variable(
+            "interval",
+            refused.astype(np.int8),
+            "1",
+            "1 where the gas step's CFL check refuses the run",
+        ),
+        failed=variable(
+            "interval",
+            failed.astype(np.int8),
+            "1",
+            "1 where the unguarded run stopped (error or not finite)",
+        ),
+        failure_interval=variable(
+            (),
+            _guard_interval(intervals, wrong),
+            "1",
+            f"smallest interval that fails or is more than {ACCURACY:.0%} wrong",
+        ),
+        unstable_interval=variable(
+            (), _guard_interval(intervals, failed), "1", "smallest interval whose run stopped"
+        ),
+        guard_interval=variable(
+            (), _guard_interval(intervals, refused), "1", "smallest interval the CFL check refuses"
+        ),
+        held_amplification=variable(
+            "held_interval", measured, "1", "measured amplification of the slip per interval"
+        ),
+        held_amplification_theory=variable(
+            "held_interval", theory, "1", "dominant root of the held-drag recursion"
+        ),
+        held_bound_stable=variable(
+            (), stable, "1", "largest interval measured stable below the bound"
+        ),
+        held_bound_unstable=variable(
+            (), unstable, "1", "smallest interval measured unstable (amplification >= 1)"
+        ),
+        held_bound_theory=variable(
+            (), held_drag_bound(dt, times.linear), "1", "N* = 1 + 2 tau_lin / dt"
+        ),
         terminal_slip=variable((), times.slip, "m s-1", "terminal slip w*, eps = 1"),
         tau_stokes=variable((), times.stokes, "s", "Stokes response time rho_p d^2 / (18 mu_f)"),
         tau_drag=variable((), times.drag, "s", "drag response time m / beta(w*)"),
         tau_linear=variable((), times.linear, "s", "linear response time m / F'(w*)"),
         dem_time_step=variable((), dt, "s", "DEM time step"),
-        configured_interval=variable((), int(gas.coupling.interval), "1",
-                                     "gas.coupling.interval"),
-    )  # fmt: skip
+        configured_interval=variable((), int(gas.coupling.interval), "1", "gas.coupling.interval"),
+    )
     ds = xr.Dataset(
         data,
         coords={
             "interval": variable("interval", intervals, "1", "DEM steps per gas step"),
-            "held_interval": variable("held_interval", held, "1",
-                                      "DEM steps per drag evaluation (held-drag sweep)"),
-        },  # fmt: skip
+            "held_interval": variable(
+                "held_interval", held, "1", "DEM steps per drag evaluation (held-drag sweep)"
+            ),
+        },
     )
     ds.attrs.update(
         title="Stability atlas: the coupling interval (held drag)",

@@ -47,8 +47,8 @@ import xarray as xr
 
 from attrition.conveying import development
 from attrition.gas import GasModel, GasState, coupling, gas_step, init_gas, stability_limits
-from attrition.gas.poisson import make_gas_model
 from attrition.gas.grid import PipeGrid, make_grid
+from attrition.gas.poisson import make_gas_model
 from attrition.gas.state import GasError, PressureSolveError
 from attrition.io.netcdf import variable
 from attrition.io.settings import DemSceneSettings, GasSettings
@@ -95,11 +95,39 @@ class GasAtlasRanges:
     def of_scale(cls, scale: str) -> GasAtlasRanges:
         if scale == "full":
             return cls(
-                cfl_numbers=(0.1, 0.2, 0.4, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1,
-                             1.2, 1.3, 1.5),  # fmt: skip
+                cfl_numbers=(
+                    0.1,
+                    0.2,
+                    0.4,
+                    0.6,
+                    0.7,
+                    0.8,
+                    0.85,
+                    0.9,
+                    0.95,
+                    1.0,
+                    1.05,
+                    1.1,
+                    1.2,
+                    1.3,
+                    1.5,
+                ),
                 window=0.1,
-                pile_porosities=(1.0, 0.9, 0.7, 0.5, 0.36, 0.1, 1e-2, 1e-4, 1e-6, 1e-8,
-                                 1e-10, 1e-12, 1e-15),  # fmt: skip
+                pile_porosities=(
+                    1.0,
+                    0.9,
+                    0.7,
+                    0.5,
+                    0.36,
+                    0.1,
+                    1e-2,
+                    1e-4,
+                    1e-6,
+                    1e-8,
+                    1e-10,
+                    1e-12,
+                    1e-15,
+                ),
                 cells_across=(8, 12, 16, 24),
             )
         if scale == "reduced":
@@ -124,8 +152,9 @@ def _copy(state: GasState) -> GasState:
 def _difference(a: GasState, b: GasState) -> float:
     """L2 norm (m/s) of the velocity difference over all faces."""
     return float(
-        np.sqrt(sum(np.sum((p - q) ** 2) for p, q in ((a.u_x, b.u_x), (a.u_y, b.u_y),
-                                                      (a.u_z, b.u_z))))  # fmt: skip
+        np.sqrt(
+            sum(np.sum((p - q) ** 2) for p, q in ((a.u_x, b.u_x), (a.u_y, b.u_y), (a.u_z, b.u_z)))
+        )
     )
 
 
@@ -181,10 +210,12 @@ def perturbation_growth(
     for _ in range(n_steps):
         largest = max(largest, dt / stability_limits(model, reference).combined)
         try:
-            reference, _ = gas_step(model, reference, dt, porosity=porosity, source=source,
-                                    check_stability=False)  # fmt: skip
-            perturbed, _ = gas_step(model, perturbed, dt, porosity=porosity, source=source,
-                                    check_stability=False)  # fmt: skip
+            reference, _ = gas_step(
+                model, reference, dt, porosity=porosity, source=source, check_stability=False
+            )
+            perturbed, _ = gas_step(
+                model, perturbed, dt, porosity=porosity, source=source, check_stability=False
+            )
         except GasError:
             finite = False
             break
@@ -193,8 +224,11 @@ def perturbation_growth(
             finite = False
             break
         logs.append(float(np.log(now / size)))
-        for p, q in ((perturbed.u_x, reference.u_x), (perturbed.u_y, reference.u_y),
-                     (perturbed.u_z, reference.u_z)):  # fmt: skip
+        for p, q in (
+            (perturbed.u_x, reference.u_x),
+            (perturbed.u_y, reference.u_y),
+            (perturbed.u_z, reference.u_z),
+        ):
             p[:] = q + (p - q) * (size / now)
     half = logs[len(logs) // 2 :]
     rate = float(np.mean(half) / dt) if half else float("inf")
@@ -238,8 +272,16 @@ def cfl_sweep(
     """:func:`perturbation_growth` at ``dt = c dt_max(state)`` for each CFL number ``c``."""
     dt_max = stability_limits(model, state).combined
     return [
-        perturbation_growth(model, state, dt=c * dt_max, window=window, porosity=porosity,
-                            source=source, amplitude=amplitude, seed=seed)  # fmt: skip
+        perturbation_growth(
+            model,
+            state,
+            dt=c * dt_max,
+            window=window,
+            porosity=porosity,
+            source=source,
+            amplitude=amplitude,
+            seed=seed,
+        )
         for c in cfl_numbers
     ]
 
@@ -347,14 +389,21 @@ def _largest(values: np.ndarray, where: np.ndarray) -> float:
 def gas_atlas(scene: DemSceneSettings, gas: GasSettings, ranges: GasAtlasRanges) -> xr.Dataset:
     """Both sweeps of the module docstring over ``ranges`` (:meth:`GasAtlasRanges.of_scale`)."""
     flows = {
-        "uniform flow": uniform_flow(scene, gas) + (None, None),
+        "uniform flow": (*uniform_flow(scene, gas), None, None),
         "developed suspension (frozen particles)": frozen_suspension(scene, gas),
     }
     rate, step, cfl, excess, failure = [], [], [], [], []
     for model, state, porosity, source in flows.values():
-        runs = cfl_sweep(model, state, ranges.cfl_numbers, window=ranges.window,
-                         porosity=porosity, source=source, amplitude=ranges.amplitude,
-                         seed=ranges.seed)  # fmt: skip
+        runs = cfl_sweep(
+            model,
+            state,
+            ranges.cfl_numbers,
+            window=ranges.window,
+            porosity=porosity,
+            source=source,
+            amplitude=ranges.amplitude,
+            seed=ranges.seed,
+        )
         c = np.array([g.cfl_number for g in runs])
         e = excess_growth(runs)
         rate.append([g.rate for g in runs])
@@ -370,56 +419,89 @@ def gas_atlas(scene: DemSceneSettings, gas: GasSettings, ranges: GasAtlasRanges)
     flow_dims = ("flow", "nominal_cfl")
     ds = xr.Dataset(
         {
-            "growth_rate": variable(flow_dims, np.array(rate), "s-1",
-                                    "growth rate of a small perturbation"),
+            "growth_rate": variable(
+                flow_dims, np.array(rate), "s-1", "growth rate of a small perturbation"
+            ),
             "excess_growth_per_step": variable(
-                flow_dims, np.array(excess), "1",
+                flow_dims,
+                np.array(excess),
+                "1",
                 "numerical growth per step beyond the flow's own, (sigma - sigma_0) dt",
             ),
             "time_step": variable(flow_dims, np.array(step), "s", "gas time step"),
-            "cfl_number": variable(flow_dims, np.array(cfl), "1",
-                                   "largest dt / dt_max over the run's steps"),
-            "failure_cfl": variable("flow", np.array(failure), "1",
-                                    "CFL number where the excess growth first exceeds "
-                                    f"{EXCESS_GROWTH} per step"),
-            "guard_cfl": variable((), float(gas.cfl), "1",
-                                  "CFL number above which the gas step refuses (gas.cfl)"),
+            "cfl_number": variable(
+                flow_dims, np.array(cfl), "1", "largest dt / dt_max over the run's steps"
+            ),
+            "failure_cfl": variable(
+                "flow",
+                np.array(failure),
+                "1",
+                f"CFL number where the excess growth first exceeds {EXCESS_GROWTH} per step",
+            ),
+            "guard_cfl": variable(
+                (), float(gas.cfl), "1", "CFL number above which the gas step refuses (gas.cfl)"
+            ),
             "pressure_iterations": variable(
-                ("cells_across", "pile_porosity"), pressure["iterations"], "1",
+                ("cells_across", "pile_porosity"),
+                pressure["iterations"],
+                "1",
                 "conjugate-gradient iterations of the step through the pile",
             ),
             "pressure_residual": variable(
-                ("cells_across", "pile_porosity"), pressure["residual"], "1",
+                ("cells_across", "pile_porosity"),
+                pressure["residual"],
+                "1",
                 "continuity residual max |div(eps u) + d(eps)/dt| over U_s",
             ),
             "pressure_converged": variable(
-                ("cells_across", "pile_porosity"), pressure["converged"].astype(np.int8), "1",
+                ("cells_across", "pile_porosity"),
+                pressure["converged"].astype(np.int8),
+                "1",
                 f"1 where CG converged within {UNGUARDED_MAXITER} iterations",
             ),
             "pressure_guard_refuses": variable(
-                ("cells_across", "pile_porosity"), pressure["refuses"].astype(np.int8), "1",
+                ("cells_across", "pile_porosity"),
+                pressure["refuses"].astype(np.int8),
+                "1",
                 "1 where the configured pressure_maxiter stops the step",
             ),
             "pressure_failure_porosity": variable(
-                "cells_across", np.array(pressure_failure), "1",
+                "cells_across",
+                np.array(pressure_failure),
+                "1",
                 "largest pile porosity at which the solve fails (NaN: none in the range)",
             ),
             "pressure_guard_porosity": variable(
-                "cells_across", np.array(pressure_guard), "1",
+                "cells_across",
+                np.array(pressure_guard),
+                "1",
                 "largest pile porosity at which pressure_maxiter refuses (NaN: none)",
             ),
-            "guard_maxiter": variable((), int(gas.pressure_maxiter), "1",
-                                      "configured pressure_maxiter"),
-        },  # fmt: skip
+            "guard_maxiter": variable(
+                (), int(gas.pressure_maxiter), "1", "configured pressure_maxiter"
+            ),
+        },
         coords={
             "flow": ("flow", list(flows)),
-            "nominal_cfl": variable("nominal_cfl", np.array(ranges.cfl_numbers), "1",
-                                    "dt over dt_max of the start state"),
-            "cells_across": variable("cells_across", np.array(ranges.cells_across), "1",
-                                     "gas cells across the pipe diameter"),
-            "pile_porosity": variable("pile_porosity", np.array(ranges.pile_porosities), "1",
-                                      "porosity of the packed pile at the wall"),
-        },  # fmt: skip
+            "nominal_cfl": variable(
+                "nominal_cfl",
+                np.array(ranges.cfl_numbers),
+                "1",
+                "dt over dt_max of the start state",
+            ),
+            "cells_across": variable(
+                "cells_across",
+                np.array(ranges.cells_across),
+                "1",
+                "gas cells across the pipe diameter",
+            ),
+            "pile_porosity": variable(
+                "pile_porosity",
+                np.array(ranges.pile_porosities),
+                "1",
+                "porosity of the packed pile at the wall",
+            ),
+        },
     )
     ds.attrs.update(
         title="Stability atlas: the gas step (CFL and pressure solve)",

@@ -31,7 +31,9 @@ def _growth_panel(ax, ds: xr.Dataset) -> None:
         if np.isfinite(failure):
             ax.axvline(failure, color=colour, ls=":", lw=1.2)
     guard = float(ds.guard_cfl)
-    ax.axvspan(guard, right, color="0.88", zorder=0, label=f"refused by the guard (cfl = {guard:g})")
+    ax.axvspan(
+        guard, right, color="0.88", zorder=0, label=f"refused by the guard (cfl = {guard:g})"
+    )
     ax.axhline(threshold, color="k", ls="--", lw=1, label=f"failure: {threshold:g} per step")
     ax.set_yscale("log")
     ax.set_ylim(floor, ceiling)
@@ -56,8 +58,14 @@ def _pressure_panel(ax, ds: xr.Dataset) -> None:
         twin.plot(contrast, np.maximum(residual, 1e-17), "s:", color=colour, ms=3, alpha=0.6)
     ax.axhline(maxiter, color="k", ls="--", lw=1, label=f"pressure_maxiter = {maxiter:g}")
     ax.axvline(1.0 / 0.36, color="0.4", ls=":", lw=1)
-    ax.annotate("bend pile 0.36", (1.0 / 0.36, 0.5 * maxiter), rotation=90, fontsize=8,
-                color="0.3", ha="right")  # fmt: skip
+    ax.annotate(
+        "bend pile 0.36",
+        (1.0 / 0.36, 0.5 * maxiter),
+        rotation=90,
+        fontsize=8,
+        color="0.3",
+        ha="right",
+    )
     ax.set_xscale("log")
     ax.set_xlabel("porosity contrast 1 / eps_pile (1: uniform)")
     ax.set_ylabel("CG iterations of the step (solid)")
