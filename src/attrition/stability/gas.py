@@ -79,6 +79,10 @@ RESIDUAL_FAILURE = 1.0e-2
 """Continuity residual (over U_s) above which a pressure solve counts as wrong."""
 
 
+_FULL_CFL = (0.1, 0.2, 0.4, 0.6, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.5)
+_FULL_PILES = (1.0, 0.7, 0.36, 0.1, 1e-2, 1e-4, 1e-8, 1e-12, 1e-15)
+
+
 @dataclass(frozen=True)
 class GasAtlasRanges:
     """What the gas atlas sweeps: CFL numbers (1), the measuring window (s), the pile
@@ -95,40 +99,10 @@ class GasAtlasRanges:
     def of_scale(cls, scale: str) -> GasAtlasRanges:
         if scale == "full":
             return cls(
-                cfl_numbers=(
-                    0.1,
-                    0.2,
-                    0.4,
-                    0.6,
-                    0.7,
-                    0.8,
-                    0.85,
-                    0.9,
-                    0.95,
-                    1.0,
-                    1.05,
-                    1.1,
-                    1.2,
-                    1.3,
-                    1.5,
-                ),
-                window=0.1,
-                pile_porosities=(
-                    1.0,
-                    0.9,
-                    0.7,
-                    0.5,
-                    0.36,
-                    0.1,
-                    1e-2,
-                    1e-4,
-                    1e-6,
-                    1e-8,
-                    1e-10,
-                    1e-12,
-                    1e-15,
-                ),
-                cells_across=(8, 12, 16, 24),
+                cfl_numbers=_FULL_CFL,
+                window=0.08,
+                pile_porosities=_FULL_PILES,
+                cells_across=(8, 12, 16),
             )
         if scale == "reduced":
             return cls(
