@@ -102,10 +102,10 @@ class CouplingAtlasRanges:
         if scale == "full":
             held = np.unique(np.round(np.geomspace(1.0, 2.0e5, 22)).astype(int))
             return cls(
-                intervals=(1, 2, 5, 10, 20, 25, 40, 50, 80, 100, 125, 200, 250, 500),
+                intervals=(1, 2, 5, 10, 20, 40, 50, 60, 75, 100, 150, 200, 250, 300, 500),
                 n_particles=300,
-                steps=2000,
-                sample=500,
+                steps=6000,
+                sample=3000,
                 held_intervals=tuple(int(n) for n in held),
                 cycles=6,
             )

@@ -79,8 +79,8 @@ RESIDUAL_FAILURE = 1.0e-2
 """Continuity residual (over U_s) above which a pressure solve counts as wrong."""
 
 
-_FULL_CFL = (0.1, 0.2, 0.4, 0.6, 0.8, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.5)
-_FULL_PILES = (1.0, 0.7, 0.36, 0.1, 1e-2, 1e-4, 1e-8, 1e-12, 1e-15)
+_FULL_CFL = (0.1, 0.2, 0.4, 0.6, 0.7, 0.8, 0.85, 0.9, 0.95, 1.0, 1.05, 1.1, 1.2, 1.3, 1.5)
+_FULL_PILES = (1.0, 0.7, 0.5, 0.36, 0.1, 1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12, 1e-15)
 
 
 @dataclass(frozen=True)
@@ -100,7 +100,7 @@ class GasAtlasRanges:
         if scale == "full":
             return cls(
                 cfl_numbers=_FULL_CFL,
-                window=0.08,
+                window=0.1,
                 pile_porosities=_FULL_PILES,
                 cells_across=(8, 12, 16),
             )
