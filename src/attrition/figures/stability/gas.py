@@ -54,9 +54,17 @@ def _pressure_panel(ax, ds: xr.Dataset) -> None:
         ok = ds.pressure_converged.isel(cells_across=i).values.astype(bool)
         ax.plot(contrast, iterations, "o-", color=colour, label=f"{n} cells across")
         ax.plot(contrast[~ok], iterations[~ok], "x", color="k", ms=9)
+        refused = ds.pressure_guard_refuses.isel(cells_across=i).values.astype(bool)
+        ax.plot(contrast[refused], iterations[refused], "o", mfc="none", mec="tab:red", ms=11)
         residual = ds.pressure_residual.isel(cells_across=i).values
         twin.plot(contrast, np.maximum(residual, 1e-17), "s:", color=colour, ms=3, alpha=0.6)
-    ax.axhline(maxiter, color="k", ls="--", lw=1, label=f"pressure_maxiter = {maxiter:g}")
+    ax.axhline(
+        maxiter,
+        color="k",
+        ls="--",
+        lw=1,
+        label=f"pressure_maxiter = {maxiter:g} (each solve; red ring: refused)",
+    )
     ax.axvline(1.0 / 0.36, color="0.4", ls=":", lw=1)
     ax.annotate(
         "bend pile 0.36",
@@ -68,7 +76,7 @@ def _pressure_panel(ax, ds: xr.Dataset) -> None:
     )
     ax.set_xscale("log")
     ax.set_xlabel("porosity contrast 1 / eps_pile (1: uniform)")
-    ax.set_ylabel("CG iterations of the step (solid)")
+    ax.set_ylabel("CG iterations, the step's two solves together (solid)")
     twin.set_yscale("log")
     twin.set_ylabel("continuity residual / U_s (dotted)")
     failures = ds.pressure_failure_porosity.values
