@@ -64,7 +64,8 @@ def test_the_cfl_check_refuses_a_long_interval(study):
     short = atlas.coupled_run(scene, gas, 10, n_particles=20, steps=100, sample=100)
     assert not short.refused and not short.failure
     long = atlas.coupled_run(scene, gas, 200, n_particles=20, steps=200, sample=200)
-    assert long.refused
+    assert long.refused and not long.failure  # refused, then run with the check off
+    assert np.isfinite(long.diagnostics["slip_velocity"])
     assert np.isfinite(short.diagnostics["slip_velocity"])
 
 
