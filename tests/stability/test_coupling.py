@@ -90,3 +90,34 @@ def test_atlas_is_described_and_drawn(study):
             assert "units" in var.attrs and "long_name" in var.attrs, name
     assert int(ds.held_bound_stable) < float(ds.held_bound_theory) <= int(ds.held_bound_unstable)
     assert plot(ds).axes
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(2e-6, 3e-3))
+def test_the_held_drag_guard_refuses_before_the_exact_bound(study, diameter):
+    """cfd_dem.check_held_drag refuses (interval - 1) dt >= m / beta: at or before the exact
+    bound (interval - 1) dt = 2 tau_lin of the held drag, for every particle size."""
+    from types import SimpleNamespace
+
+    from attrition.conveying.cfd_dem import check_held_drag
+
+    scene, gas = study
+    times = atlas.linear_response_time(dataclasses.replace(scene, diameter=diameter), gas)
+    dt = float(scene.time_step)
+    exact = atlas.held_drag_bound(dt, times.linear)
+    rate = np.array([1.0 / times.drag])  # beta / m at the terminal slip
+    first_refused = int(np.ceil(1.0 + times.drag / dt))
+    assert first_refused <= np.ceil(exact)
+    for interval in (first_refused, first_refused + 1, max(int(np.ceil(exact)), 2)):
+        with pytest.raises(ValueError, match="held drag would be unstable"):
+            check_held_drag(
+                SimpleNamespace(interval=interval, particles=SimpleNamespace(time_step=dt)),
+                rate,
+                np.ones(1),
+            )
+    if first_refused > 2:
+        check_held_drag(
+            SimpleNamespace(interval=first_refused - 1, particles=SimpleNamespace(time_step=dt)),
+            rate,
+            np.ones(1),
+        )

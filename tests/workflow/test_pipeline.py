@@ -11,6 +11,7 @@ Two copies:
   stage added to the config runs here too, at a size CI can afford).
 """
 
+import importlib
 import json
 import shutil
 import subprocess
@@ -58,7 +59,7 @@ SETTINGS = {
     "fit": (["literature.fit"], []),
     "plot-literature": (["literature.figures"], []),
     "gas-benchmark": (["gas"], []),
-    "dem-benchmark": (["dem"], []),
+    "dem-benchmark": (["dem"], ["dem.crosscheck"]),
     "develop": (["dem.scene", "gas", "conveying.development"], ["gas.benchmark"]),
     "coupled-benchmark": (["dem.scene", "gas", "conveying.benchmark"], ["gas.benchmark"]),
     "bend": (
@@ -79,8 +80,11 @@ SETTINGS = {
         ["bend.figures", "bend.comparison_impacts", "bend.comparison_seeds"],
     ),
     "plot-sweep": (["sweep.figures"], []),
+    "stability-atlas": ([], []),  # the solver's SECTIONS (below)
+    "plot-stability": (["stability.figures"], []),
+    "crosscheck-liggghts": (["dem.scene", "dem.contact", "dem.crosscheck"], []),
 }
-VERBS_WITHOUT_SETTINGS = {"plot-model", "sweep-laws", "report-table"}
+VERBS_WITHOUT_SETTINGS = {"plot-model", "sweep-laws", "report-table", "plot-crosscheck"}
 
 
 def expected_settings(config: dict, paths: list[str], without: list[str]) -> dict:
@@ -112,7 +116,7 @@ def rules_project(tmp_path_factory):
     stand_in = bin_dir / "attrition"
     stand_in.write_text(STAND_IN.replace("{python}", sys.executable))
     stand_in.chmod(0o755)
-    for target in ("all", "sweep"):
+    for target in ("all", "sweep", "stability", "crosscheck"):
         result = snakemake(workdir, target, path=f"{bin_dir}:")
         assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return workdir
@@ -155,6 +159,9 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
     expected = expected_settings(config, paths, without)
     for arguments in calls[verb]:
         given = json.loads(arguments[arguments.index("--settings") + 1])
+        if verb == "stability-atlas":  # each atlas reads the sections its module names
+            atlas = importlib.import_module(f"attrition.stability.{arguments[1]}")
+            expected = expected_settings(config, list(atlas.SECTIONS), [])
         if verb in ("develop", "bend"):  # the gas velocity is the file's {U}
             out = Path(arguments[arguments.index("--out") + 1]).name
             U = float(out.split("_U")[1].split("_")[0])

@@ -96,16 +96,46 @@ def fresh_drag(
     gas: GasState | None,
     particles: ParticleState,
     cells: coupling.ParticleCells | None = None,
+    *,
+    check_stability: bool = False,
 ) -> np.ndarray:
     """Drag of the gas on every particle now, N, shape (N, 3); zero without gas (also after
     particles were added or changed between chunks). ``cells``: the particles' cells at their
-    present positions (:func:`attrition.gas.coupling.cell_fields`), if known."""
+    present positions (:func:`attrition.gas.coupling.cell_fields`), if known.
+    ``check_stability``: refuse a coupling interval over which this drag, held, is unstable
+    (:func:`check_held_drag`)."""
     if gas is None or scene.gas is None:
         return np.zeros_like(particles.position)
-    drag, _ = coupling.particle_drag(
+    drag, beta = coupling.particle_drag(
         scene.gas, gas, particles.position, particles.velocity, particles.radius, cells
     )
+    if check_stability:
+        check_held_drag(scene, beta, particles.mass)
     return drag
+
+
+def check_held_drag(scene: CoupledScene, beta: np.ndarray, mass: np.ndarray) -> None:
+    """Refuse a coupling interval over which the held drag is unstable.
+
+    The drag held over the ``interval`` DEM steps of velocity Verlet (each chunk opens with the
+    previous chunk's half kick) is stable exactly while (interval - 1) dt < 2 tau_lin, with
+    tau_lin = m / (beta + w dbeta/dw) the particle's linear drag response time (the stability
+    atlas, ``attrition stability-atlas coupling``, measures it to 1 %). For the Di Felice law
+    beta <= beta + w dbeta/dw <= 2 beta, so tau_lin >= m / (2 beta), and this refuses
+    (interval - 1) dt beta / m >= 1 (beta [N] kg/s, mass [N] kg): a margin of at least 1 on the
+    exact bound. For the study's 2.8 mm spheres m / beta is about 0.7 s, some 1000 gas steps;
+    it binds for particles below about 10 micrometres.
+    """
+    if scene.interval == 1 or beta.size == 0:
+        return
+    rate = float(np.max(beta / mass))
+    held = (scene.interval - 1) * scene.particles.time_step
+    if held * rate >= 1.0:
+        raise ValueError(
+            f"coupling interval {scene.interval} holds the drag for {held:.3g} s, at least the "
+            f"shortest drag response time m/beta = {1.0 / rate:.3g} s of a particle: the held "
+            "drag would be unstable; shorten gas.coupling.interval"
+        )
 
 
 def start(scene: CoupledScene, particles: ParticleState) -> CoupledState:
@@ -115,7 +145,7 @@ def start(scene: CoupledScene, particles: ParticleState) -> CoupledState:
     grid = scene.gas.grid
     porosity = coupling.porosity_field(grid, particles.position, particles.radius)
     gas = init_gas(scene.gas, porosity)
-    return CoupledState(particles, gas, fresh_drag(scene, gas, particles))
+    return CoupledState(particles, gas, fresh_drag(scene, gas, particles, check_stability=True))
 
 
 def advance(
@@ -135,7 +165,8 @@ def advance(
     ``timers`` (benchmarks only) accumulates wall seconds under ``particles``, ``gas`` and
     ``coupling``. ``parallel`` runs the DEM's per-particle pass on Numba's threads where that
     pays (:func:`threaded`). ``check_stability=False`` skips the gas step's CFL/viscous check
-    (:func:`attrition.gas.gas_step`; only for the stability atlas).
+    (:func:`attrition.gas.gas_step`) and the held drag's (:func:`check_held_drag`); only for
+    the stability atlas.
     """
     clock = _Clock(timers)
     parallel = threaded(state.particles.n_particles, parallel)
@@ -181,7 +212,7 @@ def advance(
             check_stability=check_stability,
         )
         clock.lap("gas")
-        drag = fresh_drag(scene, gas, particles, cells)
+        drag = fresh_drag(scene, gas, particles, cells, check_stability=check_stability)
         clock.lap("coupling")
     return CoupledState(particles, gas, drag, info)
 
