@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from attrition import fitting
-from attrition.model import attrited_fraction, first_order
+from attrition.model import PLATEAU, attrited_fraction, first_order
 
 SPANS = (1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0)  # D * t_max
 
@@ -66,8 +66,20 @@ def test_noise_free_D_to_1e8(span):
 def test_noise_free_D_to_1e8_for_any_D_and_span(log10_D, log10_span, n):
     D = 10.0**log10_D
     t, w = curve(D, 10.0**log10_span, n)
+    # a curve whose every point after t = 0 is at the plateau (to machine precision) has no D
+    assume(((w > 0) & (w < PLATEAU * (1 - 1e-12))).any())
     fit = fitting.fit_curve(t, w, model="diffusion")
     assert fit.values["D"] == pytest.approx(D, rel=1e-8)
+
+
+def test_a_curve_all_at_the_plateau_gives_an_open_interval_not_a_point():
+    """Every point after t = 0 at the plateau: D has no curvature there (main gave a zero-width
+    'covariance' interval at an arbitrary D); the profile's upper end reaches its bound."""
+    t = np.array([0.0, 5.0, 10.0])
+    fit = fitting.fit_curve(t, attrited_fraction(t, 1.0), model="diffusion")
+    assert fit.ci_method["D"] == "profile, reaches bound"
+    assert fit.ci_lower["D"] < 1.0 < fit.ci_upper["D"]
+    assert fit.ci_upper["D"] >= 1e4 / 5.0
 
 
 def test_analytic_jacobian_matches_finite_differences():

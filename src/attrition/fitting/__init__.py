@@ -2,7 +2,9 @@
 
 :mod:`~attrition.fitting.names` names the models and their parameters,
 :mod:`~attrition.fitting.models` holds the lmfit models, :mod:`~attrition.fitting.fit` one fit
-(:func:`fit_curve`) and a series' fits (:func:`fit_series`), :mod:`~attrition.fitting.dataset`
+(:func:`fit_curve`) and a series' fits (:func:`fit_series`), :mod:`~attrition.fitting.intervals`
+the profile-likelihood interval, the sandwich standard error and the outlier test that the fits
+share, :mod:`~attrition.fitting.dataset`
 the one builder of the fit variables (:func:`fit_variables`) and the literature fit file
 (:func:`fits_dataset`).
 
@@ -22,6 +24,7 @@ from attrition.fitting.names import (
     MODEL_PARAMETERS,
     PARAMETER_UNITS,
     PARAMETERS,
+    ROBUST,
 )
 
 _LAZY: Final = {
@@ -45,6 +48,7 @@ __all__ = [
     "MODEL_PARAMETERS",
     "PARAMETERS",
     "PARAMETER_UNITS",
+    "ROBUST",
     "DiffusionModel",
     "FirstOrderModel",
     "FitResult",

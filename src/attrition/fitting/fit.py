@@ -11,10 +11,30 @@ Every fit reports best values, standard errors, a confidence interval (95 % by d
 chi-square, reduced chi-square, AIC, BIC, the best-fit curve and residuals. Intervals come from
 the covariance matrix (Student t quantile; for D, symmetric in log10 D) unless the curvature is
 poor, that is the covariance interval is wider than ``profile_threshold`` of the value or the
-covariance is missing, in which case lmfit's profile-likelihood ``conf_interval`` is used; the
-method used is stored with every interval. With measurement uncertainties ``sigma`` the weights
-are 1/sigma and the errors are taken as given (``scale_covar=False``: the reduced chi-square then
-tests them); without, the errors are scaled by the reduced chi-square.
+covariance is missing, in which case the profile likelihood gives it. The method used is stored
+with every interval (``ci_method``):
+
+``covariance``
+    the model-based covariance (errors of one size, scaled by the reduced chi-square);
+``covariance, sandwich (HC3)``
+    one-parameter fits without ``sigma`` (Eq. 3, the short-time law) take the larger of the
+    model-based and the HC3 sandwich standard error
+    (:func:`attrition.fitting.intervals.sandwich_stderr`): with errors proportional to W' the
+    model-based interval alone covers the true D in 73-83 % of series, not 95 % (the fits atlas);
+``profile`` (``, sandwich-scaled``) (``, reaches bound``)
+    one-parameter fits: :func:`attrition.fitting.intervals.profile_interval` (the F test of
+    chi-square, scaled by the sandwich-to-model variance ratio where that exceeds 1), over the
+    D t scales the times resolve; fits of two parameters or more: lmfit's ``conf_interval``;
+``covariance (profile failed)``, ``unavailable``
+    lmfit's profile could not be found (two parameters or more).
+
+With measurement uncertainties ``sigma`` the weights are 1/sigma and the errors are taken as
+given (``scale_covar=False``: the reduced chi-square then tests them, and no sandwich is used);
+without, the errors are scaled by the reduced chi-square.
+
+``robust="outlier-test"`` fits by least squares, tests the point of the largest studentized
+residual (Bonferroni, :func:`attrition.fitting.intervals.outlier`) and, where the test names
+it, fits again without it: the point is named in the warnings and in ``FitResult.outliers``.
 
 A fit that does not converge is stored with ``converged = 0``, NaN values and lmfit's message,
 never as numbers. A series with fewer points than parameters + 1 is refused.
@@ -35,8 +55,9 @@ import xarray as xr
 from numpy.typing import ArrayLike, NDArray
 from scipy import stats
 
+from attrition.fitting import intervals
 from attrition.fitting.models import LN10, LOG10_D_LIMIT, diffusivity, make_model
-from attrition.fitting.names import LOG10_PARAMETERS, MODEL_PARAMETERS
+from attrition.fitting.names import LOG10_PARAMETERS, MODEL_PARAMETERS, ROBUST
 from attrition.model import PLATEAU
 
 __all__ = ["FitResult", "fit_curve", "fit_rise", "fit_series", "rise_end"]
@@ -70,6 +91,7 @@ class FitResult:
     residual: NDArray[np.float64]
     seconds: float
     warnings: list[str] = field(default_factory=list)
+    outliers: list[int] = field(default_factory=list)
 
 
 def _checked(t: ArrayLike, y: ArrayLike, sigma: ArrayLike | None, source: str):
@@ -123,7 +145,8 @@ def _failed(model: str, message: str, n_points: int, *, nfev: int = 0, seconds: 
 
 
 def _profile_interval(result: lmfit.model.ModelResult, name: str, level: float):
-    """lmfit's profile-likelihood interval for ``name`` as (low, high, method), or None.
+    """lmfit's profile-likelihood interval for ``name`` as (low, high, method), or None (fits
+    of two parameters or more: lmfit refuses one).
 
     A side on which the profile reaches a bound of the parameter before the level is met ends
     at that bound (method 'profile, reaches bound'); a side with no bound may be infinite.
@@ -154,38 +177,81 @@ def _failure_message(result: lmfit.model.ModelResult) -> str:
     return f"did not converge: {result.message}" + (f" ({detail})" if detail else "")
 
 
-def fit_curve(
-    t: ArrayLike,
-    fraction: ArrayLike,
-    *,
-    model: str,
-    sigma: ArrayLike | None = None,
-    confidence: float = 0.95,
-    profile_threshold: float = 0.25,
-    max_nfev: int | None = None,
-    source: str = "<data>",
-    too_few: str = "raise",
-) -> FitResult:
-    """Fit ``model`` to one curve W'(t) (t in s). See the module docstring for what is reported.
+def _jacobian(lm: lmfit.Model, result: lmfit.model.ModelResult, x: NDArray[np.float64],
+              weights: NDArray[np.float64] | None) -> NDArray[np.float64]:  # fmt: skip
+    """d(weighted model)/d(varying lmfit parameters) at the fit, shape (n, p): the model's
+    analytic Jacobian where it has one, else central differences."""
+    if hasattr(lm, "jacobian"):
+        return -lm.jacobian(result.params, result.data, weights, t=x)
+    names = [name for name, par in result.params.items() if par.vary]
+    columns = []
+    for name in names:
+        value = result.params[name].value
+        h = 1e-6 * max(1.0, abs(value))
+        params = result.params.copy()
+        params[name].set(value=value + h, min=-np.inf, max=np.inf)
+        up = lm.eval(params, t=x)
+        params[name].set(value=value - h)
+        down = lm.eval(params, t=x)
+        columns.append((up - down) / (2.0 * h))
+    jacobian = np.column_stack(columns)
+    return jacobian if weights is None else jacobian * weights[:, np.newaxis]
 
-    ``max_nfev`` caps the model evaluations (lmfit's default when None); a fit that reaches it
-    has not converged. A series with fewer points than the model's parameters + 1 raises
-    ValueError, or with ``too_few="fail"`` gives a failed fit saying so (a simulated run that
-    stopped early: a result, not bad input).
-    """
-    x, data, s = _checked(t, fraction, sigma, source)
-    lm = make_model(model)
+
+def _one_parameter_interval(
+    lm: lmfit.Model, result: lmfit.model.ModelResult, x: NDArray[np.float64],
+    weights: NDArray[np.float64] | None, *, confidence: float, profile_threshold: float,
+    quantile: float, sandwich: bool,
+) -> tuple[float, float, float, str]:  # fmt: skip
+    """(standard error, low, high, method) of the one parameter of a fit, a log10 D, in log10 D.
+
+    The covariance interval is symmetric in log10 D with the larger of the model-based standard
+    error and, with ``sandwich`` (an unweighted fit), the HC3 one; where that interval is wider
+    than ``profile_threshold`` of D, or missing, it is the profile likelihood of
+    :func:`attrition.fitting.intervals.profile_interval`, scaled by the ratio of the two
+    variances where the HC3 one is the larger, over the D t scales the times resolve (1e-7 at
+    the last time to 1e4 at the first, widened to hold the fit)."""
+    ((name, par),) = ((n, p) for n, p in result.params.items() if p.vary)
+    best = float(par.value)
+    model_se = par.stderr if par.stderr is not None and np.isfinite(par.stderr) else math.nan
+    if not result.errorbars or not model_se > 0:
+        model_se = math.nan  # no curvature where it was fitted (every point at the plateau)
+    robust_se = math.nan
+    if sandwich:
+        residual = result.data - result.best_fit
+        robust_se = float(intervals.sandwich_stderr(residual, _jacobian(lm, result, x, None))[0])
+    se, method = model_se, "covariance"
+    if np.isfinite(robust_se) and not robust_se <= model_se:
+        se, method = robust_se, "covariance, sandwich (HC3)"
+    low, high = best - quantile * se, best + quantile * se
+    D = diffusivity(best)
+    half_width = (diffusivity(high) - diffusivity(low)) / 2.0
+    if np.isfinite(half_width) and half_width <= profile_threshold * D:
+        return se, low, high, method
+    positive = x[x > 0]
+    bounds = (min(math.log10(1e-7 / positive.max()), best - 1.0),
+              max(math.log10(1e4 / positive.min()), best + 1.0))  # fmt: skip
+    w = 1.0 if weights is None else weights
+    inflation = (robust_se / model_se) ** 2 if method != "covariance" and model_se > 0 else 1.0
+
+    def chisqr_of(value: float) -> float:
+        return float(np.sum(((result.data - lm.func(x, **{name: value})) * w) ** 2))
+
+    step = quantile * se if np.isfinite(se) and se > 0 else 0.01
+    low, high, method = intervals.profile_interval(
+        chisqr_of, best, float(result.chisqr), x.size, confidence, bounds, step,
+        inflation=inflation,
+    )  # fmt: skip
+    return se, low, high, method
+
+
+def _least_squares(
+    lm: lmfit.Model, model: str, x: NDArray[np.float64], data: NDArray[np.float64],
+    s: NDArray[np.float64] | None, *, confidence: float, profile_threshold: float,
+    max_nfev: int | None, notes: list[str],
+) -> tuple[FitResult, lmfit.model.ModelResult]:  # fmt: skip
+    """One least-squares fit of ``lm`` to every point given, and lmfit's result."""
     n_parameters = len(lm.param_names)
-    if x.size < n_parameters + 1:
-        message = (
-            f"{source}: {x.size} point(s) are too few for the {model} model, which has "
-            f"{n_parameters} parameter(s) and needs at least {n_parameters + 1} points"
-        )
-        if too_few == "fail":
-            return _failed(model, message, x.size)
-        raise ValueError(message)
-    if not 0 < confidence < 1:
-        raise ValueError(f"confidence must lie in (0, 1), got {confidence!r}")
     weights = None if s is None else 1.0 / s
     fit_kws: dict[str, Any] = {"xtol": 1e-12, "ftol": 1e-12}
     if hasattr(lm, "jacobian"):
@@ -202,12 +268,6 @@ def fit_curve(
         max_nfev=max_nfev,
         fit_kws=fit_kws,
     )
-    notes: list[str] = []
-    if model == "diffusion" and (data > PLATEAU).any():
-        notes.append(
-            f"{np.count_nonzero(data > PLATEAU)} of {data.size} fractions exceed the plateau "
-            f"1/2 of Eq. 3 (largest {data.max():.3g}): Eq. 3 cannot describe them"
-        )
     converged = bool(result.success) and all(
         np.isfinite(p.value) for p in result.params.values() if p.vary
     )
@@ -221,14 +281,9 @@ def fit_curve(
                 f"(the data do not constrain the {model} model: all zero, or all at the plateau)"
             )
     if not converged:
-        return _failed(
-            model,
-            message,
-            data.size,
-            nfev=int(result.nfev),
-            seconds=_time.perf_counter() - start,
-            notes=notes,
-        )
+        failed = _failed(model, message, data.size, nfev=int(result.nfev),
+                         seconds=_time.perf_counter() - start, notes=notes)  # fmt: skip
+        return failed, result
 
     dof = max(x.size - n_parameters, 1)
     quantile = float(stats.t.ppf(0.5 + confidence / 2.0, dof))
@@ -236,7 +291,14 @@ def fit_curve(
     for name, par in result.params.items():
         out, value = _external(name, par.value)
         se = par.stderr if par.stderr is not None and np.isfinite(par.stderr) else math.nan
-        if name in LOG10_PARAMETERS:
+        if n_parameters == 1:
+            se, lo, hi, method[out] = _one_parameter_interval(
+                lm, result, x, weights, confidence=confidence,
+                profile_threshold=profile_threshold, quantile=quantile, sandwich=s is None,
+            )  # fmt: skip
+            lo, hi = diffusivity(lo), diffusivity(hi)
+            stderr[out] = LN10 * value * se
+        elif name in LOG10_PARAMETERS:
             # interval symmetric in log10 D, mapped to D; standard error by the delta method
             stderr[out] = LN10 * value * se
             lo, hi = (
@@ -249,8 +311,9 @@ def fit_curve(
         values[out] = value
         width = (hi - lo) / 2.0
         poor = not np.isfinite(width) or (value != 0 and width > profile_threshold * abs(value))
-        method[out] = "covariance"
-        if poor:
+        if n_parameters > 1:
+            method[out] = "covariance"
+        if poor and n_parameters > 1:
             profiled = _profile_interval(result, name, confidence)
             if profiled is not None:
                 lo, hi = (_external(name, v)[1] for v in profiled[:2])
@@ -266,7 +329,7 @@ def fit_curve(
             notes.append(f"{out} is at its upper bound {par.max:g}")
     if not result.errorbars:
         notes.append("the covariance matrix could not be estimated")
-    return FitResult(
+    fit = FitResult(
         model=model,
         converged=True,
         message=str(result.message),
@@ -285,6 +348,82 @@ def fit_curve(
         seconds=_time.perf_counter() - start,
         warnings=notes,
     )
+    return fit, result
+
+
+def fit_curve(
+    t: ArrayLike,
+    fraction: ArrayLike,
+    *,
+    model: str,
+    sigma: ArrayLike | None = None,
+    confidence: float = 0.95,
+    profile_threshold: float = 0.25,
+    robust: str = "none",
+    max_nfev: int | None = None,
+    source: str = "<data>",
+    too_few: str = "raise",
+) -> FitResult:
+    """Fit ``model`` to one curve W'(t) (t in s). See the module docstring for what is reported.
+
+    ``robust`` is "none" (least squares over every point) or "outlier-test" (least squares, then
+    the Bonferroni test of :func:`attrition.fitting.intervals.outlier` on the studentized
+    residuals; a point it names is left out, the fit redone without it, and the point named in
+    the warnings and in ``outliers``; at most one point, and only where the rest still has
+    parameters + 2 points). ``max_nfev`` caps the model evaluations (lmfit's default when None);
+    a fit that reaches it has not converged. A series with fewer points than the model's
+    parameters + 1 raises ValueError, or with ``too_few="fail"`` gives a failed fit saying so
+    (a simulated run that stopped early: a result, not bad input).
+    """
+    x, data, s = _checked(t, fraction, sigma, source)
+    if robust not in ROBUST:
+        raise ValueError(f"robust must be one of {', '.join(ROBUST)}, got {robust!r}")
+    lm = make_model(model)
+    n_parameters = len(lm.param_names)
+    if x.size < n_parameters + 1:
+        message = (
+            f"{source}: {x.size} point(s) are too few for the {model} model, which has "
+            f"{n_parameters} parameter(s) and needs at least {n_parameters + 1} points"
+        )
+        if too_few == "fail":
+            return _failed(model, message, x.size)
+        raise ValueError(message)
+    if not 0 < confidence < 1:
+        raise ValueError(f"confidence must lie in (0, 1), got {confidence!r}")
+    notes: list[str] = []
+    if model == "diffusion" and (data > PLATEAU).any():
+        notes.append(
+            f"{np.count_nonzero(data > PLATEAU)} of {data.size} fractions exceed the plateau "
+            f"1/2 of Eq. 3 (largest {data.max():.3g}): Eq. 3 cannot describe them"
+        )
+    options = {"confidence": confidence, "profile_threshold": profile_threshold,
+               "max_nfev": max_nfev}  # fmt: skip
+    fit, result = _least_squares(lm, model, x, data, s, notes=notes, **options)
+    if robust == "none" or not fit.converged or x.size < n_parameters + 3:
+        return fit
+    weights = None if s is None else 1.0 / s
+    residual = (data - result.best_fit) * (1.0 if weights is None else weights)
+    found = intervals.outlier(residual, _jacobian(lm, result, x, weights))
+    if found is None:
+        return fit
+    index, p_value = found
+    keep = np.arange(x.size) != index
+    note = (
+        f"point {index} (t = {x[index]:.4g} s, W' = {data[index]:.4g}) left out as an outlier "
+        f"(Bonferroni p = {p_value:.2g} < {intervals.OUTLIER_LEVEL:g} for its studentized "
+        f"residual, {data[index] - result.best_fit[index]:+.3g} from the fit to every point)"
+    )
+    refit, again = _least_squares(lm, model, x[keep], data[keep], None if s is None else s[keep],
+                                  notes=[*notes, note], **options)  # fmt: skip
+    refit.seconds += fit.seconds
+    refit.nfev += fit.nfev
+    refit.outliers = [index]
+    if refit.converged:
+        refit.best_fit = np.asarray(again.eval(t=x), dtype=float)
+        refit.residual = data - refit.best_fit
+    else:
+        refit.best_fit = refit.residual = np.full(x.size, math.nan)
+    return refit
 
 
 def rise_end(t: ArrayLike, fraction: ArrayLike, level: float) -> float:

@@ -55,13 +55,15 @@ LN10: Final = math.log(10.0)
 LOG10_D_LIMIT: Final = 300.0  # keeps 10**log10_D finite while the optimiser explores
 
 
-def diffusivity(log10_D: float) -> float:
-    """D (1/s) of ``log10_D``, clipped to +-LOG10_D_LIMIT decades so that it stays finite."""
-    return 10.0 ** float(np.clip(log10_D, -LOG10_D_LIMIT, LOG10_D_LIMIT))
+def diffusivity(log10_D: ArrayLike) -> float | NDArray[np.float64]:
+    """D (1/s) of ``log10_D`` (a number, or an array of them), clipped to +-LOG10_D_LIMIT
+    decades so that it stays finite."""
+    clipped = np.clip(np.asarray(log10_D, dtype=float), -LOG10_D_LIMIT, LOG10_D_LIMIT)
+    return float(10.0**clipped) if clipped.ndim == 0 else 10.0**clipped
 
 
-def diffusion_of_log10_D(t: ArrayLike, log10_D: float) -> NDArray[np.float64]:
-    """Eq. 3 as a function of log10(D / (1/s)); t in s."""
+def diffusion_of_log10_D(t: ArrayLike, log10_D: ArrayLike) -> NDArray[np.float64]:
+    """Eq. 3 as a function of log10(D / (1/s)); t in s (both broadcast)."""
     return np.asarray(attrited_fraction(t, diffusivity(log10_D)), dtype=float)
 
 
@@ -88,7 +90,9 @@ def _log10_D_grid(model: lmfit.Model, y, x, name: str, **fixed: float) -> float:
     low = math.log10(1e-6 / positive_t.max())
     high = math.log10(1e2 / positive_t.min())
     grid = np.linspace(low, high, 121)
-    cost = [np.sum((model.func(x, **{name: g}, **fixed) - y) ** 2) for g in grid]
+    # every grid value at once: model.func broadcasts (grid, 1) against (n,)
+    curves = model.func(x, **{name: grid[:, np.newaxis]}, **fixed)
+    cost = np.sum((curves - y) ** 2, axis=1)
     return float(grid[int(np.argmin(cost))])
 
 

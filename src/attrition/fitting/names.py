@@ -15,6 +15,7 @@ __all__ = [
     "MODEL_PARAMETERS",
     "PARAMETERS",
     "PARAMETER_UNITS",
+    "ROBUST",
 ]
 
 #: the models a fit list may hold (``short-time`` is fitted over the rise only, by
@@ -46,3 +47,6 @@ MODEL_EQUATIONS: Final = {
 }
 #: lmfit parameter fitted in log10 -> the parameter reported
 LOG10_PARAMETERS: Final = {"log10_D": "D", "log10_D_free": "D_free"}
+#: the ``robust`` options of a fit: least squares over every point, or least squares after a
+#: Bonferroni outlier test on the studentized residuals (:func:`attrition.fitting.fit_curve`)
+ROBUST: Final = ("none", "outlier-test")

@@ -11,8 +11,9 @@ or ``(measured - model) / measured`` (``weighting="relative"``: errors proportio
 multiplicative error gives; points measured as 0 after t = 0 are then left out and counted).
 As in :mod:`attrition.fitting.fit`, D is reported with its standard error (delta method from
 log10 D) and a confidence interval symmetric in log10 D (Student t quantile, from the
-covariance), or lmfit's profile-likelihood interval where the covariance
-interval is wider than ``profile_threshold`` of D or missing (a one-parameter profile: chi-square
+covariance), or the profile-likelihood interval where the covariance
+interval is wider than ``profile_threshold`` of D or missing (the one-parameter profile of
+:func:`attrition.fitting.intervals.profile_interval`, shared with the fits of W'(t): chi-square
 against its minimum by lmfit's F test); the method is stored.
 
 :func:`fit_size_distributions` gives a :class:`PsdFit`; :func:`psd_dataset` the Dataset that
@@ -25,7 +26,6 @@ from __future__ import annotations
 import math
 import time as _time
 import warnings
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Final
 
@@ -33,8 +33,9 @@ import lmfit
 import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
-from scipy import optimize, stats
+from scipy import stats
 
+from attrition.fitting.intervals import profile_interval
 from attrition.io.netcdf import variable
 from attrition.literature.psd import SizeDistributions
 from attrition.model import initial_profile
@@ -91,41 +92,6 @@ def _log10_D_range(data: SizeDistributions, low_tau: float, high_tau: float) -> 
     """log10 D from D t_max = ``low_tau`` to D t_min = ``high_tau`` (t > 0 times)."""
     later = data.time[1:]
     return math.log10(low_tau / later.max()), math.log10(high_tau / later.min())
-
-
-def _profile_interval(
-    chisqr_of: Callable[[float], float],
-    best: float,
-    best_chisqr: float,
-    n_points: int,
-    confidence: float,
-    bounds: tuple[float, float],
-    step: float,
-) -> tuple[float, float, str]:
-    """The profile-likelihood interval of D for a one-parameter fit (lmfit's ``conf_interval``
-    needs two): the log10 D each side of ``best`` where the F test of chi-square against
-    ``best_chisqr`` (1 and n - 1 degrees of freedom, as lmfit's ``f_compare``) reaches
-    ``confidence``, bracketed by steps from ``step`` (log10 D) doubling outwards. A side that
-    reaches a bound first ends there ('profile, reaches bound')."""
-    dof = max(n_points - 1, 1)
-    level = best_chisqr * (1.0 + float(stats.f.ppf(confidence, 1, dof)) / dof)
-    ends, method = [], "profile"
-    for bound in bounds:
-        width = step
-        while True:
-            edge = best + math.copysign(width, bound - best)
-            if (edge - bound) * (bound - best) >= 0:  # at or past the bound
-                edge = bound
-            if chisqr_of(edge) >= level:
-                ends.append(optimize.brentq(lambda v: chisqr_of(v) - level, best, edge,
-                                            xtol=1e-10))  # fmt: skip
-                break
-            if edge == bound:
-                ends.append(bound)
-                method = "profile, reaches bound"
-                break
-            width *= 2.0
-    return 10.0 ** min(ends), 10.0 ** max(ends), method
 
 
 def fit_size_distributions(
@@ -196,11 +162,12 @@ def fit_size_distributions(
     lower, upper = 10.0 ** (par.value - quantile * se), 10.0 ** (par.value + quantile * se)
     method = "covariance"
     if not np.isfinite(se) or (upper - lower) / 2 > profile_threshold * D:
-        lower, upper, method = _profile_interval(
+        lower, upper, method = profile_interval(
             lambda log10_D: float(np.sum(residual_of(log10_D) ** 2)),
             par.value, float(result.chisqr), observed.size, confidence, (low, high),
             quantile * se if np.isfinite(se) and se > 0 else 0.01,
         )  # fmt: skip
+        lower, upper = 10.0**lower, 10.0**upper
     fitted = _model(data, D)
     residuals = np.where(measured, data.fraction - fitted, math.nan)  # unweighted, in W
     return PsdFit(
