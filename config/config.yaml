@@ -40,6 +40,7 @@ literature:
     models: [diffusion, gwyn, first-order]
     confidence: 0.95
     profile_threshold: 0.25
+    robust: none
   figures:
     dpi: 150
 
@@ -152,6 +153,7 @@ bend:
     models: [diffusion, gwyn, first-order, free-plateau]
     confidence: 0.95
     profile_threshold: 0.25
+    robust: none
     rise_fraction: 0.9
     short_time_fraction: 0.5
     sieve_size: 0.5

@@ -134,7 +134,7 @@ properties:
         description: The least-squares fits (attrition.fitting).
         type: object
         additionalProperties: false
-        required: [models, confidence, profile_threshold]
+        required: [models, confidence, profile_threshold, robust]
         properties:
           models:
             description: Models fitted to every series.
@@ -150,9 +150,18 @@ properties:
           profile_threshold:
             description: >-
               Relative half-width of the covariance interval above which the curvature counts
-              as poor and lmfit's profile-likelihood conf_interval gives the interval instead.
+              as poor and the profile likelihood gives the interval instead (one-parameter fits:
+              attrition.fitting.intervals.profile_interval; others: lmfit's conf_interval).
             type: number
             exclusiveMinimum: 0
+          robust:
+            description: >-
+              none: least squares over every point (the default). outlier-test: least squares,
+              then a Bonferroni test (level 0.01) of the largest externally studentized residual;
+              a point it names is left out, the fit redone without it and the point named in
+              the fit's warning (at most one point per fit).
+            type: string
+            enum: [none, outlier-test]
       figures:
         description: Figures 1, 2 and the Gwyn comparison.
         type: object
@@ -813,8 +822,8 @@ properties:
           Fits of W'(t) of every bend run (attrition.fitting, as for the literature series).
         type: object
         additionalProperties: false
-        required: [models, confidence, profile_threshold, rise_fraction, short_time_fraction,
-                   sieve_size, snapshot_times]
+        required: [models, confidence, profile_threshold, robust, rise_fraction,
+                   short_time_fraction, sieve_size, snapshot_times]
         properties:
           models:
             description: >-
@@ -870,6 +879,14 @@ properties:
               interval is used instead.
             type: number
             exclusiveMinimum: 0
+          robust:
+            description: >-
+              none: least squares over every point (the default). outlier-test: least squares,
+              then a Bonferroni test (level 0.01) of the largest externally studentized residual;
+              a point it names is left out, the fit redone without it and the point named in
+              the fit's warning (at most one point per fit).
+            type: string
+            enum: [none, outlier-test]
       figures:
         description: Figures of the bend stage (Fig. 3 and the collapse beside the literature).
         type: object

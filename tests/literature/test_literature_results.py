@@ -179,7 +179,9 @@ def test_cli_digitise_then_fit_then_plot_as_the_rules_call_them(tmp_path, drawn_
     assert digitised.attrs["kind"] == "reported_curve"
     assert digitised.sizes["point"] == 20
     fits = tmp_path / "fits.nc"
-    fit = settings(fit={"models": ["gwyn"], "confidence": 0.9, "profile_threshold": 0.25})
+    fit = settings(
+        fit={"models": ["gwyn"], "confidence": 0.9, "profile_threshold": 0.25, "robust": "none"}
+    )
     assert cli.main(["fit", str(series), "--settings", fit, "--out", str(fits)]) == 0
     fitted = read_dataset(fits)
     assert fitted.model.values.tolist() == ["gwyn"]  # the settings decide, not a default
@@ -201,7 +203,9 @@ def test_cli_options_given_by_hand_override_the_settings(tmp_path):
     assert cli.main([*arguments, "--out", str(series)]) == 0
     assert read_dataset(series).sizes["point"] == 12
     fits = tmp_path / "fits.nc"
-    fit = settings(fit={"models": ["gwyn"], "confidence": 0.9, "profile_threshold": 0.25})
+    fit = settings(
+        fit={"models": ["gwyn"], "confidence": 0.9, "profile_threshold": 0.25, "robust": "none"}
+    )
     arguments = ["fit", str(series), "--settings", fit, "--model", "diffusion", "--out", str(fits)]
     assert cli.main(arguments) == 0
     fitted = read_dataset(fits)

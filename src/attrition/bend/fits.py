@@ -131,6 +131,7 @@ def fit_options(settings: BendFitSettings) -> dict:
         "models": tuple(settings.models),
         "confidence": settings.confidence,
         "profile_threshold": settings.profile_threshold,
+        "robust": settings.robust,
         "rise_fraction": settings.rise_fraction,
         "short_time_fraction": settings.short_time_fraction,
         "sieve_size": settings.sieve_size,
@@ -144,6 +145,7 @@ def fit_bend_runs(
     models: tuple[str, ...] = ("diffusion", "gwyn"),
     confidence: float = 0.95,
     profile_threshold: float = 0.25,
+    robust: str = "none",
     rise_fraction: float = 0.9,
     short_time_fraction: float = 0.5,
     sieve_size: float = 0.5,
@@ -179,12 +181,17 @@ def fit_bend_runs(
         name: {part: np.full(n_run, np.nan) for part in _ESTIMATE_PARTS} for name in ESTIMATORS
     }
     messages = {name: np.empty(n_run, dtype=object) for name in ESTIMATORS}
+    ci_methods = {name: np.empty(n_run, dtype=object) for name in ESTIMATORS}
     fits = []
     for i, run in enumerate(runs):
         for k, v in _run_scalars(run).items():
             scalars[k][i] = v
         source = f"bend e = {e[i]}, seed {seed[i]}{variant[i]}"
-        options = {"confidence": confidence, "profile_threshold": profile_threshold}
+        options = {
+            "confidence": confidence,
+            "profile_threshold": profile_threshold,
+            "robust": robust,
+        }
         t, y = run.time.values, run.attrited_fraction.values
         fits.append(
             [fit_curve(t, y, model=m, source=source, too_few="fail", **options) for m in models]
@@ -198,6 +205,7 @@ def fit_bend_runs(
             parts["ci_upper"][i] = fit.ci_upper["D"]
             parts["window_end"][i] = end
             messages[name][i] = fit.message
+            ci_methods[name][i] = fit.ci_method["D"]
     table = fit_variables(
         fits,
         entry="run",
@@ -252,7 +260,8 @@ def fit_bend_runs(
     time = padded([r.time.values for r in runs], n_time)
     observed = padded([r.attrited_fraction.values for r in runs], n_time)
     data = {
-        **{k: table[k] for k in ("value", "stderr", "ci_lower", "ci_upper", "converged")},
+        **{k: table[k] for k in ("value", "stderr", "ci_lower", "ci_upper", "ci_method")},
+        "converged": table["converged"],
         **{k: table[k] for k in ("message", "redchi")},
         "time": variable(("run", "point"), time, "s", "time since the wall"),
         "observed": variable(
@@ -280,6 +289,9 @@ def fit_bend_runs(
         data[f"{name}_window_end"] = variable(
             "run", parts["window_end"], "s", f"end of the window of {name} (NaN: W' never rises)"
         )
+        data[f"{name}_ci_method"] = text_variable(
+            "run", ci_methods[name], f"how the confidence interval of {name} was found"
+        )
         data[f"{name}_message"] = text_variable(
             "run", messages[name], f"fit message of {name} (why it failed, if it did)"
         )
@@ -293,7 +305,11 @@ def fit_bend_runs(
         normal=[(e == r) & (variant == "") for r in restitutions],
         sieve_size=sieve_size,
         snapshot_times=snapshot_times,
-        options={"confidence": confidence, "profile_threshold": profile_threshold},
+        options={
+            "confidence": confidence,
+            "profile_threshold": profile_threshold,
+            "robust": robust,
+        },
         rise_fraction=rise_fraction,
     )
     data.update(by_reading)

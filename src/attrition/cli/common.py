@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 import xarray as xr
 
+from attrition.fitting.names import ROBUST
 from attrition.io.netcdf import read_dataset
 from attrition.io.settings import (
     FigureSettings,
@@ -123,8 +124,9 @@ def add_fit_options(
     parser: argparse.ArgumentParser, *, models: Sequence[str], section: str, help: str
 ) -> None:
     """The configuration source (:func:`add_config_source`) of a fitting verb, whose fit options
-    sit at ``section`` (``literature.fit``, ``bend.fit``), and ``--model``, ``--confidence`` and
-    ``--profile-threshold`` to override them by hand (:func:`fit_settings_from_args`)."""
+    sit at ``section`` (``literature.fit``, ``bend.fit``), and ``--model``, ``--confidence``,
+    ``--profile-threshold`` and ``--robust`` to override them by hand
+    (:func:`fit_settings_from_args`)."""
     add_config_source(parser, section)
     parser.add_argument(
         "--model",
@@ -140,20 +142,28 @@ def add_fit_options(
         "--profile-threshold",
         type=float,
         default=None,
-        help="relative half-width of the covariance interval above which lmfit's "
-        f"profile-likelihood conf_interval is used instead (default: {section})",
+        help="relative half-width of the covariance interval above which the "
+        f"profile-likelihood interval is used instead (default: {section})",
+    )
+    parser.add_argument(
+        "--robust",
+        choices=list(ROBUST),
+        default=None,
+        help="none: least squares over every point; outlier-test: leave out the point a "
+        f"Bonferroni test of the studentized residuals names (default: {section})",
     )
 
 
 def fit_settings_from_args(args: argparse.Namespace, section: str, cls: type[T] = FitSettings) -> T:
     """The fit options (``cls``: :class:`FitSettings` or the bend's
     :class:`BendFitSettings`) at ``section`` of the configuration source, with those given by
-    hand in their place (when all three are given to a :class:`FitSettings`, no configuration
+    hand in their place (when all four are given to a :class:`FitSettings`, no configuration
     is read)."""
     given = {
         "models": tuple(args.model) if args.model is not None else None,
         "confidence": args.confidence,
         "profile_threshold": args.profile_threshold,
+        "robust": args.robust,
     }
     if cls is FitSettings and all(value is not None for value in given.values()):
         return FitSettings(**given)

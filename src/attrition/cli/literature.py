@@ -13,7 +13,8 @@ Each takes its part of the configuration as ``--settings JSON`` (as the rules pa
 ``attrition fit <csv or nc> ... --settings '{"literature": {"fit": {...}}}' [--out fits.nc]``
     fits each input (a series file from ``digitise``, or a user's own CSV with columns
     ``time,attrited_fraction[,sigma]``), prints a table and writes one netCDF of every fit.
-    ``--model``, ``--confidence`` and ``--profile-threshold`` override ``literature.fit`` by hand.
+    ``--model``, ``--confidence``, ``--profile-threshold`` and ``--robust`` override
+    ``literature.fit`` by hand.
 ``attrition plot-literature fig1|fig2|gwyn-comparison <fits.nc> --settings '{"literature":
 {"figures": {"dpi": 150}}}' --out <png>``
 """
@@ -158,7 +159,11 @@ def fit_table(fits: xr.Dataset) -> str:
 def _fit(args: argparse.Namespace) -> int:
     settings = fit_settings_from_args(args, "literature.fit")
     series = [_load_input(Path(p), args) for p in args.inputs]
-    options = {"confidence": settings.confidence, "profile_threshold": settings.profile_threshold}
+    options = {
+        "confidence": settings.confidence,
+        "profile_threshold": settings.profile_threshold,
+        "robust": settings.robust,
+    }
     results = [fitting.fit_series(s, settings.models, **options) for s in series]
     fits = fitting.fits_dataset(series, results, confidence=settings.confidence)
     print(fit_table(fits))

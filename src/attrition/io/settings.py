@@ -99,9 +99,14 @@ class ModelSettings:
 
 @dataclass(frozen=True)
 class FitSettings:
+    """The least-squares fits (:func:`attrition.fitting.fit_curve`): the models, the confidence
+    level, the threshold of the profile interval and ``robust`` (``none``: least squares over
+    every point; ``outlier-test``: a point the Bonferroni test names is left out)."""
+
     models: tuple[str, ...]
     confidence: float
     profile_threshold: float
+    robust: str
 
 
 @dataclass(frozen=True)
