@@ -77,7 +77,7 @@ def test_a_curve_all_at_the_plateau_gives_an_open_interval_not_a_point():
     'covariance' interval at an arbitrary D); the profile's upper end reaches its bound."""
     t = np.array([0.0, 5.0, 10.0])
     fit = fitting.fit_curve(t, attrited_fraction(t, 1.0), model="diffusion")
-    assert fit.ci_method["D"] == "profile, reaches bound"
+    assert fit.ci_method["D"] == "profile, reaches bound, one-sided"
     assert fit.ci_lower["D"] < 1.0 < fit.ci_upper["D"]
     assert fit.ci_upper["D"] >= 1e4 / 5.0
 

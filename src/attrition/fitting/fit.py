@@ -21,10 +21,12 @@ with every interval (``ci_method``):
     model-based and the HC3 sandwich standard error
     (:func:`attrition.fitting.intervals.sandwich_stderr`): with errors proportional to W' the
     model-based interval alone covers the true D in 73-83 % of series, not 95 % (the fits atlas);
-``profile`` (``, sandwich-scaled``) (``, reaches bound``)
+``profile`` (``, sandwich-scaled``) (``, reaches bound`` (``, one-sided``))
     one-parameter fits: :func:`attrition.fitting.intervals.profile_interval` (the F test of
     chi-square, scaled by the sandwich-to-model variance ratio where that exceeds 1), over the
-    D t scales the times resolve; fits of two parameters or more: lmfit's ``conf_interval``;
+    D t scales the times resolve; an interval open on one side (D t beyond the scales the
+    times resolve: a window on the plateau gives no upper bound) is a one-sided 95 % bound;
+    fits of two parameters or more: lmfit's ``conf_interval``;
 ``covariance (profile failed)``, ``unavailable``
     lmfit's profile could not be found (two parameters or more).
 

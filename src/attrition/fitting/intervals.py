@@ -64,29 +64,42 @@ def profile_interval(
     where ``chisqr_of`` reaches ``best_chisqr (1 + inflation F / (n - 1))``, F the
     ``confidence`` quantile of the F distribution with 1 and n - 1 degrees of freedom, found by
     brentq after bracketing by steps from ``step`` doubling outwards. A side that reaches its
-    bound in ``bounds`` first ends there (method 'profile, reaches bound'); with ``inflation``
-    > 1 the method says 'sandwich-scaled'.
+    bound in ``bounds`` first ends there (method '..., reaches bound'); the interval is then a
+    one-sided bound, and its other end is found at the F quantile 2 ``confidence`` - 1 (the
+    one-sided bound at ``confidence``; method '..., reaches bound, one-sided'). With
+    ``inflation`` > 1 the method says 'sandwich-scaled'.
     """
     dof = max(n_points - 1, 1)
-    level = best_chisqr * (1.0 + inflation * float(stats.f.ppf(confidence, 1, dof)) / dof)
-    ends, reached = [], False
-    for bound in bounds:
+
+    def level_of(probability: float) -> float:
+        return best_chisqr * (1.0 + inflation * float(stats.f.ppf(probability, 1, dof)) / dof)
+
+    def side(bound: float, level: float) -> tuple[float, bool]:
         width = step
         while True:
             edge = best + math.copysign(width, bound - best)
             if (edge - bound) * (bound - best) >= 0:  # at or past the bound
                 edge = bound
             if chisqr_of(edge) >= level:
-                ends.append(optimize.brentq(lambda v: chisqr_of(v) - level, best, edge,
-                                            xtol=1e-10))  # fmt: skip
-                break
+                end = optimize.brentq(lambda v: chisqr_of(v) - level, best, edge, xtol=1e-10)
+                return end, False
             if edge == bound:
-                ends.append(bound)
-                reached = True
-                break
+                return bound, True
             width *= 2.0
+
+    level = level_of(confidence)
+    (low, low_reached), (high, high_reached) = (side(bound, level) for bound in bounds)
     method = "profile" + (", sandwich-scaled" if inflation > 1.0 else "")
-    return min(ends), max(ends), method + (", reaches bound" if reached else "")
+    if low_reached and high_reached:
+        return min(low, high), max(low, high), method + ", reaches bound"
+    if low_reached or high_reached:
+        one_sided = level_of(2.0 * confidence - 1.0) if confidence > 0.5 else best_chisqr
+        if low_reached:
+            high = side(bounds[1], one_sided)[0] if one_sided > best_chisqr else best
+        else:
+            low = side(bounds[0], one_sided)[0] if one_sided > best_chisqr else best
+        method += ", reaches bound, one-sided"
+    return min(low, high), max(low, high), method
 
 
 def leverages(jacobian: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -89,6 +89,7 @@ def solve(
     D: float = 1.0,
     rannacher_steps: int = 4,
     initial: NDArray[np.float64] | None = None,
+    unguarded: bool = False,
 ) -> PdeSolution:
     """Integrate Eq. 1 from t = 0 to ``t_end`` with time step close to ``dt``.
 
@@ -103,6 +104,9 @@ def solve(
     rannacher_steps : backward-Euler half steps that start Crank-Nicolson (ignored by FTCS).
     initial : (n_points,) W(x, 0) at the nodes, dimensionless (default: 0 below x = 1, the
         paper's single-size feed); its end values are replaced by the boundary values 0 and 1.
+    unguarded : run FTCS above its stability limit instead of refusing (for the stability
+        atlas, :mod:`attrition.stability.pde`, that measures where it fails; never from the
+        configuration).
     """
     if scheme not in ("crank_nicolson", "ftcs"):
         raise ValueError(f"scheme must be 'crank_nicolson' or 'ftcs', got {scheme!r}")
@@ -136,7 +140,7 @@ def solve(
         interior = start[1:-1].copy()
 
     if scheme == "ftcs":
-        if diffusion_number > FTCS_STABILITY_LIMIT:
+        if diffusion_number > FTCS_STABILITY_LIMIT and not unguarded:
             raise ValueError(
                 f"FTCS is unstable here: D dt / dx^2 = {diffusion_number:.6g} exceeds its "
                 f"stability limit {FTCS_STABILITY_LIMIT} "

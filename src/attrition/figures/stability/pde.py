@@ -1,0 +1,65 @@
+"""The PDE atlas (:mod:`attrition.stability.pde`): FTCS's errors and growth per step through its
+guard D dt/dx^2 = 1/2, and Crank-Nicolson's errors up to D dt/dx^2 = 1e4 with and without the
+Rannacher start, each against the 1 % line."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from matplotlib.figure import Figure
+
+__all__ = ["plot"]
+
+_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red")
+_FLOOR = 1e-17  # exact zeros at the bottom of a log axis
+_CEILING = 1e3  # overflowed runs at the top
+
+
+def _shown(values: xr.DataArray) -> np.ndarray:
+    return np.clip(np.where(np.isinf(values), _CEILING, values), _FLOOR, _CEILING)
+
+
+def plot(ds: xr.Dataset) -> Figure:
+    """(a) FTCS errors, (b) FTCS growth per step, (c) Crank-Nicolson W' error, (d) its nodal
+    error; the guard as a vertical line, 1 % as a horizontal one."""
+    fig = Figure(figsize=(16, 4.4), layout="constrained")
+    ax_f, ax_g, ax_c, ax_n = fig.subplots(1, 4)
+    guard = float(ds.attrs["ftcs_guard"])
+    for colour, n in zip(_COLOURS, ds.points.values, strict=False):
+        row = ds.sel(points=n)
+        ax_f.semilogy(ds.ftcs_number, _shown(row.ftcs_relative_error), "o-", color=colour,
+                      ms=3, label=f"{n} nodes: W'")  # fmt: skip
+        ax_f.semilogy(ds.ftcs_number, _shown(row.ftcs_nodal_error), "s:", color=colour, ms=3,
+                      mfc="none", label=f"{n} nodes: max |W - Eq. 2|")  # fmt: skip
+        ax_g.plot(ds.ftcs_number, row.ftcs_growth, "o", color=colour, ms=4,
+                  label=f"{n} nodes, measured")  # fmt: skip
+        ax_g.plot(ds.ftcs_number, row.ftcs_amplification, "-", color=colour, lw=0.8)
+        for start, style in zip(ds.start.values, (":", "-"), strict=True):
+            cell = row.sel(start=start)
+            name = "plain" if start == 0 else f"Rannacher {start}"
+            ax_c.loglog(ds.cn_number, _shown(cell.cn_relative_error), style, marker="o", ms=3,
+                        color=colour, label=f"{n} nodes, {name}")  # fmt: skip
+            ax_n.loglog(ds.cn_number, _shown(cell.cn_nodal_error), style, marker="o", ms=3,
+                        color=colour)  # fmt: skip
+    for ax in (ax_f, ax_g):
+        ax.axvline(guard, color="k", lw=1.2)
+        ax.text(guard, 0.02, " guard", transform=ax.get_xaxis_transform(), fontsize=8)
+    for ax in (ax_f, ax_c, ax_n):
+        ax.axhline(0.01, color="grey", ls="--", lw=0.8)
+        ax.set_ylim(_FLOOR * 10, _CEILING * 10)
+    ax_g.axhline(1.0, color="grey", ls="--", lw=0.8)
+    ax_g.set_ylim(0.0, 2.0)
+    ax_f.set(xlabel="D dt / dx^2", ylabel="error at t_end (top: overflow)",
+             title="(a) FTCS: |W'/W'_Eq3 - 1| (o), max nodal error (s)")  # fmt: skip
+    ax_g.set(xlabel="D dt / dx^2", ylabel="growth of the nodal error per step",
+             title="(b) FTCS growth: measured (o), highest mode (line)")  # fmt: skip
+    ax_c.set(xlabel="D dt / dx^2", ylabel="|W'/W'_Eq3 - 1| at t_end",
+             title="(c) Crank-Nicolson W' (dotted: plain start)")  # fmt: skip
+    ax_n.set(xlabel="D dt / dx^2", ylabel="max |W - Eq. 2| at t_end",
+             title="(d) Crank-Nicolson nodal error")  # fmt: skip
+    ax_f.legend(fontsize=6)
+    ax_g.legend(fontsize=7)
+    ax_c.legend(fontsize=6)
+    fig.suptitle(f"Eq. 1 by finite differences to D t = {ds.attrs['tau_end']:g} "
+                 "(1 % dashed)", fontsize=10)  # fmt: skip
+    return fig
