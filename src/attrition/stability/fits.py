@@ -74,7 +74,7 @@ GRIDS: Final = {
     "full": FitsGrid(
         points=(3, 10, 50),
         noises=(0.0, 0.03, 0.1, 0.3),
-        outlier_noises=(0.01, 0.03, 0.1),
+        outlier_noises=(0.03, 0.1),
         outlier_points=12,
         n_series=200,
     ),

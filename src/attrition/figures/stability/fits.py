@@ -28,7 +28,7 @@ def _coverage_panel(ax, ds: xr.Dataset, window: str) -> None:
     ax.set_xscale("log")
     ax.set_xticks(ds.points.values, [str(int(n)) for n in ds.points.values])
     ax.minorticks_off()
-    ax.set_ylim(0.5, 1.01)
+    ax.set_ylim(0.7, 1.01)
     tau = f"D t {float(ds.window_tau_start.sel(window=window)):g}-"
     tau += f"{float(ds.window_tau_end.sel(window=window)):g}"
     ax.set(xlabel="points per series", ylabel="coverage of the 95 % interval",
