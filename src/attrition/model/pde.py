@@ -20,6 +20,13 @@ with one of two schemes:
     forward Euler in time, central in space: first order in time, second in space, stable only
     for D dt / dx^2 <= 1/2 (refused above it).
 
+Crank-Nicolson is stable at any step but not accurate at every step; two guards refuse what the
+stability atlas (:mod:`attrition.stability.pde`) measured to be more than 1 % wrong
+(:func:`crank_nicolson_refusal`): fewer than ``CN_MIN_FULL_STEPS`` full steps after the
+Rannacher start (one or two full steps: 1-2 % wrong in W' and W), and a grid-scale mode of the
+discontinuous start left above ``CN_MAX_GRID_MODE`` of its size at ``t_end`` (plain
+Crank-Nicolson at large D dt/dx^2: 2-90 % wrong in W).
+
 The attrited fraction W'(t) is the trapezoidal integral of the grid solution over x.
 """
 
@@ -35,11 +42,57 @@ from scipy.linalg import cho_solve_banded, cholesky_banded
 
 from attrition.io.checks import positive
 
-__all__ = ["FTCS_STABILITY_LIMIT", "PdeSolution", "Scheme", "solve"]
+__all__ = [
+    "CN_MAX_GRID_MODE",
+    "CN_MIN_FULL_STEPS",
+    "FTCS_STABILITY_LIMIT",
+    "PdeSolution",
+    "Scheme",
+    "crank_nicolson_refusal",
+    "grid_mode_left",
+    "solve",
+]
 
 Scheme = Literal["crank_nicolson", "ftcs"]
 FTCS_STABILITY_LIMIT: Final = 0.5
 """Largest diffusion number D dt / dx^2 for which FTCS is stable."""
+CN_MIN_FULL_STEPS: Final = 4
+"""Fewest full Crank-Nicolson steps to t_end: with one or two its W' is 1-2 % wrong at
+D t = 0.1 (the stability atlas), with three 0.7 %, with four 0.5 %."""
+CN_MAX_GRID_MODE: Final = 0.05
+"""Largest share of the discontinuous start's grid-scale mode that may be left at t_end: the
+nodal error of W is about a tenth of it (plain Crank-Nicolson, the stability atlas)."""
+
+
+def grid_mode_left(diffusion_number: float, n_points: int, rannacher_steps: int,
+                   full_steps: int) -> float:  # fmt: skip
+    """The factor by which the grid's highest mode (M = n_points - 2 interior nodes, eigenvalue
+    4 s of tridiag(-1, 2, -1), s = sin^2(pi M / (2 (M + 1)))) is multiplied from the start to
+    t_end: 1 / (1 + 2 lambda s) per backward-Euler half step, |1 - 2 lambda s| / (1 + 2 lambda s)
+    per Crank-Nicolson step (lambda = D dt / dx^2)."""
+    interior = n_points - 2
+    a = 2.0 * diffusion_number * math.sin(math.pi * interior / (2 * (interior + 1))) ** 2
+    return (1.0 + a) ** -rannacher_steps * (abs(1.0 - a) / (1.0 + a)) ** full_steps
+
+
+def crank_nicolson_refusal(diffusion_number: float, n_points: int, rannacher_steps: int,
+                           full_steps: int) -> str | None:  # fmt: skip
+    """Why Crank-Nicolson refuses these steps (see the module docstring), or None."""
+    if full_steps < CN_MIN_FULL_STEPS:
+        return (
+            f"Crank-Nicolson is inaccurate here: {full_steps} full step(s) after the "
+            f"{rannacher_steps} Rannacher half steps reach t_end, fewer than "
+            f"{CN_MIN_FULL_STEPS}; use a smaller dt"
+        )
+    left = grid_mode_left(diffusion_number, n_points, rannacher_steps, full_steps)
+    if left > CN_MAX_GRID_MODE:
+        return (
+            f"Crank-Nicolson is inaccurate here: the start's grid-scale oscillation is damped "
+            f"only to {left:.3g} of its size by t_end (at most {CN_MAX_GRID_MODE}) with "
+            f"D dt / dx^2 = {diffusion_number:.6g} and {rannacher_steps} Rannacher half steps; "
+            "use Rannacher half steps or a smaller dt"
+        )
+    return None
 
 
 @dataclass(frozen=True)
@@ -104,9 +157,10 @@ def solve(
     rannacher_steps : backward-Euler half steps that start Crank-Nicolson (ignored by FTCS).
     initial : (n_points,) W(x, 0) at the nodes, dimensionless (default: 0 below x = 1, the
         paper's single-size feed); its end values are replaced by the boundary values 0 and 1.
-    unguarded : run FTCS above its stability limit instead of refusing (for the stability
-        atlas, :mod:`attrition.stability.pde`, that measures where it fails; never from the
-        configuration).
+    unguarded : run FTCS above its stability limit, and Crank-Nicolson where
+        :func:`crank_nicolson_refusal` refuses, instead of refusing (for the stability atlas,
+        :mod:`attrition.stability.pde`, that measures where they fail, and the verification's
+        plain Crank-Nicolson, kept to show that failure; never from the configuration).
     """
     if scheme not in ("crank_nicolson", "ftcs"):
         raise ValueError(f"scheme must be 'crank_nicolson' or 'ftcs', got {scheme!r}")
@@ -150,6 +204,9 @@ def solve(
         for _ in range(n_full):
             interior = interior + diffusion_number * _laplacian(interior, 1.0)
     else:
+        refusal = crank_nicolson_refusal(diffusion_number, n_points, startup, n_full)
+        if refusal is not None and not unguarded:
+            raise ValueError(f"{refusal} (dt = {step:.6g}, dx = {dx:.6g}, D = {D:.6g})")
         # A backward-Euler half step and a Crank-Nicolson step share the matrix I + (lambda/2) A.
         half = diffusion_number / 2
         factor = (_implicit_factor(interior.size, half), False)

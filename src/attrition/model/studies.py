@@ -175,6 +175,8 @@ def pde_verification(settings: PdeVerificationSettings) -> xr.Dataset:
                 dt=dt,
                 t_end=tau_end,
                 rannacher_steps=startup,
+                # plain Crank-Nicolson is refused where it fails: kept here to show that failure
+                unguarded=scheme == "crank_nicolson" and startup == 0,
             )
             solution = run()
             seconds[i, j] = _best_time(run, repeats=3)

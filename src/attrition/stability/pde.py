@@ -11,9 +11,11 @@ FTCS
     |1 - 4 lambda sin^2(pi M / (2 (M + 1)))| of the grid's highest mode (M interior nodes);
 Crank-Nicolson
     from D dt/dx^2 = 0.1 to 1e4, with the configured Rannacher start and without it
-    (``rannacher_steps = 0``): the same errors, and the full steps taken. A D dt/dx^2 whose
-    step leaves fewer than one full step after the Rannacher half steps is refused by the
-    solver (recorded as NaN), as is one that would take more than ``MAX_STEPS`` (not run).
+    (``rannacher_steps = 0``), run unguarded: the same errors, the full steps taken and whether
+    the solver's guards (:func:`attrition.model.pde.crank_nicolson_refusal`: at least four full
+    steps, the start's grid-scale mode damped to 5 %) accept the run. A D dt/dx^2 whose step
+    leaves no full step after the Rannacher half steps cannot be run (NaN), nor is one that
+    would take more than ``MAX_STEPS``.
 """
 
 from __future__ import annotations
@@ -118,19 +120,22 @@ def ftcs_errors(diffusion_number: float, n_points: int, tau_end: float) -> tuple
 
 def crank_nicolson_errors(
     diffusion_number: float, n_points: int, tau_end: float, rannacher_steps: int
-) -> tuple[float, float, float]:
-    """(relative W' error, max nodal error, full steps) of Crank-Nicolson at D dt/dx^2 =
-    ``diffusion_number``; NaN where the solver refuses the step or it would take more than
-    MAX_STEPS."""
+) -> tuple[float, float, float, float]:
+    """(relative W' error, max nodal error, full steps, 1 if the guards accept it else 0) of
+    Crank-Nicolson at D dt/dx^2 = ``diffusion_number``, run unguarded; NaN where t_end falls
+    within the Rannacher half steps or it would take more than MAX_STEPS."""
     dt = diffusion_number / (n_points - 1) ** 2
     if tau_end / dt > MAX_STEPS:
-        return (math.nan, math.nan, math.nan)
+        return (math.nan, math.nan, math.nan, math.nan)
     try:
         solution = pde.solve(scheme="crank_nicolson", n_points=n_points, dt=dt, t_end=tau_end,
-                             rannacher_steps=rannacher_steps)  # fmt: skip
+                             rannacher_steps=rannacher_steps, unguarded=True)  # fmt: skip
     except ValueError:  # t_end within the Rannacher half steps
-        return (math.nan, math.nan, math.nan)
-    return (*_errors(solution, tau_end), float(solution.n_steps - rannacher_steps))
+        return (math.nan, math.nan, math.nan, math.nan)
+    full = solution.n_steps - rannacher_steps
+    refused = pde.crank_nicolson_refusal(solution.diffusion_number, n_points, rannacher_steps,
+                                         full)  # fmt: skip
+    return (*_errors(solution, tau_end), float(full), float(refused is None))
 
 
 def pde_atlas(grid: PdeGrid, *, tau_end: float, rannacher_steps: int) -> xr.Dataset:
@@ -160,6 +165,9 @@ def pde_atlas(grid: PdeGrid, *, tau_end: float, rannacher_steps: int) -> xr.Data
                                    "Crank-Nicolson: max |W(x, t_end) - W_Eq2| over the nodes"),
         "cn_full_steps": variable(c_dims, cn[..., 2], "1",
                                   "Crank-Nicolson: full steps after the Rannacher half steps"),
+        "cn_accepted": variable(c_dims, cn[..., 3], "1",
+                                "Crank-Nicolson: 1 where its guards accept the run, 0 where "
+                                "they refuse it (NaN: not run)"),
     }  # fmt: skip
     coords = {
         "points": variable("points", points, "1", "grid nodes, both boundaries included"),
@@ -182,6 +190,8 @@ def pde_atlas(grid: PdeGrid, *, tau_end: float, rannacher_steps: int) -> xr.Data
             ],
             "tau_end": tau_end,
             "ftcs_guard": pde.FTCS_STABILITY_LIMIT,
+            "cn_min_full_steps": pde.CN_MIN_FULL_STEPS,
+            "cn_max_grid_mode": pde.CN_MAX_GRID_MODE,
             "max_steps": MAX_STEPS,
         },
     )

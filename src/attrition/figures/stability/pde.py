@@ -37,10 +37,14 @@ def plot(ds: xr.Dataset) -> Figure:
         for start, style in zip(ds.start.values, (":", "-"), strict=True):
             cell = row.sel(start=start)
             name = "plain" if start == 0 else f"Rannacher {start}"
-            ax_c.loglog(ds.cn_number, _shown(cell.cn_relative_error), style, marker="o", ms=3,
-                        color=colour, label=f"{n} nodes, {name}")  # fmt: skip
-            ax_n.loglog(ds.cn_number, _shown(cell.cn_nodal_error), style, marker="o", ms=3,
-                        color=colour)  # fmt: skip
+            refused = cell.cn_accepted == 0
+            for ax, error in ((ax_c, cell.cn_relative_error), (ax_n, cell.cn_nodal_error)):
+                ax.loglog(ds.cn_number, _shown(error), style, color=colour, lw=1,
+                          label=f"{n} nodes, {name}" if ax is ax_c else None)  # fmt: skip
+                ax.loglog(ds.cn_number.where(~refused), _shown(error.where(~refused)), "o",
+                          color=colour, ms=3)  # fmt: skip
+                ax.loglog(ds.cn_number.where(refused), _shown(error.where(refused)), "x",
+                          color=colour, ms=5)  # fmt: skip
     for ax in (ax_f, ax_g):
         ax.axvline(guard, color="k", lw=1.2)
         ax.text(guard, 0.02, " guard", transform=ax.get_xaxis_transform(), fontsize=8)
@@ -54,9 +58,9 @@ def plot(ds: xr.Dataset) -> Figure:
     ax_g.set(xlabel="D dt / dx^2", ylabel="growth of the nodal error per step",
              title="(b) FTCS growth: measured (o), highest mode (line)")  # fmt: skip
     ax_c.set(xlabel="D dt / dx^2", ylabel="|W'/W'_Eq3 - 1| at t_end",
-             title="(c) Crank-Nicolson W' (dotted: plain start)")  # fmt: skip
+             title="(c) Crank-Nicolson W' (dotted: plain; x: refused)")  # fmt: skip
     ax_n.set(xlabel="D dt / dx^2", ylabel="max |W - Eq. 2| at t_end",
-             title="(d) Crank-Nicolson nodal error")  # fmt: skip
+             title="(d) Crank-Nicolson nodal error (x: refused)")  # fmt: skip
     ax_f.legend(fontsize=6)
     ax_g.legend(fontsize=7)
     ax_c.legend(fontsize=6)
