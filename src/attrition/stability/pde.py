@@ -52,7 +52,7 @@ class PdeGrid:
 
 GRIDS: Final = {
     "full": PdeGrid(
-        points=(21, 41, 161),
+        points=(21, 41, 161, 641),
         ftcs_numbers=(
             0.3,
             0.4,

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 __all__ = ["plot"]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red")
-_FLOOR = 1e-17  # exact zeros at the bottom of a log axis
+_FLOOR = 1e-8  # errors below it at the bottom of the log axis
 _CEILING = 1e3  # overflowed runs at the top
 
 
@@ -27,13 +27,15 @@ def plot(ds: xr.Dataset) -> Figure:
     guard = float(ds.attrs["ftcs_guard"])
     for colour, n in zip(_COLOURS, ds.points.values, strict=False):
         row = ds.sel(points=n)
+        ran = bool(np.isfinite(row.ftcs_growth).any())  # FTCS is left out of the finest grids
         ax_f.semilogy(ds.ftcs_number, _shown(row.ftcs_relative_error), "o-", color=colour,
-                      ms=3, label=f"{n} nodes: W'")  # fmt: skip
+                      ms=3, label=f"{n} nodes: W'" if ran else None)  # fmt: skip
         ax_f.semilogy(ds.ftcs_number, _shown(row.ftcs_nodal_error), "s:", color=colour, ms=3,
-                      mfc="none", label=f"{n} nodes: max |W - Eq. 2|")  # fmt: skip
+                      mfc="none", label=f"{n} nodes: max nodal" if ran else None)  # fmt: skip
         ax_g.plot(ds.ftcs_number, row.ftcs_growth, "o", color=colour, ms=4,
-                  label=f"{n} nodes, measured")  # fmt: skip
-        ax_g.plot(ds.ftcs_number, row.ftcs_amplification, "-", color=colour, lw=0.8)
+                  label=f"{n} nodes" if ran else None)  # fmt: skip
+        if ran:
+            ax_g.plot(ds.ftcs_number, row.ftcs_amplification, "-", color=colour, lw=0.8)
         for start, style in zip(ds.start.values, (":", "-"), strict=True):
             cell = row.sel(start=start)
             name = "plain" if start == 0 else f"Rannacher {start}"
@@ -50,17 +52,17 @@ def plot(ds: xr.Dataset) -> Figure:
         ax.text(guard, 0.02, " guard", transform=ax.get_xaxis_transform(), fontsize=8)
     for ax in (ax_f, ax_c, ax_n):
         ax.axhline(0.01, color="grey", ls="--", lw=0.8)
-        ax.set_ylim(_FLOOR * 10, _CEILING * 10)
+        ax.set_ylim(_FLOOR / 2, _CEILING * 3)
     ax_g.axhline(1.0, color="grey", ls="--", lw=0.8)
     ax_g.set_ylim(0.0, 2.0)
     ax_f.set(xlabel="D dt / dx^2", ylabel="error at t_end (top: overflow)",
-             title="(a) FTCS: |W'/W'_Eq3 - 1| (o), max nodal error (s)")  # fmt: skip
+             title="(a) FTCS: W' (o), nodal (s) error")  # fmt: skip
     ax_g.set(xlabel="D dt / dx^2", ylabel="growth of the nodal error per step",
-             title="(b) FTCS growth: measured (o), highest mode (line)")  # fmt: skip
+             title="(b) FTCS growth per step (line: theory)")  # fmt: skip
     ax_c.set(xlabel="D dt / dx^2", ylabel="|W'/W'_Eq3 - 1| at t_end",
-             title="(c) Crank-Nicolson W' (dotted: plain; x: refused)")  # fmt: skip
+             title="(c) CN: W' error (x: refused)")  # fmt: skip
     ax_n.set(xlabel="D dt / dx^2", ylabel="max |W - Eq. 2| at t_end",
-             title="(d) Crank-Nicolson nodal error (x: refused)")  # fmt: skip
+             title="(d) CN: nodal error (dotted: plain)")  # fmt: skip
     ax_f.legend(fontsize=6)
     ax_g.legend(fontsize=7)
     ax_c.legend(fontsize=6)
