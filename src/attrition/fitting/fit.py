@@ -20,7 +20,7 @@ with every interval (``ci_method``):
     one-parameter fits without ``sigma`` (Eq. 3, the short-time law) take the larger of the
     model-based and the HC3 sandwich standard error
     (:func:`attrition.fitting.intervals.sandwich_stderr`): with errors proportional to W' the
-    model-based interval alone covers the true D in 73-83 % of series, not 95 % (the fits atlas);
+    model-based interval alone covers the true D in 76-84 % of series, not 95 % (the fits atlas);
 ``profile`` (``, sandwich-scaled``) (``, reaches bound`` (``, one-sided``))
     one-parameter fits: :func:`attrition.fitting.intervals.profile_interval` (the F test of
     chi-square, scaled by the sandwich-to-model variance ratio where that exceeds 1), over the

@@ -14,7 +14,7 @@ the fits of W'(t) (:mod:`attrition.fitting.fit`) and of size distributions
     parameters: correct whatever the error of each point, where the model-based covariance
     assumes one error size for every point. Unweighted fits of data with errors proportional to
     W' (a multiplicative error) need it: their model-based interval covers the true D in only
-    73-83 % of series (the fits atlas, :mod:`attrition.stability.fits`).
+    76-84 % of series (the fits atlas, :mod:`attrition.stability.fits`).
 :func:`leverages`, :func:`studentized_residuals`, :func:`outlier`
     the externally studentized residuals of a fit and the Bonferroni outlier test on them.
 
