@@ -123,6 +123,12 @@ def test_fit_bend_runs_writes_every_estimate_and_names_the_headline():
         assert math.isnan(float(fits[name][3]))
         assert "never rises" in str(fits[f"{name}_message"][3].values)
         assert fits[name].attrs["units"] == "s-1"
+        # every interval says how it was found (main: 'covariance (profile failed)' for D)
+        methods = [str(m) for m in fits[f"{name}_ci_method"].values[:3]]
+        assert all(m.startswith(("covariance", "profile")) for m in methods)
+        assert not any("profile failed" in m for m in methods)
+        assert str(fits[f"{name}_ci_method"].values[3]) == "none"
+    assert str(fits.ci_method.sel(parameter="D").values[0]).startswith(("covariance", "profile"))
     assert float(fits.D_rise_mean[0]) == pytest.approx(np.mean(fits.D_rise.values[:3]))
     assert math.isnan(float(fits.D_rise_comparison[0]))
     assert np.isfinite(fits.D_free_mean.values).all()
