@@ -1,15 +1,9 @@
 # The stability atlas: where each solver actually fails against where its guard refuses, one
 # results/stability/<solver>.nc and one figure per solver of attrition.stability.ATLASES.
 # `snakemake --cores 2 stability` builds it; `snakemake --cores 2` (the study) does not.
-import importlib
-
-from attrition.stability import ATLASES
 
 
-def stability_settings(wildcards):
-    """The configuration sections the solver's atlas reads (its module's SECTIONS), as JSON."""
-    atlas = importlib.import_module(f"attrition.stability.{wildcards.solver}")
-    return config_settings(*atlas.SECTIONS)(wildcards)
+include: "stability_inputs.smk"
 
 
 rule stability_atlas:
