@@ -8,7 +8,7 @@
 # runtime in minutes, mem_mb in MB, for every executor (the local one and profiles/slurm/):
 # the set-resources below are `python scripts/profile_resources.py results/benchmarks/rules
 # --min-memory 500` over the benchmark: files of a full run of the study and the sweep on a
-# two-core machine (2026-12-16): the largest wall time x 3 (at least 5 min), the largest
+# two-core machine (2026-12-16; the stability atlas and the cross-check from their own runs): the largest wall time x 3 (at least 5 min), the largest
 # resident memory x 2 (at least 500 MB). Rerun it after a change that makes a rule slower.
 default-resources:
   mem_mb: 1000
@@ -24,6 +24,9 @@ set-resources:
     runtime: 5
     mem_mb: 600
   coupled_benchmark:  # measured: 1 job(s), at most 19 s, 231 MB
+    runtime: 5
+    mem_mb: 500
+  crosscheck_liggghts:  # measured: 1 job(s), at most 33 s, 210 MB
     runtime: 5
     mem_mb: 500
   dem_benchmark:  # measured: 1 job(s), at most 58 s, 447 MB
@@ -49,6 +52,9 @@ set-resources:
     mem_mb: 500
   series_benchmark:  # measured: 1 job(s), at most 16 s, 251 MB
     runtime: 5
+    mem_mb: 600
+  stability_atlas:  # measured: 6 job(s), at most 144 s, 285 MB
+    runtime: 8
     mem_mb: 600
   sweep_summary:  # measured: 1 job(s), at most 44 s, 344 MB
     runtime: 5

@@ -59,6 +59,9 @@ def slurm_project(cluster, tmp_path_factory):
             "--slurm-status-command",
             "squeue",
             "--slurm-no-account",
+            # jobs of seconds: the first status check after 5 s, not the executor's 40 s
+            "--slurm-init-seconds-before-status-checks",
+            "5",
             "sweep",
             timeout=LIMIT_S,
         )
