@@ -187,6 +187,7 @@ ONE_SECTION = {
     "fit-bend": ("bend.fit", BendFitSettings),
     "plot-bend": ("bend.figures", FigureSettings),
     "animate": ("bend.figures", FigureSettings),
+    "plot-stability": ("stability.figures", FigureSettings),
     "plot-sweep": ("sweep.figures", FigureSettings),
 }
 
