@@ -419,7 +419,10 @@ properties:
           time_step:
             description: >-
               Time step (s). 1e-5 s is t_c/24 for particle-particle and t_c/34 for particle-wall
-              contacts at e = 0.3; the engine refuses anything above t_c/10.
+              contacts at e = 0.3. The engine refuses a step above t_c min(1/10, 0.07/|ln e|)
+              (stable, and the restitution within 1 %); a pipe run whose restitution needs a
+              shorter step (e below 0.14 for the study's particles) takes the largest
+              10 time_step / k the guard accepts (7.69e-6 s at e = 0.06), recorded in its file.
             type: number
             exclusiveMinimum: 0
           gravity:

@@ -8,11 +8,11 @@ from attrition.dem import Scene, SimulationError, advance, insert_particles, loa
 from attrition.dem.scene import new_state, time_step_limit
 
 
-def test_time_step_above_a_tenth_of_the_contact_time_is_refused():
+def test_time_step_above_the_limit_is_refused():
     scene = frictional_pipe(time_step=1e-4)
     state = insert_particles(scene, n_particles=5, diameter=D, density=RHO, seed=1)
     t_c, limit = time_step_limit(scene, float(state.mass.min()))
-    with pytest.raises(ValueError, match=r"time_step = 0\.0001 s exceeds t_c/10") as info:
+    with pytest.raises(ValueError, match=r"time_step = 0\.0001 s exceeds the limit") as info:
         advance(state, scene, n_steps=1)
     assert f"{limit:.4g}" in str(info.value) and f"{t_c:.4g}" in str(info.value)
 

@@ -20,7 +20,7 @@ def test_a_time_step_above_the_guard_runs_only_unguarded():
     scene = frictional_pipe(time_step=1e-4, gravity=(0.0, 0.0, 0.0))
     state = insert_particles(scene, n_particles=5, diameter=D, density=RHO, seed=1)
     assert scene.time_step > time_step_limit(scene, float(state.mass.min()))[1]
-    with pytest.raises(ValueError, match="exceeds t_c/10"):
+    with pytest.raises(ValueError, match="exceeds the limit"):
         advance(state, scene, n_steps=1)
     advance(state, scene, n_steps=3, unguarded=True)
     assert state.step == 3

@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from attrition.dem.scene import RESTITUTION_DECAY_LIMIT, STABILITY_FRACTION
 from attrition.dem.spheres import sphere_mass
 from attrition.figures.stability.dem import plot
 from attrition.io.config import default_config_path, load_config
@@ -23,7 +24,7 @@ R = 0.5 * SCENE.diameter
 K = SCENE.stiffness_normal
 
 
-def _impact(kind: str, e: float, dt_ratio: float, speed: float = 10.0):
+def _impact(kind: str, e: float, dt_ratio: float, speed: float = 10.0, phases=(0.0, 0.5)):
     def column(gap):
         if kind == "wall":
             return impacts.wall_column(R, SCENE.density, speed, gap)
@@ -32,7 +33,7 @@ def _impact(kind: str, e: float, dt_ratio: float, speed: float = 10.0):
     m_eff = column(0.0).m_eff
     t_c = impacts.exact_contact_time(e, m_eff, K)
     out = impacts.run_column(SCENE, column, restitution=e, time_step=dt_ratio * t_c,
-                             phases=np.array([0.0, 0.5]), contact_time=t_c)  # fmt: skip
+                             phases=np.asarray(phases), contact_time=t_c)  # fmt: skip
     return out, m_eff
 
 
@@ -46,6 +47,21 @@ def test_small_steps_give_the_exact_restitution_and_overlap(kind, e):
     assert np.abs(out.restitution / e - 1.0).max() < 1e-3
     exact = 10.0 * math.sqrt(m_eff / K) * impacts.exact_overlap_factor(impacts.damping_ratio(e))
     assert out.largest_overlap * R == pytest.approx(exact, rel=1e-3)
+
+
+@pytest.mark.parametrize("kind", ["wall", "pair"])
+@pytest.mark.parametrize("e", [0.01, 0.06, 0.2, 0.45])
+def test_at_the_guards_largest_step_the_restitution_is_within_one_percent(kind, e):
+    """The guard's accuracy part, dt <= t_c 0.07 / |ln e| (time_step_limit), at every one of
+    8 phases of the contact's start within a step; at t_c/10, which the guard used to accept,
+    the same impacts are off by more than 1 %."""
+    phases = np.linspace(0.0, 1.0, 8, endpoint=False)
+    fraction = min(STABILITY_FRACTION, RESTITUTION_DECAY_LIMIT / abs(math.log(e)))
+    out, _ = _impact(kind, e, fraction, phases=phases)
+    assert np.abs(out.restitution / e - 1.0).max() < 0.01
+    if e < 0.1:
+        old, _ = _impact(kind, e, 0.1, phases=phases)
+        assert np.abs(old.restitution / e - 1.0).max() > 0.01
 
 
 @settings(max_examples=40, deadline=None)
@@ -98,10 +114,14 @@ def test_the_atlas_describes_every_variable(atlas):
 
 
 def test_the_guard_is_the_engines_and_the_small_step_is_exact(atlas):
-    """Accepted where dt <= t_c/10 of the run's lightest pair; at t_c/200 every impact is exact
-    to 1e-3 and stable; the low restitution is far off at t_c/2 and there creates energy."""
-    accepted = atlas.accepted.sel(contact="particle-particle").values
-    assert accepted[:, :2].all() and not accepted[:, 2].any()
+    """Accepted where dt <= t_c min(1/10, 0.07/|ln e|) of the run's lightest pair (0.015 t_c
+    at e = 0.01); at t_c/200 every impact is exact to 1e-3 and stable; the low restitution is
+    far off at t_c/2 and there creates energy."""
+    accepted = atlas.accepted.sel(contact="particle-particle")
+    assert accepted.sel(restitution=0.9).values.tolist() == [1, 1, 0]
+    assert accepted.sel(restitution=0.01).values.tolist() == [1, 0, 0]
+    guard = atlas.guard_dt_ratio.sel(contact="particle-particle")
+    assert guard.values.tolist() == pytest.approx([0.07 / math.log(100.0), 0.1], rel=1e-12)
     small = atlas.sel(dt_ratio=0.005)
     assert float(small.restitution_error.max()) < 1e-3
     assert not small.unstable.any()
@@ -125,7 +145,8 @@ def test_the_pipe_scene_runs_and_says_what_the_guard_did(atlas):
 
 
 def test_the_figure_is_drawn(atlas, tmp_path, drawn_png):
-    atlas.attrs.update(guard_dt_ratio=0.1, accuracy=0.01, pipe_particles=20,
+    atlas.attrs.update(guard_stability_fraction=0.1, guard_restitution_decay=0.07,
+                       accuracy=0.01, pipe_particles=20,
                        pipe_duration_s=1e-3)  # fmt: skip
     path = tmp_path / "dem.png"
     plot(atlas).savefig(path, dpi=40)

@@ -4,6 +4,8 @@
 # with bend.comparison_seeds, bent again counting bend.comparison_impacts (first seed or all).
 
 from attrition.bend.variants import COMPARISON_VARIANTS
+from attrition.conveying.development import run_time_step
+from attrition.io.settings import DemSceneSettings, section
 
 
 def bend_file(U, e, seed, variant=""):
@@ -39,8 +41,10 @@ def bend_files(wildcards):
 
 
 def bend_time_step(wildcards):
-    """The bend's DEM time step: the configured one, or half of it for the _halfdt variant."""
-    step = float(config["dem"]["scene"]["time_step"])
+    """The bend's DEM time step: its developed run's (run_time_step: the configured one, or
+    shorter where the restitution needs it), or half of it for the _halfdt variant."""
+    scene = section(config, "dem.scene", DemSceneSettings, source="config")
+    step = run_time_step(scene, float(wildcards.e))
     return step / 2 if wildcards.variant == "_halfdt" else step
 
 

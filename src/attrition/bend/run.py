@@ -182,11 +182,11 @@ def impose_wall(state: cfd_dem.CoupledState, scene: cfd_dem.CoupledScene) -> int
     return int(np.count_nonzero(seam))
 
 
-def time_step_variant(time_step: float, configured: float) -> str:
-    """'' at the configured DEM time step, '_halfdt' at half of it, else '_dt<value>'."""
-    if math.isclose(time_step, configured, rel_tol=1e-9):
+def time_step_variant(time_step: float, developed: float) -> str:
+    """'' at the developed run's DEM time step, '_halfdt' at half of it, else '_dt<value>'."""
+    if math.isclose(time_step, developed, rel_tol=1e-9):
         return ""
-    if math.isclose(time_step, 0.5 * configured, rel_tol=1e-9):
+    if math.isclose(time_step, 0.5 * developed, rel_tol=1e-9):
         return "_halfdt"
     return f"_dt{time_step:g}"
 
@@ -260,7 +260,7 @@ def run_bend(
             "restitution": restitution,
             "seed": int(developed.attrs.get("seed", -1)),
             "superficial_velocity": gas.superficial_velocity,
-            "variant": time_step_variant(time_step, scene.time_step)
+            "variant": time_step_variant(time_step, float(developed.attrs["time_step"]))
             if variant is None
             else variant,
             "developed_time": float(state.particles.time),

@@ -43,7 +43,7 @@ def _develop(args: argparse.Namespace) -> int:
     scene, gas, settings = _sections(settings_from_args(args), "development")
     print(
         f"develop: e = {args.restitution}, seed = {args.seed}, {settings.duration} s, "
-        f"time step {args.time_step or scene.time_step} s",
+        f"time step {args.time_step or development.run_time_step(scene, args.restitution):.4g} s",
         file=sys.stderr,
     )
     ds = development.develop(

@@ -33,8 +33,8 @@ import xarray as xr
 from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_dataset, coupled_state_from_dataset
 from attrition.dem import engine
-from attrition.dem.scene import Scene, insert_particles
-from attrition.dem.spheres import sphere_volume
+from attrition.dem.scene import Scene, accepted_time_step, insert_particles, time_step_limit
+from attrition.dem.spheres import sphere_mass, sphere_volume
 from attrition.gas import GasParameters, coupling, make_gas_model, make_grid, superficial_velocity
 from attrition.io.netcdf import config_digest, read_dataset, variable, write_dataset
 from attrition.io.progress import Progress, reporter
@@ -55,6 +55,7 @@ __all__ = [
     "particle_scene",
     "radial_profiles",
     "run_identity",
+    "run_time_step",
 ]
 
 DEVELOPMENT_EQUATIONS = (
@@ -100,6 +101,19 @@ def particle_scene(
     if bend:
         overrides.update(periodic=False, top_wall=True, bottom_wall=False)
     return Scene.from_settings(scene, **overrides)
+
+
+def run_time_step(scene: DemSceneSettings, restitution: float) -> float:
+    """The DEM time step (s) of the pipe's runs at ``restitution``: the configured
+    ``dem.scene.time_step`` where the guard accepts it (:func:`attrition.dem.scene.
+    time_step_limit`, for the configured particles), else the largest step of the form
+    ``10 dt / k`` below the guard's limit (:func:`attrition.dem.scene.accepted_time_step`): for
+    the study's particles, 1e-5 s for e >= 0.14 and 1e-4/13 s = 7.69e-6 s at e = 0.06, whose
+    restitution would be 1.15 % off at 1e-5 s. The development and the bends of one restitution
+    all use it (the bend takes the developed state's step)."""
+    particles = particle_scene(scene, restitution=restitution)
+    mass = float(sphere_mass(0.5 * scene.diameter, scene.density))
+    return accepted_time_step(float(scene.time_step), time_step_limit(particles, mass)[1])
 
 
 def coupled_scene(
@@ -296,13 +310,16 @@ def develop(
 
     ``scene`` and ``gas`` describe the pipe, its particles and its gas (:func:`coupled_scene`),
     ``restitution`` both contacts' coefficient, ``seed`` the insertion's, ``time_step`` (s) the
-    DEM step (default the configured one). With ``checkpoint``, the run writes its state and
+    DEM step (default :func:`run_time_step`: the configured one, unless the restitution needs
+    a shorter one). With ``checkpoint``, the run writes its state and
     diagnostics there every ``checkpoint_interval`` s and, if that file already holds a run of the
     same :func:`run_identity` (any duration), continues from it; the result is bit for bit the
     uninterrupted run's. ``progress``: where progress lines go (:func:`attrition.io.progress.
     reporter`; stderr by default), at most every ``progress_seconds`` s.
     """
     say = reporter(progress)
+    if time_step is None:
+        time_step = run_time_step(scene, restitution)
     coupled = coupled_scene(scene, gas, restitution=restitution, time_step=time_step)
     dt = coupled.particles.time_step
     unit = coupled.interval

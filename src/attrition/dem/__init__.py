@@ -23,6 +23,8 @@ from attrition.dem.ordering import sort_particles
 from attrition.dem.recording import run
 from attrition.dem.scene import (
     Scene,
+    TimeStepError,
+    accepted_time_step,
     check_time_step,
     insert_particles,
     new_state,
@@ -36,6 +38,8 @@ __all__ = [
     "ParticleState",
     "Scene",
     "SimulationError",
+    "TimeStepError",
+    "accepted_time_step",
     "advance",
     "check_time_step",
     "diagnostics",

@@ -449,19 +449,26 @@ def accuracy_sweep(settings: DemAccuracySettings, *, seed: int) -> xr.Dataset:
     restitution error of a head-on particle-wall impact (for each of ``settings.restitutions``)
     and relative energy drift of the elastic frictionless periodic box of
     ``settings.box_particles`` particles (inserted with ``seed``) over a fixed simulated time
-    (``settings.box_contact_times`` contact times), with that run's stepping seconds."""
+    (``settings.box_contact_times`` contact times), with that run's stepping seconds. A step
+    the engine's guard refuses (``dt / t_c`` above ``0.07 / |ln e|`` at low e) has no error
+    (NaN) and is marked ``refused``."""
     from attrition.dem.recording import run
-    from attrition.dem.scene import time_step_limit
+    from attrition.dem.scene import TimeStepError, time_step_limit
     from attrition.dem.verification import RADIUS, head_on_impact
 
     restitutions = list(settings.restitutions)
     dt_fractions = list(settings.dt_fractions)
     box_particles = settings.box_particles
     box_contact_times = settings.box_contact_times
-    err = np.zeros((len(restitutions), len(dt_fractions)))
+    err = np.full((len(restitutions), len(dt_fractions)), np.nan)
+    refused = np.zeros(err.shape, dtype=bool)
     for a, e in enumerate(restitutions):
         for b, f in enumerate(dt_fractions):
-            result = head_on_impact(e, wall=True, dt_fraction=f)
+            try:
+                result = head_on_impact(e, wall=True, dt_fraction=f)
+            except TimeStepError:  # a step the guard refuses: no error to show
+                refused[a, b] = True
+                continue
             err[a, b] = abs(result.restitution - e) / e
     drift = np.zeros(len(dt_fractions))
     seconds = np.zeros(len(dt_fractions))
@@ -486,7 +493,11 @@ def accuracy_sweep(settings: DemAccuracySettings, *, seed: int) -> xr.Dataset:
         {
             "restitution_error": variable(
                 ("restitution", "dt_fraction"), err, "1",
-                "relative error of e, head-on particle-wall impact",
+                "relative error of e, head-on particle-wall impact (NaN where refused)",
+            ),
+            "refused": variable(
+                ("restitution", "dt_fraction"), refused.astype(np.int8), "1",
+                "1 where the engine's guard refuses the step (attrition.dem.time_step_limit)",
             ),
             "energy_drift": variable(
                 "dt_fraction", drift, "1", "relative energy drift, elastic periodic box"

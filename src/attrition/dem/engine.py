@@ -12,7 +12,8 @@ safety checks.
   checks for NaN and runaway energy after every chunk and reports progress;
   :class:`~attrition.dem.impacts.ImpactLog` (re-exported here) records impacts.
 
-Before any step the time step is checked against the contact time (refused above ``t_c/10``);
+Before any step the time step is checked against the contact time (refused above
+``t_c min(1/10, 0.07/|ln e|)``, :func:`attrition.dem.scene.time_step_limit`);
 during a run, an overlap beyond ``scene.overlap_limit`` times the radius, a NaN or a runaway of
 the kinetic energy stops it with :class:`SimulationError`, the state saved when asked.
 """
@@ -131,11 +132,12 @@ def advance(
     value on entry.
 
     ``unguarded = True`` (the stability atlas only, :mod:`attrition.stability`; never reachable
-    from a configuration) switches every guard off: the time step is not checked against
-    ``t_c/10``, no overlap stops the run, and a state that is no longer finite ends the call
-    (before ``n_steps``, at the end of a compiled chunk) instead of raising.
+    from a configuration) switches every guard off: the time step is not checked against its limit
+    (:func:`attrition.dem.scene.time_step_limit`), no overlap stops the run, and a state that is no
+    longer finite ends the call (before ``n_steps``, at the end of a compiled chunk) instead of
+    raising.
 
-    Raises ValueError for bad arguments or a time step above ``t_c/10``, and
+    Raises ValueError for bad arguments or a time step above that limit, and
     :class:`SimulationError` when an overlap exceeds the scene's limit or the state is not finite.
     """
     if not (isinstance(n_steps, int | np.integer) and n_steps >= 0):
@@ -146,7 +148,7 @@ def advance(
     if not np.all(state.mass > 0) or not np.all(state.radius > 0):
         raise ValueError("every particle needs a positive radius and mass")
     if not unguarded:
-        check_time_step(scene, float(state.mass.min()))
+        check_time_step(scene, float(state.mass.min()), pairs=n > 1)
     if largest_overlap is not None and (
         largest_overlap.shape != (1,) or largest_overlap.dtype != np.float64
     ):

@@ -37,7 +37,11 @@ from attrition.io.checks import positive
 from attrition.io.settings import DemContactSettings, DemSceneSettings
 
 __all__ = [
+    "RESTITUTION_DECAY_LIMIT",
+    "STABILITY_FRACTION",
     "Scene",
+    "TimeStepError",
+    "accepted_time_step",
     "check_time_step",
     "insert_particles",
     "new_state",
@@ -219,24 +223,81 @@ class Scene:
         )
 
 
-def time_step_limit(scene: Scene, mass_min: float) -> tuple[float, float]:
-    """Shortest contact time ``t_c`` (s) for the lightest particle, and the limit ``t_c / 10``."""
+class TimeStepError(ValueError):
+    """A time step above the guard's limit (:func:`check_time_step`)."""
+
+
+RESTITUTION_DECAY_LIMIT = 0.07
+"""The largest dashpot decay per step, ``gamma dt = |ln e| dt / t_c``, that :func:`check_time_step`
+accepts: below it a head-on contact's restitution is within 1 % of the requested one at every
+phase of its start within a step (the stability atlas, :mod:`attrition.stability.dem`, measures
+the 1 % line at ``|ln e| dt / t_c`` = 0.0717 for e from 0.01 to 0.99; rounded down)."""
+
+STABILITY_FRACTION = 0.1
+"""The largest ``dt / t_c`` that :func:`check_time_step` accepts at any restitution (the atlas
+measures the first blow-up of a contact at ``dt / t_c`` = 0.112 for e = 0.01, later above)."""
+
+
+def _contact_kinds(scene: Scene, mass_min: float, pairs: bool) -> list[tuple[float, float]]:
+    """(restitution, reduced mass) of the contacts a scene can have for its lightest particle."""
+    kinds = [(scene.restitution_pp, 0.5 * mass_min)] if pairs else []
+    if scene.has_walls:
+        kinds.append((scene.restitution_pw, mass_min))
+    return kinds
+
+
+def time_step_limit(scene: Scene, mass_min: float, *, pairs: bool = True) -> tuple[float, float]:
+    """Shortest contact time ``t_c`` (s) for the lightest particle, and the guard's limit (s).
+
+    The limit is the least, over the scene's contacts (particle pairs, of reduced mass
+    ``mass_min / 2``, unless ``pairs`` is False, and the pipe's walls, of ``mass_min``), of
+    ``t_c min(1/10, 0.07 / |ln e|)`` with that contact's ``t_c`` and ``e``: a tenth of the
+    contact time keeps the integration stable, and ``|ln e| dt / t_c <= 0.07``
+    (:data:`RESTITUTION_DECAY_LIMIT`) keeps the restitution within 1 %, which binds for
+    e below 0.5.
+    """
     t_c = math.inf
-    for e, m_eff in ((scene.restitution_pp, 0.5 * mass_min), (scene.restitution_pw, mass_min)):
+    limit = math.inf
+    for e, m_eff in _contact_kinds(scene, mass_min, pairs):
         eta = damping_from_restitution(e, m_eff, scene.stiffness_normal)
-        t_c = min(t_c, contact_time(scene.stiffness_normal, m_eff, eta))
-    return t_c, t_c / 10.0
+        t_c_kind = contact_time(scene.stiffness_normal, m_eff, eta)
+        decay = abs(math.log(e))
+        fraction = STABILITY_FRACTION
+        if decay > 0.0:
+            fraction = min(fraction, RESTITUTION_DECAY_LIMIT / decay)
+        t_c = min(t_c, t_c_kind)
+        limit = min(limit, fraction * t_c_kind)
+    return t_c, limit
 
 
-def check_time_step(scene: Scene, mass_min: float) -> None:
-    """Refuse a time step above a tenth of the contact time ``pi / sqrt(k/m* - gamma^2)``."""
-    t_c, limit = time_step_limit(scene, mass_min)
+def check_time_step(scene: Scene, mass_min: float, *, pairs: bool = True) -> None:
+    """Refuse a time step above :func:`time_step_limit` (``pairs``: whether particle pairs can
+    touch, False for a single particle)."""
+    t_c, limit = time_step_limit(scene, mass_min, pairs=pairs)
     if scene.time_step > limit:
-        raise ValueError(
-            f"time_step = {scene.time_step:.4g} s exceeds t_c/10 = {limit:.4g} s "
-            f"(contact time t_c = {t_c:.4g} s for the lightest particle, m = {mass_min:.4g} kg, "
-            f"k_n = {scene.stiffness_normal:.4g} N/m)"
+        raise TimeStepError(
+            f"time_step = {scene.time_step:.4g} s exceeds the limit {limit:.4g} s: "
+            f"t_c min(1/10, {RESTITUTION_DECAY_LIMIT} / |ln e|), the shortest contact time "
+            f"t_c = {t_c:.4g} s for the lightest particle (m = {mass_min:.4g} kg, k_n = "
+            f"{scene.stiffness_normal:.4g} N/m, e = {scene.restitution_pp:g} between particles, "
+            f"{scene.restitution_pw:g} on walls); above it the restitution of a contact is more "
+            "than 1 % off, or the step unstable (see attrition.dem.accepted_time_step)"
         )
+
+
+def accepted_time_step(time_step: float, limit: float, *, unit_steps: int = 10) -> float:
+    """The largest step of the form ``unit_steps time_step / k`` (k = unit_steps,
+    unit_steps + 1, ...) at or below ``limit`` (s): ``time_step`` itself where the limit allows
+    it. Every interval that is a whole number of ``unit_steps`` configured steps (the gas
+    steps, records and chunks of the study, all multiples of 10 steps of 1e-5 s) is then still
+    a whole number of steps."""
+    positive("time_step", time_step, units="s")
+    positive("limit", limit, units="s")
+    if time_step <= limit:
+        return time_step
+    unit = unit_steps * time_step
+    k = max(unit_steps, math.ceil(unit / limit * (1.0 - 1e-12)))
+    return unit / k
 
 
 def new_state(

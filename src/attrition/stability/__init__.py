@@ -1,12 +1,11 @@
 """The stability atlas: where each solver actually fails, against where its guard refuses.
 
-Every solver of the project has a guard (the DEM refuses a step above t_c/10 and stops on a
-large overlap, a NaN or runaway energy; the gas solver refuses a step above its CFL and viscous
-limits; FTCS refuses D dt/dx^2 above 1/2; ...). The atlas sweeps each solver past its guard,
-with the guard switched off by a keyword-only option of the solver's functions (never by the
-configuration), and records where the solution first goes wrong: so the README can say, for
-each solver, the measured boundary, the guard, the margin between them and the accuracy at the
-guard.
+Every solver of the project has a guard (the DEM refuses a step above t_c min(1/10, 0.07/|ln e|)
+and stops on a large overlap, a NaN or runaway energy; the gas solver refuses a step above its CFL
+and viscous limits; FTCS refuses D dt/dx^2 above 1/2; ...). The atlas sweeps each solver past its
+guard, with the guard switched off by a keyword-only option of the solver's functions (never by the
+configuration), and records where the solution first goes wrong: so the README can say, for each
+solver, the measured boundary, the guard, the margin between them and the accuracy at the guard.
 
 One module per solver, each with
 

@@ -1,4 +1,4 @@
-"""Stability atlas of the DEM: where the engine's time step fails, against its guard t_c/10.
+"""Stability atlas of the DEM: where the engine's time step fails, against its guard.
 
 Two sweeps, both run by the engine's own kernels with its guards off
 (:func:`attrition.dem.engine.advance` and :func:`attrition.dem.recording.run` with
@@ -21,11 +21,12 @@ Two sweeps, both run by the engine's own kernels with its guards off
   gain), the largest overlap, and what the guarded engine does at the same step (runs, refuses
   the step, or stops on an overlap, a NaN or runaway energy).
 
-Beside the guard t_c/10 the atlas gives, from its own 1 % boundaries, the guard of the form
-``dt <= t_c min(1/10, c / |ln e|)`` (|ln e| dt / t_c = gamma dt, the dashpot's decay in one
-step) with the largest c that keeps every swept run it accepts within 1 %
-(:func:`proposed_guard`): the restitution error of the damped contact, not the stability,
-sets the step at low e.
+The guard (:func:`attrition.dem.scene.time_step_limit`) is ``dt <= t_c min(1/10, 0.07 / |ln e|)``:
+t_c/10 for stability, and ``|ln e| dt / t_c = gamma dt`` (the dashpot's decay in one step) at
+most 0.07 for accuracy, which binds below e = 0.5. The atlas also fits that form to its own 1 %
+boundaries (:func:`proposed_guard`: the largest c of ``min(1/10, c / |ln e|)`` that keeps every
+swept run it accepts within 1 %, 0.0717 on the full atlas): the restitution error of the damped
+contact, not the stability, sets the step at low e.
 """
 
 from __future__ import annotations
@@ -38,9 +39,17 @@ import numpy as np
 import xarray as xr
 
 from attrition.bend.pieces import time_step_for_mass
+from attrition.conveying.development import run_time_step
 from attrition.dem.engine import SimulationError, advance, diagnostics
 from attrition.dem.recording import run
-from attrition.dem.scene import Scene, insert_particles, time_step_limit
+from attrition.dem.scene import (
+    RESTITUTION_DECAY_LIMIT,
+    STABILITY_FRACTION,
+    Scene,
+    TimeStepError,
+    insert_particles,
+    time_step_limit,
+)
 from attrition.dem.spheres import sphere_mass
 from attrition.io.netcdf import text_variable, variable
 from attrition.io.settings import BendSettings, DemSceneSettings
@@ -154,6 +163,7 @@ def head_on_atlas(
     study_ratio = np.full(shape[:2], np.nan)
     study_error = np.full(shape[:2], np.nan)
     guard_error = np.full(shape[:2], np.nan)
+    guard_ratio = np.full(shape[:2], np.nan)
     for c, contact in enumerate(CONTACTS):
         piece = contact.startswith("piece")
         m_light = m_piece if piece else m_full
@@ -161,9 +171,10 @@ def head_on_atlas(
             scene = Scene.from_settings(settings, restitution_pp=e, restitution_pw=e)
             t_c_full = time_step_limit(scene, m_full)[0]
             guard_t_c, guard = time_step_limit(scene, m_light)
+            guard_ratio[c, i] = guard / guard_t_c
             own = _column(contact, r_full, r_piece, settings.density, 1.0)(0.0)
             t_c_own = exact_contact_time(e, own.m_eff, k)
-            study_dt = _run_time_step(settings.time_step, piece, m_full, m_piece, bend)
+            study_dt = _run_time_step(run_time_step(settings, e), piece, m_full, m_piece, bend)
             study_ratio[c, i] = study_dt / guard_t_c
             for j, x in enumerate(ranges.dt_ratios):
                 dt = _run_time_step(x * t_c_full, piece, m_full, m_piece, bend)
@@ -215,15 +226,21 @@ def head_on_atlas(
                 dims3,
                 accepted.astype(np.int8),
                 "1",
-                "1 where the engine's guard accepts the time step (dt <= t_c/10 of the run's "
-                "lightest particle pair)",
+                "1 where the engine's guard accepts the time step (dt <= t_c min(1/10, "
+                "0.07/|ln e|) of the run's lightest particle pair: time_step_limit)",
+            ),
+            "guard_dt_ratio": variable(
+                ("contact", "restitution"),
+                guard_ratio,
+                "1",
+                "the guard's largest time step over its contact time (time_step_limit)",
             ),
             "study_dt_ratio": variable(
                 ("contact", "restitution"),
                 study_ratio,
                 "1",
-                "the study's dem.scene.time_step (following the lightest piece in the piece "
-                "runs) over the guard's contact time",
+                "the study's time step at this e (run_time_step, following the lightest piece "
+                "in the piece runs) over the guard's contact time",
             ),
             "blow_up_dt_ratio": variable(
                 ("contact", "restitution"),
@@ -241,14 +258,14 @@ def head_on_atlas(
                 ("contact", "restitution"),
                 guard_error,
                 "1",
-                "largest restitution error at the guard's largest time step, t_c/10",
+                "largest restitution error at the guard's largest time step (time_step_limit)",
             ),
             "restitution_error_at_study_dt": variable(
                 ("contact", "restitution"),
                 study_error,
                 "1",
-                "largest restitution error at the study's dem.scene.time_step (following the "
-                "lightest piece in the piece runs)",
+                "largest restitution error at the study's time step at this e (run_time_step, "
+                "following the lightest piece in the piece runs)",
             ),
             "proposed_guard_dt_ratio": variable(
                 "restitution",
@@ -466,9 +483,7 @@ def _guarded_outcome(settings, ranges, scene: Scene, n_steps: int) -> tuple[str,
         text = str(stop)
         kind = "overlap" if "overlap" in text else "energy" if "energy" in text else "non-finite"
         return f"stopped: {kind}", float(stop.state.time)
-    except ValueError as refusal:
-        if "exceeds t_c/10" not in str(refusal):
-            raise
+    except TimeStepError:
         return "refused", math.nan
     return "ran", math.nan
 
@@ -484,10 +499,11 @@ def atlas_from_settings(section: Callable[[str, type], object], *, scale: str) -
         equations=[
             "zeta = |ln e| / sqrt(pi^2 + ln^2 e)",
             "t_c = pi / sqrt(k_n/m* (1 - zeta^2))",
-            "guard: dt <= t_c/10 (t_c of the lightest particle pair)",
+            "guard: dt <= t_c min(1/10, 0.07 / |ln e|) (t_c of the lightest particle pair)",
             "e_exact = exp(-pi zeta / sqrt(1 - zeta^2))",
         ],
-        guard_dt_ratio=0.1,
+        guard_stability_fraction=STABILITY_FRACTION,
+        guard_restitution_decay=RESTITUTION_DECAY_LIMIT,
         accuracy=ACCURACY,
         pipe_energy_tolerance=ENERGY_TOLERANCE,
         pipe_particles=swept.pipe_particles,

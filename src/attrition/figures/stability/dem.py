@@ -1,5 +1,6 @@
 """The DEM time-step atlas (:mod:`attrition.stability.dem`): restitution error and blow-up
-against dt / t_c, with the guard t_c/10 and the measured boundaries on one picture."""
+against dt / t_c, with the guard min(1/10, 0.07/|ln e|) and the measured boundaries on one
+picture."""
 
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ def _edges(values: np.ndarray) -> np.ndarray:
 
 def plot(ds: xr.Dataset) -> Figure:
     """Top: per impact, the worst restitution error (over speeds and phases) on dt / t_c x e,
-    the 1 % contour, the runs that blew up (x), the guard t_c/10 (dashed) and where the study's
+    the 1 % contour, the runs that blew up (x), the guard (dashed) and where the study's
     time step sits (white dots). Bottom: the restitution error of two particles against dt / t_c
     for each e; the largest overlap at the top speed; the pipe scene's energy growth."""
     fig = Figure(figsize=(17, 9), layout="constrained")
@@ -30,7 +31,14 @@ def plot(ds: xr.Dataset) -> Figure:
     heat = top[0].subplots(1, ds.sizes["contact"], sharey=True)
     x = ds.dt_ratio.values
     e = ds.restitution.values
-    guard = float(ds.attrs.get("guard_dt_ratio", 0.1))
+    stable = float(ds.attrs.get("guard_stability_fraction", 0.1))
+    decay = float(ds.attrs.get("guard_restitution_decay", np.inf))
+
+    def guard_of(value: float) -> float:
+        """The guard's dt / t_c at restitution ``value``."""
+        log_e = abs(np.log(value))
+        return min(stable, decay / log_e) if log_e > 0 else stable
+
     accuracy = float(ds.attrs.get("accuracy", 0.01))
     error = ds.restitution_error.max("speed").values
     norm = LogNorm(1e-6, 1e2)
@@ -45,7 +53,8 @@ def plot(ds: xr.Dataset) -> Figure:
         bad = ds.unstable.isel(contact=c).max("speed").values.astype(bool)
         jj, ii = np.nonzero(bad.T)
         ax.plot(x[jj], ii, "x", color="red", ms=4, mew=1.0)
-        ax.axvline(guard, color="black", ls="--", lw=1.5)
+        ax.step(ds.guard_dt_ratio.isel(contact=c).values, ey, where="mid", color="black",
+                ls="--", lw=1.5)  # fmt: skip
         if "proposed_guard_dt_ratio" in ds:
             ax.step(ds.proposed_guard_dt_ratio.values, ey, where="mid", color="orange", lw=1.5)
         ax.plot(ds.study_dt_ratio.isel(contact=c).values, ey, "o", mfc="white", mec="k", ms=5)
@@ -54,8 +63,9 @@ def plot(ds: xr.Dataset) -> Figure:
     top[0].colorbar(mesh, ax=heat, label="restitution error |e_measured/e - 1| (worst)")
     top[0].suptitle(
         f"white line: {accuracy:.0%} error; red x: blew up (created energy, passed through, "
-        f"non-finite); dashed: guard dt = t_c/10; orange: a guard min(1/10, c/|ln e|) within "
-        f"every 1 % boundary; white dots: the study's dt"
+        f"non-finite); dashed: the guard dt = t_c min({stable:g}, {decay:g}/|ln e|); orange: "
+        f"min(1/10, c/|ln e|) with the largest c within every 1 % boundary; white dots: the "
+        f"study's dt"
     )
     lines, overlap, pipe = top[1].subplots(1, 3)
     pair = list(ds.contact.values).index("particle-particle")
@@ -64,7 +74,10 @@ def plot(ds: xr.Dataset) -> Figure:
         lines.plot(x, ds.restitution_error.isel(contact=pair, restitution=i).max("speed"),
                    marker=".", lw=1, color=shades[i], label=f"e = {value:g}")  # fmt: skip
     lines.axhline(accuracy, color="grey", lw=1)
-    lines.axvline(guard, color="black", ls="--", lw=1.5, label="guard t_c/10")
+    lines.plot(ds.guard_dt_ratio.isel(contact=pair).values,
+               ds.restitution_error_at_guard.isel(contact=pair).values, "D", mfc="none",
+               mec="black", ms=5, label="at the guard (each e)")  # fmt: skip
+    lines.axvline(stable, color="black", ls="--", lw=1.5, label=f"t_c x {stable:g}")
     lines.set(xscale="log", yscale="log", xlabel="dt / t_c", ylabel="restitution error",
               title="two particles, head on", ylim=(1e-8, 1e3))  # fmt: skip
     lines.legend(fontsize=7, ncol=2)
@@ -72,7 +85,7 @@ def plot(ds: xr.Dataset) -> Figure:
     for c, name in enumerate(ds.contact.values):
         overlap.plot(x, fast.largest_overlap.isel(contact=c).max("restitution"), marker=".",
                      label=str(name))  # fmt: skip
-    overlap.axvline(guard, color="black", ls="--", lw=1.5)
+    overlap.axvline(stable, color="black", ls="--", lw=1.5)
     overlap.set(xscale="log", yscale="log", xlabel="dt / t_c",
                 ylabel="largest overlap / smaller radius (all e)",
                 title=f"largest overlap at {float(ds.speed[-1]):g} m/s")  # fmt: skip
@@ -82,8 +95,9 @@ def plot(ds: xr.Dataset) -> Figure:
         growth = np.maximum(ds.pipe_energy_growth.isel(pipe_restitution=i).values, 1e-12)
         pipe.plot(px, growth, marker="o", label=f"pipe scene, e = {value:g}")
     pipe.axhline(float(ds.attrs.get("pipe_energy_tolerance", 0.01)), color="grey", lw=1)
-    pipe.axvline(guard, color="black", ls="--", lw=1.5, label="guard t_c/10")
     for i, value in enumerate(ds.pipe_restitution.values):
+        pipe.axvline(guard_of(float(value)), color=f"C{i}", ls="--", lw=1.2,
+                     label=f"guard, e = {value:g}")  # fmt: skip
         if value in e:
             blow = float(ds.blow_up_dt_ratio.sel(contact="particle-particle", restitution=value))
             if np.isfinite(blow):
