@@ -108,7 +108,7 @@ def bend_dataset(
         ghadiri_coefficient=settings.ghadiri.coefficient,
         time_step=run.time_steps[0],
         time_steps=np.array(run.time_steps),
-        smallest_time_step=run.time_steps[-1],
+        smallest_time_step=min(run.time_steps),
         coupling_interval=run.scene.interval,
         chunk_steps=run.chunk,
         chunk_seconds=run.chunk_seconds,

@@ -34,7 +34,7 @@ from attrition.bend import breakage, pieces
 from attrition.bend.fragments import FinesTally
 from attrition.conveying import cfd_dem
 from attrition.dem import engine
-from attrition.dem.scene import Scene
+from attrition.dem.scene import Scene, accepted_time_step, time_step_limit
 from attrition.io.settings import BendSettings
 
 __all__ = [
@@ -441,9 +441,39 @@ def insert_pieces(run: BendRun, new_pieces: pieces.NewPieces | None) -> None:
             run.time_steps.append(run.dem_scene.time_step)
 
 
+def keep_within_guard(run: BendRun) -> None:
+    """Shorten the DEM time step, whole gas steps kept, where the lightest particle has become
+    too light for it: chipped mothers shrink and pieces enter, and the guard's limit
+    (:func:`attrition.dem.scene.time_step_limit`) falls with the mass as sqrt(m). The step is
+    then the largest whole fraction of the gas step within the limit; where the step still
+    passes (every run at e >= 0.3 of the study: its mothers keep at least 0.66 of their mass,
+    the limit allows 0.46), nothing changes."""
+    particles = run.state.particles
+    n = particles.n_particles
+    if n == 0:
+        return
+    scene = run.dem_scene
+    _, limit = time_step_limit(scene, float(particles.mass.min()), pairs=n > 1)
+    if scene.time_step <= limit:
+        return
+    if run.scene.gas is not None:
+        gas_dt = run.scene.gas_time_step
+        dt = accepted_time_step(gas_dt, limit, unit_steps=1)
+        interval = round(gas_dt / dt)
+    else:
+        dt, interval = accepted_time_step(scene.time_step, limit), 1
+    run.scene = cfd_dem.CoupledScene(
+        dataclasses.replace(scene, time_step=dt), run.scene.gas, interval
+    )
+    run.chunk = whole_intervals(run.chunk_seconds, run.scene)
+    run.time_steps.append(dt)
+
+
 def bend_chunk(run: BendRun) -> None:
-    """One chunk: advance, then apply its impacts, remove the lost particles, insert pieces."""
+    """One chunk: advance, then apply its impacts, remove the lost particles, insert pieces,
+    and shorten the time step if the lightest particle needs it (:func:`keep_within_guard`)."""
     advance_chunk(run)
     keep, new_pieces = apply_impacts(run, take_impacts(run))
     remove_lost(run, keep)
     insert_pieces(run, new_pieces)
+    keep_within_guard(run)

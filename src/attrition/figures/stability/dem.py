@@ -63,9 +63,9 @@ def plot(ds: xr.Dataset) -> Figure:
     top[0].colorbar(mesh, ax=heat, label="restitution error |e_measured/e - 1| (worst)")
     top[0].suptitle(
         f"white line: {accuracy:.0%} error; red x: blew up (created energy, passed through, "
-        f"non-finite); dashed: the guard dt = t_c min({stable:g}, {decay:g}/|ln e|); orange: "
-        f"min(1/10, c/|ln e|) with the largest c within every 1 % boundary; white dots: the "
-        f"study's dt"
+        f"non-finite); white dots: the study's dt\ndashed: the guard dt = t_c min({stable:g}, "
+        f"{decay:g}/|ln e|); orange: "
+        f"min(1/10, c/|ln e|) with the largest c within every 1 % boundary (the atlas's own fit)"
     )
     lines, overlap, pipe = top[1].subplots(1, 3)
     pair = list(ds.contact.values).index("particle-particle")
