@@ -446,8 +446,9 @@ def keep_within_guard(run: BendRun) -> None:
     too light for it: chipped mothers shrink and pieces enter, and the guard's limit
     (:func:`attrition.dem.scene.time_step_limit`) falls with the mass as sqrt(m). The step is
     then the largest whole fraction of the gas step within the limit; where the step still
-    passes (every run at e >= 0.3 of the study: its mothers keep at least 0.66 of their mass,
-    the limit allows 0.46), nothing changes."""
+    passes, nothing changes: so in every bend of the study and the sweep at e >= 0.3, whose
+    mothers keep at least 0.60, 0.52, 0.47 and 0.40 of their mass at e = 0.3, 0.4, 0.6 and 0.9
+    where the limit at 1e-5 s allows down to 0.45, 0.28, 0.17 and 0.18."""
     particles = run.state.particles
     n = particles.n_particles
     if n == 0:
