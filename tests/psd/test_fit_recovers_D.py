@@ -44,7 +44,8 @@ def test_the_profile_interval_agrees_with_the_covariance_one_where_both_hold():
     data = as_data(X, distributions(X, noise=0.02, seed=20051))
     covariance = fit_size_distributions(data, weighting="relative")
     profile = fit_size_distributions(data, weighting="relative", profile_threshold=0.0)
-    assert (covariance.ci_method, profile.ci_method) == ("covariance", "profile")
+    assert covariance.ci_method == "covariance, sandwich (HC2, Bell-McCaffrey dof)"
+    assert profile.ci_method == "profile, sandwich-scaled (HC2)"
     width = covariance.ci_upper - covariance.ci_lower
     assert abs(profile.ci_lower - covariance.ci_lower) < 0.01 * width
     assert abs(profile.ci_upper - covariance.ci_upper) < 0.01 * width

@@ -10,11 +10,12 @@ the points at t > 0 together, with the errors scaled by the reduced chi-square. 
 or ``(measured - model) / measured`` (``weighting="relative"``: errors proportional to W, as a
 multiplicative error gives; points measured as 0 after t = 0 are then left out and counted).
 As in :mod:`attrition.fitting.fit`, D is reported with its standard error (delta method from
-log10 D) and a confidence interval symmetric in log10 D (Student t quantile, from the
-covariance), or the profile-likelihood interval where the covariance
-interval is wider than ``profile_threshold`` of D or missing (the one-parameter profile of
-:func:`attrition.fitting.intervals.profile_interval`, shared with the fits of W'(t): chi-square
-against its minimum by lmfit's F test); the method is stored.
+log10 D) and a confidence interval from the one function every one-parameter fit shares,
+:func:`attrition.fitting.intervals.one_parameter_interval`: symmetric in log10 D with the HC2
+sandwich standard error and Student's t at the Bell-McCaffrey degrees of freedom (right
+whether the errors of the points are of one size or not), or the profile likelihood, scaled
+by the same variance ratio, where that interval is wider than ``profile_threshold`` of D or
+missing; the method is stored.
 
 :func:`fit_size_distributions` gives a :class:`PsdFit`; :func:`psd_dataset` the Dataset that
 ``attrition fit-psd`` writes (dims ``time`` and ``size``: measured and fitted W, residuals, the
@@ -33,9 +34,8 @@ import lmfit
 import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
-from scipy import stats
 
-from attrition.fitting.intervals import profile_interval
+from attrition.fitting.intervals import one_parameter_interval
 from attrition.io.netcdf import variable
 from attrition.literature.psd import SizeDistributions
 from attrition.model import initial_profile
@@ -157,17 +157,16 @@ def fit_size_distributions(
             seconds=_time.perf_counter() - start, fitted=nan_grid, residual=nan_grid,
         )  # fmt: skip
     D = 10.0**par.value
-    se = par.stderr if par.stderr is not None and np.isfinite(par.stderr) else math.nan
-    quantile = float(stats.t.ppf(0.5 + confidence / 2.0, max(observed.size - 1, 1)))
-    lower, upper = 10.0 ** (par.value - quantile * se), 10.0 ** (par.value + quantile * se)
-    method = "covariance"
-    if not np.isfinite(se) or (upper - lower) / 2 > profile_threshold * D:
-        lower, upper, method = profile_interval(
-            lambda log10_D: float(np.sum(residual_of(log10_D) ** 2)),
-            par.value, float(result.chisqr), observed.size, confidence, (low, high),
-            quantile * se if np.isfinite(se) and se > 0 else 0.01,
-        )  # fmt: skip
-        lower, upper = 10.0**lower, 10.0**upper
+    model_se = par.stderr if par.stderr is not None and np.isfinite(par.stderr) else math.nan
+    step = 1e-6 * max(1.0, abs(par.value))
+    jacobian = (residual_of(par.value - step) - residual_of(par.value + step)) / (2.0 * step)
+    se, lower, upper, method = one_parameter_interval(
+        lambda log10_D: float(np.sum(residual_of(log10_D) ** 2)),
+        par.value, residual_of(par.value), jacobian, n_points=observed.size,
+        model_se=model_se, confidence=confidence, profile_threshold=profile_threshold,
+        bounds=(low, high), best_chisqr=float(result.chisqr),
+    )  # fmt: skip
+    lower, upper = 10.0**lower, 10.0**upper
     fitted = _model(data, D)
     residuals = np.where(measured, data.fraction - fitted, math.nan)  # unweighted, in W
     return PsdFit(
