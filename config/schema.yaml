@@ -159,9 +159,12 @@ properties:
               none: least squares over every point (the default). outlier-test: least squares,
               then a Bonferroni test (level 0.01) of the largest externally studentized residual;
               a point it names is left out, the fit redone without it and the point named in
-              the fit's warning (at most one point per fit).
+              the fit's warning (at most one point per fit). bisquare: Tukey's bisquare
+              M-estimate (tuning constant 4.685, MAD scale) by iteratively reweighted least
+              squares; points are weighed less the farther out they lie, and those of weight 0
+              are left out and named (any number of points per fit).
             type: string
-            enum: [none, outlier-test]
+            enum: [none, outlier-test, bisquare]
       figures:
         description: Figures 1, 2 and the Gwyn comparison.
         type: object
@@ -957,9 +960,12 @@ properties:
               none: least squares over every point (the default). outlier-test: least squares,
               then a Bonferroni test (level 0.01) of the largest externally studentized residual;
               a point it names is left out, the fit redone without it and the point named in
-              the fit's warning (at most one point per fit).
+              the fit's warning (at most one point per fit). bisquare: Tukey's bisquare
+              M-estimate (tuning constant 4.685, MAD scale) by iteratively reweighted least
+              squares; points are weighed less the farther out they lie, and those of weight 0
+              are left out and named (any number of points per fit).
             type: string
-            enum: [none, outlier-test]
+            enum: [none, outlier-test, bisquare]
       figures:
         description: Figures of the bend stage (Fig. 3 and the collapse beside the literature).
         type: object

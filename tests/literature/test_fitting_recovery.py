@@ -30,8 +30,12 @@ def test_noisy_D_within_three_standard_errors(span, seed):
     fit = fitting.fit_curve(t, observed, model="diffusion")
     assert fit.converged, fit.message
     assert fit.stderr["D"] > 0
-    assert abs(fit.values["D"] - D) < 3 * fit.stderr["D"]
     assert fit.ci_lower["D"] < fit.values["D"] < fit.ci_upper["D"]
+    # the true D within the 99.7 % interval (three standard errors of a normal estimate): the
+    # HC2 error of a long span rests on the few points of the rise (one of leverage 0.99 at
+    # span 10), so its Student t quantile has few degrees of freedom, not three
+    wide = fitting.fit_curve(t, observed, model="diffusion", confidence=0.997)
+    assert wide.ci_lower["D"] < D < wide.ci_upper["D"]
 
 
 @pytest.mark.parametrize("span", SPANS)

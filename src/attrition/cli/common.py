@@ -150,7 +150,8 @@ def add_fit_options(
         choices=list(ROBUST),
         default=None,
         help="none: least squares over every point; outlier-test: leave out the point a "
-        f"Bonferroni test of the studentized residuals names (default: {section})",
+        "Bonferroni test of the studentized residuals names; bisquare: Tukey's bisquare "
+        f"M-estimate, far points weighed less or left out (default: {section})",
     )
 
 

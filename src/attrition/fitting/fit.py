@@ -15,20 +15,30 @@ covariance is missing, in which case the profile likelihood gives it. The method
 with every interval (``ci_method``):
 
 ``covariance``
-    the model-based covariance (errors of one size, scaled by the reduced chi-square);
-``covariance, sandwich (HC3)``
-    one-parameter fits without ``sigma`` (Eq. 3, the short-time law) take the larger of the
-    model-based and the HC3 sandwich standard error
-    (:func:`attrition.fitting.intervals.sandwich_stderr`): with errors proportional to W' the
-    model-based interval alone covers the true D in 76-84 % of series, not 95 % (the fits atlas);
-``profile`` (``, sandwich-scaled``) (``, reaches bound`` (``, one-sided``))
+    the model-based covariance (errors of one size, scaled by the reduced chi-square; with
+    ``sigma``, the errors given);
+``covariance, sandwich (HC2, Bell-McCaffrey dof)``
+    one-parameter fits without ``sigma`` (Eq. 3, the short-time law): the HC2 sandwich standard
+    error (:func:`attrition.fitting.intervals.sandwich_stderr`; unbiased when the errors are of
+    one size, consistent when they are not) and Student's t at the Bell & McCaffrey (2002)
+    degrees of freedom (:func:`attrition.fitting.intervals.bell_mccaffrey_dof`), the
+    small-sample interval of Imbens & Kolesar (2016). It replaces the model-based error, which
+    covers the true D in only 76-84 % of series with errors proportional to W' (the fits
+    atlas), and the larger of the model-based and HC3 errors used before, which over-covered
+    (up to 99.5 %) where the model-based one was right;
+``profile`` (``, sandwich-scaled (HC2)``) (``, reaches bound`` (``, one-sided``))
     one-parameter fits: :func:`attrition.fitting.intervals.profile_interval` (the F test of
-    chi-square, scaled by the sandwich-to-model variance ratio where that exceeds 1), over the
-    D t scales the times resolve; an interval open on one side (D t beyond the scales the
-    times resolve: a window on the plateau gives no upper bound) is a one-sided 95 % bound;
-    fits of two parameters or more: lmfit's ``conf_interval``;
+    chi-square; sandwich-scaled: its chi-square rise multiplied by the HC2-to-model variance
+    ratio, at the same degrees of freedom, so that for a model linear in its parameter it is
+    the HC2 interval exactly), over the D t scales the times resolve; an interval open on one
+    side (D t beyond the scales the times resolve: a window on the plateau gives no upper
+    bound) is a one-sided 95 % bound; fits of two parameters or more: lmfit's ``conf_interval``;
 ``covariance (profile failed)``, ``unavailable``
     lmfit's profile could not be found (two parameters or more).
+
+Every one-parameter interval, of these fits and of the size distributions'
+(:mod:`attrition.fitting.psd`), is that of one function,
+:func:`attrition.fitting.intervals.one_parameter_interval`.
 
 With measurement uncertainties ``sigma`` the weights are 1/sigma and the errors are taken as
 given (``scale_covar=False``: the reduced chi-square then tests them, and no sandwich is used);
@@ -37,6 +47,12 @@ without, the errors are scaled by the reduced chi-square.
 ``robust="outlier-test"`` fits by least squares, tests the point of the largest studentized
 residual (Bonferroni, :func:`attrition.fitting.intervals.outlier`) and, where the test names
 it, fits again without it: the point is named in the warnings and in ``FitResult.outliers``.
+``robust="bisquare"`` is Tukey's bisquare M-estimate (Beaton & Tukey 1974; tuning constant
+4.685, 95 % efficiency under normal errors) with the MAD scale, by iteratively reweighted least
+squares from the least-squares fit through a Huber stage: a point is weighed less the farther
+out it lies, so that an outlier too near the noise for the test still pulls D less; points of
+weight 0 (beyond 4.685 scales) are named as outliers, and the interval is that of the
+weighted least-squares fit at the final weights.
 
 A fit that does not converge is stored with ``converged = 0``, NaN values and lmfit's message,
 never as numbers. A series with fewer points than parameters + 1 is refused.
@@ -47,15 +63,15 @@ from __future__ import annotations
 import math
 import time as _time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Final
 
 import lmfit
 import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike, NDArray
-from scipy import stats
+from scipy import optimize, stats
 
 from attrition.fitting import intervals
 from attrition.fitting.models import LN10, LOG10_D_LIMIT, diffusivity, make_model
@@ -203,58 +219,44 @@ def _jacobian(lm: lmfit.Model, result: lmfit.model.ModelResult, x: NDArray[np.fl
 def _one_parameter_interval(
     lm: lmfit.Model, result: lmfit.model.ModelResult, x: NDArray[np.float64],
     weights: NDArray[np.float64] | None, *, confidence: float, profile_threshold: float,
-    quantile: float, sandwich: bool,
+    sandwich: bool,
 ) -> tuple[float, float, float, str]:  # fmt: skip
-    """(standard error, low, high, method) of the one parameter of a fit, a log10 D, in log10 D.
-
-    The covariance interval is symmetric in log10 D with the larger of the model-based standard
-    error and, with ``sandwich`` (an unweighted fit), the HC3 one; where that interval is wider
-    than ``profile_threshold`` of D, or missing, it is the profile likelihood of
-    :func:`attrition.fitting.intervals.profile_interval`, scaled by the ratio of the two
-    variances where the HC3 one is the larger, over the D t scales the times resolve (1e-7 at
-    the last time to 1e4 at the first, widened to hold the fit)."""
+    """(standard error, low, high, method) of the one parameter of a fit, a log10 D, in log10 D:
+    :func:`attrition.fitting.intervals.one_parameter_interval` (HC2 with the Bell-McCaffrey
+    degrees of freedom where ``sandwich``: an unweighted fit), its profile over the D t scales
+    the times resolve (1e-7 at the last time to 1e4 at the first, widened to hold the fit)."""
     ((name, par),) = ((n, p) for n, p in result.params.items() if p.vary)
     best = float(par.value)
     model_se = par.stderr if par.stderr is not None and np.isfinite(par.stderr) else math.nan
     if not result.errorbars or not model_se > 0:
         model_se = math.nan  # no curvature where it was fitted (every point at the plateau)
-    robust_se = math.nan
-    if sandwich:
-        residual = result.data - result.best_fit
-        robust_se = float(intervals.sandwich_stderr(residual, _jacobian(lm, result, x, None))[0])
-    se, method = model_se, "covariance"
-    if np.isfinite(robust_se) and not robust_se <= model_se:
-        se, method = robust_se, "covariance, sandwich (HC3)"
-    low, high = best - quantile * se, best + quantile * se
-    D = diffusivity(best)
-    half_width = (diffusivity(high) - diffusivity(low)) / 2.0
-    if np.isfinite(half_width) and half_width <= profile_threshold * D:
-        return se, low, high, method
+    w = 1.0 if weights is None else weights
+    residual = (result.data - result.best_fit) * w
     positive = x[x > 0]
     bounds = (min(math.log10(1e-7 / positive.max()), best - 1.0),
               max(math.log10(1e4 / positive.min()), best + 1.0))  # fmt: skip
-    w = 1.0 if weights is None else weights
-    inflation = (robust_se / model_se) ** 2 if method != "covariance" and model_se > 0 else 1.0
 
     def chisqr_of(value: float) -> float:
         return float(np.sum(((result.data - lm.func(x, **{name: value})) * w) ** 2))
 
-    step = quantile * se if np.isfinite(se) and se > 0 else 0.01
-    low, high, method = intervals.profile_interval(
-        chisqr_of, best, float(result.chisqr), x.size, confidence, bounds, step,
-        inflation=inflation,
+    return intervals.one_parameter_interval(
+        chisqr_of, best, residual, _jacobian(lm, result, x, weights), n_points=x.size,
+        model_se=model_se, confidence=confidence, profile_threshold=profile_threshold,
+        bounds=bounds, sandwich=sandwich, best_chisqr=float(result.chisqr),
     )  # fmt: skip
-    return se, low, high, method
 
 
 def _least_squares(
     lm: lmfit.Model, model: str, x: NDArray[np.float64], data: NDArray[np.float64],
     s: NDArray[np.float64] | None, *, confidence: float, profile_threshold: float,
-    max_nfev: int | None, notes: list[str],
+    max_nfev: int | None, notes: list[str], robust_weights: NDArray[np.float64] | None = None,
 ) -> tuple[FitResult, lmfit.model.ModelResult]:  # fmt: skip
-    """One least-squares fit of ``lm`` to every point given, and lmfit's result."""
+    """One least-squares fit of ``lm`` to every point given, and lmfit's result; each squared
+    residual weighted by ``robust_weights`` (> 0) where given."""
     n_parameters = len(lm.param_names)
     weights = None if s is None else 1.0 / s
+    if robust_weights is not None:
+        weights = np.sqrt(robust_weights) * (1.0 if weights is None else weights)
     fit_kws: dict[str, Any] = {"xtol": 1e-12, "ftol": 1e-12}
     if hasattr(lm, "jacobian"):
         fit_kws["Dfun"] = lm.jacobian
@@ -296,7 +298,7 @@ def _least_squares(
         if n_parameters == 1:
             se, lo, hi, method[out] = _one_parameter_interval(
                 lm, result, x, weights, confidence=confidence,
-                profile_threshold=profile_threshold, quantile=quantile, sandwich=s is None,
+                profile_threshold=profile_threshold, sandwich=s is None,
             )  # fmt: skip
             lo, hi = diffusivity(lo), diffusivity(hi)
             stderr[out] = LN10 * value * se
@@ -368,11 +370,14 @@ def fit_curve(
 ) -> FitResult:
     """Fit ``model`` to one curve W'(t) (t in s). See the module docstring for what is reported.
 
-    ``robust`` is "none" (least squares over every point) or "outlier-test" (least squares, then
+    ``robust`` is "none" (least squares over every point), "outlier-test" (least squares, then
     the Bonferroni test of :func:`attrition.fitting.intervals.outlier` on the studentized
     residuals; a point it names is left out, the fit redone without it, and the point named in
     the warnings and in ``outliers``; at most one point, and only where the rest still has
-    parameters + 2 points). ``max_nfev`` caps the model evaluations (lmfit's default when None);
+    parameters + 2 points) or "bisquare" (Tukey's bisquare M-estimate with a MAD scale, by
+    iteratively reweighted least squares: points far out get less weight, those beyond 4.685
+    scales none and are named as outliers; any number of points, series of parameters + 3
+    points or more). ``max_nfev`` caps the model evaluations (lmfit's default when None);
     a fit that reaches it has not converged. A series with fewer points than the model's
     parameters + 1 raises ValueError, or with ``too_few="fail"`` gives a failed fit saying so
     (a simulated run that stopped early: a result, not bad input).
@@ -403,6 +408,8 @@ def fit_curve(
     fit, result = _least_squares(lm, model, x, data, s, notes=notes, **options)
     if robust == "none" or not fit.converged or x.size < n_parameters + 3:
         return fit
+    if robust == "bisquare":
+        return _bisquare(lm, model, x, data, s, fit, result, notes=notes, **options)
     weights = None if s is None else 1.0 / s
     residual = (data - result.best_fit) * (1.0 if weights is None else weights)
     found = intervals.outlier(residual, _jacobian(lm, result, x, weights))
@@ -420,6 +427,111 @@ def fit_curve(
     refit.seconds += fit.seconds
     refit.nfev += fit.nfev
     refit.outliers = [index]
+    if refit.converged:
+        refit.best_fit = np.asarray(again.eval(t=x), dtype=float)
+        refit.residual = data - refit.best_fit
+    else:
+        refit.best_fit = refit.residual = np.full(x.size, math.nan)
+    return refit
+
+
+HUBER_C: Final = 1.345
+"""Huber's tuning constant (in robust scales): 95 % efficiency when the errors are normal."""
+BISQUARE_C: Final = 4.685
+"""Tukey's bisquare tuning constant (in robust scales): 95 % efficiency when the errors are
+normal (Beaton & Tukey 1974; the default of MASS's ``rlm`` and of statsmodels' ``RLM``)."""
+IRLS_ITERATIONS: Final = 100
+
+
+def _robust_scale(residual: NDArray[np.float64]) -> float:
+    """The MAD scale of residuals about 0, median |r| / 0.6745 (statsmodels' RLM): sigma for
+    normal errors, whatever a few of the points are."""
+    return float(np.median(np.abs(residual))) / 0.6745
+
+
+def _irls_weight(u: NDArray[np.float64], psi: str) -> NDArray[np.float64]:
+    """The IRLS weight psi(u) / u of Huber's or Tukey's bisquare psi at u = r / (c scale)."""
+    a = np.abs(u)
+    if psi == "huber":
+        return np.where(a <= 1.0, 1.0, 1.0 / np.maximum(a, 1.0))
+    return np.where(a < 1.0, (1.0 - a * a) ** 2, 0.0)
+
+
+def _weighted(curve: Callable[[NDArray[np.float64]], NDArray[np.float64]],
+              data: NDArray[np.float64], root: NDArray[np.float64]):  # fmt: skip
+    """The weighted residual function (data - curve(v)) root of one IRLS step."""
+    return lambda values: (data - curve(values)) * root
+
+
+def _bisquare(
+    lm: lmfit.Model, model: str, x: NDArray[np.float64], data: NDArray[np.float64],
+    s: NDArray[np.float64] | None, fit: FitResult, result: lmfit.model.ModelResult, *,
+    notes: list[str], **options: Any,
+) -> FitResult:  # fmt: skip
+    """The bisquare M-estimate (``robust="bisquare"``): iteratively reweighted least squares
+    from the least-squares ``fit``, first with Huber's psi, then Tukey's bisquare, the scale
+    the MAD of the (1/sigma-weighted) residuals at every step (as statsmodels' RLM and MASS's
+    rlm). The points of weight 0 (|r| >= 4.685 scales) are named as outliers and left out; the
+    rest are fitted by least squares at their final weights, which gives the estimate (the
+    fixed point of the iteration) and its interval."""
+    base = np.ones_like(data) if s is None else 1.0 / s
+    n_parameters = len(lm.param_names)
+    names = [name for name, par in result.params.items() if par.vary]
+    low = [-np.inf if result.params[n].min is None else result.params[n].min for n in names]
+    high = [np.inf if result.params[n].max is None else result.params[n].max for n in names]
+    fixed = {n: p.value for n, p in result.params.items() if not p.vary}
+
+    def curve(values: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.asarray(lm.func(x, **dict(zip(names, values, strict=True)), **fixed), float)
+
+    values = np.array([result.params[n].value for n in names])
+    best_fit, weight, settled, scale = (
+        np.asarray(result.best_fit, float),
+        np.ones_like(data),
+        False,
+        math.nan,
+    )
+    for psi, c in (("huber", HUBER_C), ("bisquare", BISQUARE_C)):
+        settled = False
+        for _ in range(IRLS_ITERATIONS):
+            residual = (data - best_fit) * base
+            scale = _robust_scale(residual)
+            if not scale > 0:  # more than half the points fitted exactly: nothing to weigh
+                return fit
+            weight = _irls_weight(residual / (c * scale), psi)
+            if np.count_nonzero(weight) < n_parameters + 1:
+                break
+            step = optimize.least_squares(
+                _weighted(curve, data, base * np.sqrt(weight)), values, bounds=(low, high),
+                xtol=1e-12, ftol=1e-12,
+            )  # fmt: skip
+            if not (step.success and np.isfinite(step.x).all()):
+                break
+            moved = np.abs(step.x - values) <= 1e-9 * (1.0 + np.abs(values))
+            values, best_fit = step.x, curve(step.x)
+            if moved.all():
+                settled = True
+                break
+        if not settled:
+            break
+    if not settled:
+        notes = [*notes, "the bisquare iteration did not settle: the least-squares fit is given"]
+        fit.warnings = notes
+        return fit
+    keep = weight > 0
+    outliers = [int(i) for i in np.flatnonzero(~keep)]
+    notes = list(notes)
+    for i in outliers:
+        notes.append(
+            f"point {i} (t = {x[i]:.4g} s, W' = {data[i]:.4g}) left out as an outlier (bisquare "
+            f"weight 0: residual {data[i] - best_fit[i]:+.3g}, beyond {BISQUARE_C:g} "
+            f"times the robust scale {scale * (1.0 if s is None else s[i]):.3g})"
+        )
+    refit, again = _least_squares(lm, model, x[keep], data[keep], None if s is None else s[keep],
+                                  notes=notes, robust_weights=weight[keep], **options)  # fmt: skip
+    refit.seconds += fit.seconds
+    refit.nfev += fit.nfev
+    refit.outliers = outliers
     if refit.converged:
         refit.best_fit = np.asarray(again.eval(t=x), dtype=float)
         refit.residual = data - refit.best_fit

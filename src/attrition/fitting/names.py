@@ -47,6 +47,7 @@ MODEL_EQUATIONS: Final = {
 }
 #: lmfit parameter fitted in log10 -> the parameter reported
 LOG10_PARAMETERS: Final = {"log10_D": "D", "log10_D_free": "D_free"}
-#: the ``robust`` options of a fit: least squares over every point, or least squares after a
-#: Bonferroni outlier test on the studentized residuals (:func:`attrition.fitting.fit_curve`)
-ROBUST: Final = ("none", "outlier-test")
+#: the ``robust`` options of a fit: least squares over every point, least squares after a
+#: Bonferroni outlier test on the studentized residuals, or Tukey's bisquare M-estimate
+#: (:func:`attrition.fitting.fit_curve`)
+ROBUST: Final = ("none", "outlier-test", "bisquare")
