@@ -1,5 +1,6 @@
-"""The fits atlas and what it rests on: the shared profile interval, the sandwich standard error
-and the outlier test, each against what is known exactly for a straight line through 0."""
+"""The fits atlas and what it rests on: the shared profile interval, the sandwich standard errors
+(HC2, HC3) and their degrees of freedom, the outlier test and the bisquare M-estimate, each
+against what is known exactly for a straight line through 0."""
 
 from __future__ import annotations
 
@@ -70,8 +71,98 @@ def test_sandwich_variance_is_the_sum_of_the_leave_one_out_shifts(seed):
     x, y = line(seed, 12, scale=2.0)
     best = slope(x, y)
     shifts = [slope(np.delete(x, i), np.delete(y, i)) - best for i in range(x.size)]
-    hc3 = intervals.sandwich_stderr(y - best * x, x[:, np.newaxis])[0]
+    hc3 = intervals.sandwich_stderr(y - best * x, x[:, np.newaxis], "HC3")[0]
     assert hc3**2 == pytest.approx(np.sum(np.square(shifts)), rel=1e-10)
+
+
+@pytest.mark.parametrize("n", [5, 12, 40])
+def test_hc2_is_unbiased_where_hc3_is_not_when_errors_are_of_one_size(n):
+    """E[r_i^2] = sigma^2 (1 - h_i) for a linear model: at those squared residuals HC2 is
+    exactly the known variance sigma^2 / sum x^2 (HC3 larger); and so is its mean over many
+    noisy series (to the Monte Carlo error)."""
+    x = np.geomspace(1.0, 30.0, n)  # points of unequal leverage
+    h = intervals.leverages(x)
+    expected = np.sqrt(1.0 - h)  # sigma = 1
+    hc2 = intervals.sandwich_stderr(expected, x, "HC2")[0]
+    hc3 = intervals.sandwich_stderr(expected, x, "HC3")[0]
+    assert hc2**2 == pytest.approx(1.0 / (x @ x), rel=1e-12)
+    assert hc3**2 > 1.01 / (x @ x)
+    rng = np.random.default_rng(n)
+    draws = []
+    for _ in range(4000):
+        y = 2.0 * x + rng.standard_normal(n)
+        draws.append(intervals.sandwich_stderr(y - slope(x, y) * x, x, "HC2")[0] ** 2)
+    assert np.mean(draws) * (x @ x) == pytest.approx(1.0, abs=4 * np.std(draws) * (x @ x) / 60)
+    with pytest.raises(ValueError, match="HC2"):
+        intervals.sandwich_stderr(expected, x, "HC1")
+
+
+def test_bell_mccaffrey_dof_is_n_minus_1_for_equal_leverage_and_fewer_otherwise():
+    """Equal leverages (a constant Jacobian): HC2 is s^2 exactly, so n - 1 degrees of freedom;
+    unequal ones: the Satterthwaite value of the explicit matrices, below n - 1."""
+    assert intervals.bell_mccaffrey_dof(np.full(9, 0.3))[0] == pytest.approx(8.0, rel=1e-12)
+    x = np.geomspace(1.0, 30.0, 10)
+    h = x * x / (x @ x)
+    a = x / (x @ x)
+    M = np.eye(x.size) - np.outer(x, x) / (x @ x)
+    omega = M @ np.diag(a * a / (1.0 - h)) @ M
+    brute = np.trace(omega) ** 2 / np.trace(omega @ omega)
+    dof = intervals.bell_mccaffrey_dof(x)[0]
+    assert dof == pytest.approx(brute, rel=1e-10)
+    assert 1.0 < dof < x.size - 1
+
+
+def test_one_parameter_interval_is_the_hc2_t_interval_and_its_profile_agrees():
+    """For a straight line the covariance interval is slope +- t(K) HC2 (K the Bell-McCaffrey
+    degrees of freedom), and the sandwich-scaled profile (threshold 0) is the same interval."""
+    x, y = line(11, 15, scale=2.0)
+    best = slope(x, y)
+    r = y - best * x
+    se = intervals.sandwich_stderr(r, x, "HC2")[0]
+    half = float(stats.t.ppf(0.975, intervals.bell_mccaffrey_dof(x)[0])) * se
+    model_se = math.sqrt(float(r @ r) / (x.size - 1) / float(x @ x))
+
+    def interval(threshold):
+        return intervals.one_parameter_interval(
+            lambda v: float(np.sum((y - v * x) ** 2)), best, r, x, n_points=x.size,
+            model_se=model_se, confidence=0.95, profile_threshold=threshold, bounds=(-1e3, 1e3),
+        )  # fmt: skip
+
+    covariance, profile = interval(1e9), interval(0.0)
+    assert covariance[3] == "covariance, sandwich (HC2, Bell-McCaffrey dof)"
+    assert profile[3] == "profile, sandwich-scaled (HC2)"
+    for got in (covariance, profile):
+        assert got[0] == pytest.approx(se, rel=1e-12)
+        assert got[1] == pytest.approx(best - half, rel=1e-8)
+        assert got[2] == pytest.approx(best + half, rel=1e-8)
+    # without the sandwich (errors given): the model-based t interval of n - 1
+    plain = intervals.one_parameter_interval(
+        lambda v: float(np.sum((y - v * x) ** 2)), best, r, x, n_points=x.size,
+        model_se=model_se, confidence=0.95, profile_threshold=1e9, bounds=(-1e3, 1e3),
+        sandwich=False,
+    )  # fmt: skip
+    assert plain[3] == "covariance"
+    assert plain[2] - best == pytest.approx(float(stats.t.ppf(0.975, 14)) * model_se)
+
+
+def test_hc2_interval_covers_a_heteroscedastic_slope_at_its_level():
+    """Errors growing as x^2 over points of unequal leverage: the HC2 / Bell-McCaffrey interval
+    covers the true slope in 93-97 % of 3000 seeded series (binomial error 0.4 %), the
+    model-based one far less."""
+    x = np.geomspace(1.0, 10.0, 10)
+    rng = np.random.default_rng(7)
+    quantile = float(stats.t.ppf(0.975, intervals.bell_mccaffrey_dof(x)[0]))
+    covered, model_covered = [], []
+    for _ in range(3000):
+        y = 2.0 * x + 0.05 * x**2 * rng.standard_normal(x.size)
+        best = slope(x, y)
+        r = y - best * x
+        se = intervals.sandwich_stderr(r, x, "HC2")[0]
+        covered.append(abs(best - 2.0) <= quantile * se)
+        model_se = math.sqrt(float(r @ r) / (x.size - 1) / float(x @ x))
+        model_covered.append(abs(best - 2.0) <= float(stats.t.ppf(0.975, 9)) * model_se)
+    assert 0.93 <= np.mean(covered) <= 0.97
+    assert np.mean(model_covered) < 0.9
 
 
 def test_studentized_residuals_use_the_scale_without_the_point():
@@ -99,12 +190,13 @@ def rise(n: int = 12) -> tuple[np.ndarray, np.ndarray]:
     return t, np.asarray(attrited_fraction(t, 1e-3))
 
 
-def test_robust_fit_leaves_out_the_outlier_and_names_it():
+@pytest.mark.parametrize("option", ["outlier-test", "bisquare"])
+def test_robust_fit_leaves_out_the_outlier_and_names_it(option):
     t, w = rise()
     y = w * (1 + 0.03 * np.random.default_rng(4).standard_normal(t.size))
     y[5] *= 1.5
     plain = fitting.fit_curve(t, y, model="diffusion")
-    robust = fitting.fit_curve(t, y, model="diffusion", robust="outlier-test")
+    robust = fitting.fit_curve(t, y, model="diffusion", robust=option)
     assert robust.outliers == [5]
     assert any("point 5" in note and "outlier" in note for note in robust.warnings)
     assert abs(robust.values["D"] / 1e-3 - 1) < abs(plain.values["D"] / 1e-3 - 1)
@@ -120,6 +212,26 @@ def test_robust_option_changes_nothing_without_an_outlier():
     assert robust.outliers == [] and robust.values == plain.values
     with pytest.raises(ValueError, match="robust"):
         fitting.fit_curve(t, y, model="diffusion", robust="huber")
+    # the bisquare weighs every point a little differently, but names none
+    bisquare = fitting.fit_curve(t, y, model="diffusion", robust="bisquare")
+    assert bisquare.outliers == [] and not bisquare.warnings
+    assert bisquare.values["D"] == pytest.approx(plain.values["D"], rel=0.01)
+
+
+def test_bisquare_downweights_an_outlier_the_bonferroni_test_misses():
+    """Additive noise of 10 % of the largest W' and a point 50 % high at 2/3 of the rise: too
+    near the noise for the Bonferroni test, but beyond 4.685 robust scales for the bisquare,
+    which leaves it out and comes nearer the true D than least squares."""
+    t, w = rise()
+    y = w + 0.1 * w.max() * np.random.default_rng(34).standard_normal(t.size)
+    y[8] *= 1.5
+    plain = fitting.fit_curve(t, y, model="diffusion")
+    tested = fitting.fit_curve(t, y, model="diffusion", robust="outlier-test")
+    bisquare = fitting.fit_curve(t, y, model="diffusion", robust="bisquare")
+    assert tested.outliers == [] and tested.values == plain.values
+    assert bisquare.outliers == [8]
+    assert abs(bisquare.values["D"] / 1e-3 - 1) < abs(plain.values["D"] / 1e-3 - 1)
+    assert bisquare.ci_lower["D"] < 1e-3 < bisquare.ci_upper["D"]
 
 
 def test_a_poorly_curved_one_parameter_fit_gets_its_profile_interval():
@@ -157,8 +269,10 @@ def test_atlas_outlier_study_shows_the_robust_fit_removing_the_bias(tiny_atlas):
     named = tiny_atlas.outlier_named_right_fraction.sel(
         contamination="one outlier", robust="outlier-test"
     )
-    assert (np.abs(bias.sel(robust="outlier-test")) < np.abs(bias.sel(robust="none"))).all()
+    for option in ("outlier-test", "bisquare"):
+        assert (np.abs(bias.sel(robust=option)) < np.abs(bias.sel(robust="none"))).all()
     assert (named > 0.5).all()
+    assert list(tiny_atlas.robust.values) == list(fitting.ROBUST)
 
 
 def test_figure_draws(tiny_atlas):

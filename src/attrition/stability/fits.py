@@ -19,11 +19,13 @@ For each case: the share of converged fits, the median relative error of D ("bia
 holds the true D, with its binomial standard error), the median relative half-width of the
 interval and the share of intervals from the profile likelihood. Beside it, the coverage of the
 model-based covariance interval alone (what every Eq. 3 fit reported before the profile of a
-one-parameter fit worked and before the sandwich floor).
+one-parameter fit worked and before the sandwich: the fit's interval is now the HC2 / Bell-
+McCaffrey one of :func:`attrition.fitting.intervals.one_parameter_interval`).
 
 The outlier study: the 12-point rise, one point (chosen at random) 50 % too high or none, fitted
-by least squares (``robust="none"``) and with ``robust="outlier-test"``: median bias, coverage
-and how often the test leaves out a point (and the right one).
+by least squares (``robust="none"``), with ``robust="outlier-test"`` and with
+``robust="bisquare"``: median bias, coverage and how often the fit leaves out a point (and the
+right one).
 """
 
 from __future__ import annotations
@@ -50,7 +52,7 @@ SECTIONS: Final = ("literature.fit",)
 WINDOWS: Final = {"rise": (1e-3, 0.05), "plateau": (0.2, 2.0), "both": (1e-3, 2.0)}
 """D t at the first and the last time of each window (geometric spacing)."""
 KINDS: Final = ("multiplicative", "additive")
-ROBUST_OPTIONS: Final = ("none", "outlier-test")
+ROBUST_OPTIONS: Final = ("none", "outlier-test", "bisquare")
 CONTAMINATION: Final = ("clean", "one outlier")
 TRUE_D: Final = 1e-3  # 1/s: the times are D t / D
 OUTLIER_FACTOR: Final = 1.5  # the outlier is 50 % too high
@@ -76,7 +78,7 @@ GRIDS: Final = {
         noises=(0.0, 0.03, 0.1, 0.3),
         outlier_noises=(0.03, 0.1),
         outlier_points=12,
-        n_series=200,
+        n_series=400,  # binomial error of a 95 % coverage 1.1 % (200 series: 1.5 %)
     ),
     "reduced": FitsGrid(
         points=(3, 12, 50),
@@ -136,10 +138,12 @@ def _case(
     n = len(ratio)
     error = np.asarray(ratio) - 1.0
     coverage = float(np.mean(covered)) if n else math.nan
+    spread = float(np.diff(np.percentile(error, [16, 84]))[0] / 2) if n else math.nan
     return {
         "converged_fraction": n / len(series),
         "median_bias": float(np.median(error)) if n else math.nan,
-        "spread": float(np.diff(np.percentile(error, [16, 84]))[0] / 2) if n else math.nan,
+        "median_bias_stderr": math.sqrt(math.pi / 2.0) * spread / math.sqrt(n) if n else math.nan,
+        "spread": spread,
         "coverage": coverage,
         "coverage_stderr": math.sqrt(coverage * (1 - coverage) / n) if n else math.nan,
         "coverage_model_based": float(np.mean(model_covered)) if n else math.nan,
@@ -153,6 +157,10 @@ def _case(
 _MEASURES: Final = {
     "converged_fraction": ("1", "share of the fits that converged"),
     "median_bias": ("1", "median of D_fitted / D_true - 1 over the converged fits"),
+    "median_bias_stderr": (
+        "1",
+        "Monte Carlo standard error of the median bias, sqrt(pi / 2) spread / sqrt(n)",
+    ),
     "spread": ("1", "half the 16-84 % range of D_fitted / D_true - 1"),
     "coverage": ("1", "share of converged fits whose confidence interval holds the true D"),
     "coverage_stderr": ("1", "binomial standard error of the coverage"),

@@ -1,6 +1,6 @@
 """The fits atlas (:mod:`attrition.stability.fits`): coverage of D's interval against the
 points per series, per window, with the 90-98 % band the interval must stay in; and the outlier
-study's median bias of D, least squares against the outlier test."""
+study's median bias of D, least squares against each robust option."""
 
 from __future__ import annotations
 
@@ -11,6 +11,7 @@ from matplotlib.figure import Figure
 __all__ = ["plot"]
 
 _COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")
+_BARS = ("tab:red", "tab:blue", "tab:green")
 
 
 def _coverage_panel(ax, ds: xr.Dataset, window: str) -> None:
@@ -49,13 +50,15 @@ def plot(ds: xr.Dataset) -> Figure:
     for kind in ds.noise_kind.values:
         for noise in ds.outlier_noise.values:
             labels.append(f"{str(kind)[:4]}. {noise:g}")
-            for j, robust in enumerate(ds.robust.values):
+            options = list(ds.robust.values)
+            width = 0.8 / len(options)
+            for j, robust in enumerate(options):
                 bias = ds.outlier_median_bias.sel(
                     noise_kind=kind, outlier_noise=noise, contamination="one outlier",
                     robust=robust,
                 )  # fmt: skip
-                ax.bar(x + 0.4 * j - 0.2, 100 * float(bias), width=0.38,
-                       color=("tab:red", "tab:blue")[j],
+                ax.bar(x + width * (j - (len(options) - 1) / 2), 100 * float(bias),
+                       width=0.95 * width, color=_BARS[j % len(_BARS)],
                        label=str(robust) if x == 0 else None)  # fmt: skip
             x += 1
     ax.axhspan(-3, 3, color="0.9", zorder=0)
