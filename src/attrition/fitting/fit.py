@@ -219,7 +219,7 @@ def _jacobian(lm: lmfit.Model, result: lmfit.model.ModelResult, x: NDArray[np.fl
 def _one_parameter_interval(
     lm: lmfit.Model, result: lmfit.model.ModelResult, x: NDArray[np.float64],
     weights: NDArray[np.float64] | None, *, confidence: float, profile_threshold: float,
-    sandwich: bool,
+    sandwich: bool, variance_factor: float = 1.0,
 ) -> tuple[float, float, float, str]:  # fmt: skip
     """(standard error, low, high, method) of the one parameter of a fit, a log10 D, in log10 D:
     :func:`attrition.fitting.intervals.one_parameter_interval` (HC2 with the Bell-McCaffrey
@@ -243,6 +243,7 @@ def _one_parameter_interval(
         chisqr_of, best, residual, _jacobian(lm, result, x, weights), n_points=x.size,
         model_se=model_se, confidence=confidence, profile_threshold=profile_threshold,
         bounds=bounds, sandwich=sandwich, best_chisqr=float(result.chisqr),
+        variance_factor=variance_factor,
     )  # fmt: skip
 
 
@@ -250,9 +251,11 @@ def _least_squares(
     lm: lmfit.Model, model: str, x: NDArray[np.float64], data: NDArray[np.float64],
     s: NDArray[np.float64] | None, *, confidence: float, profile_threshold: float,
     max_nfev: int | None, notes: list[str], robust_weights: NDArray[np.float64] | None = None,
+    variance_factor: float = 1.0,
 ) -> tuple[FitResult, lmfit.model.ModelResult]:  # fmt: skip
     """One least-squares fit of ``lm`` to every point given, and lmfit's result; each squared
-    residual weighted by ``robust_weights`` (> 0) where given."""
+    residual weighted by ``robust_weights`` (> 0) where given, and the sandwich variance of a
+    one-parameter fit multiplied by ``variance_factor`` (an M-estimate's bread)."""
     n_parameters = len(lm.param_names)
     weights = None if s is None else 1.0 / s
     if robust_weights is not None:
@@ -299,6 +302,7 @@ def _least_squares(
             se, lo, hi, method[out] = _one_parameter_interval(
                 lm, result, x, weights, confidence=confidence,
                 profile_threshold=profile_threshold, sandwich=s is None,
+                variance_factor=variance_factor,
             )  # fmt: skip
             lo, hi = diffusivity(lo), diffusivity(hi)
             stderr[out] = LN10 * value * se
@@ -457,6 +461,28 @@ def _irls_weight(u: NDArray[np.float64], psi: str) -> NDArray[np.float64]:
     return np.where(a < 1.0, (1.0 - a * a) ** 2, 0.0)
 
 
+def _bisquare_bread(
+    lm: lmfit.Model, x: NDArray[np.float64], values: NDArray[np.float64], names: list[str],
+    fixed: dict[str, float], residual: NDArray[np.float64], base: NDArray[np.float64],
+    scale: float, weight: NDArray[np.float64],
+) -> float:  # fmt: skip
+    """(sum w J^2 / sum psi' J^2)^2 of a one-parameter bisquare fit (1 for more parameters):
+    the M-estimate's sandwich (Huber 1981, Sec. 7.6; bread sum psi'(u) J^2) over that of
+    weighted least squares at the final weights w (bread sum w J^2); their meats are one. A
+    point's weight falls as its residual grows, which the fixed weights ignore."""
+    if len(names) != 1:
+        return 1.0
+    ((name,),) = (names,)
+    h = 1e-6 * max(1.0, abs(float(values[0])))
+    up = lm.func(x, **{name: float(values[0]) + h}, **fixed)
+    down = lm.func(x, **{name: float(values[0]) - h}, **fixed)
+    jacobian = np.asarray((up - down) / (2.0 * h), float) * base
+    u = residual / (BISQUARE_C * scale)
+    slope = np.where(np.abs(u) < 1.0, (1.0 - u * u) * (1.0 - 5.0 * u * u), 0.0)
+    bread, fixed_bread = float(slope @ jacobian**2), float(weight @ jacobian**2)
+    return (fixed_bread / bread) ** 2 if bread > 0 else 1.0
+
+
 def _weighted(curve: Callable[[NDArray[np.float64]], NDArray[np.float64]],
               data: NDArray[np.float64], root: NDArray[np.float64]):  # fmt: skip
     """The weighted residual function (data - curve(v)) root of one IRLS step."""
@@ -527,8 +553,10 @@ def _bisquare(
             f"weight 0: residual {data[i] - best_fit[i]:+.3g}, beyond {BISQUARE_C:g} "
             f"times the robust scale {scale * (1.0 if s is None else s[i]):.3g})"
         )
+    factor = _bisquare_bread(lm, x, values, names, fixed, residual, base, scale, weight)
     refit, again = _least_squares(lm, model, x[keep], data[keep], None if s is None else s[keep],
-                                  notes=notes, robust_weights=weight[keep], **options)  # fmt: skip
+                                  notes=notes, robust_weights=weight[keep],
+                                  variance_factor=factor, **options)  # fmt: skip
     refit.seconds += fit.seconds
     refit.nfev += fit.nfev
     refit.outliers = outliers

@@ -138,6 +138,7 @@ def one_parameter_interval(
     bounds: tuple[float, float],
     sandwich: bool = True,
     best_chisqr: float | None = None,
+    variance_factor: float = 1.0,
 ) -> tuple[float, float, float, str]:
     """(standard error, low, high, method) of the one parameter, a log10 D, of a least-squares
     fit: the interval of every one-parameter fit (Eq. 3 and its short-time law in
@@ -147,13 +148,14 @@ def one_parameter_interval(
     them; ``n_points`` the points fitted (those of weight > 0: a point of weight 0 counts for
     nothing); ``model_se`` the model-based standard error (NaN where the covariance is
     missing); ``best_chisqr`` the fit's chi-square as its fitter reports it (the sum of the
-    squared residuals unless given: lmfit floors it at 1e-250). With ``sandwich`` (errors
-    scaled by the residuals, not given) the standard error is the HC2 one
-    (:func:`sandwich_stderr`) and the quantile Student's t with the Bell-McCaffrey degrees of
-    freedom (:func:`bell_mccaffrey_dof`): the interval is right whether the errors are of one
-    size or not (method 'covariance, sandwich (HC2, Bell-McCaffrey dof)'); without, or where
-    HC2 cannot be formed (every residual 0, a point of leverage 1), the model-based error with
-    n - 1 degrees of freedom ('covariance').
+    squared residuals unless given: lmfit floors it at 1e-250); ``variance_factor``
+    multiplies the HC2 variance (an M-estimate's bread over that of its final weights,
+    :mod:`attrition.fitting.fit`). With ``sandwich`` (errors scaled by the residuals, not
+    given) the standard error is the HC2 one (:func:`sandwich_stderr`) and the quantile
+    Student's t with the Bell-McCaffrey degrees of freedom (:func:`bell_mccaffrey_dof`): the
+    interval is right whether the errors are of one size or not (method 'covariance, sandwich
+    (HC2, Bell-McCaffrey dof)'); without, or where HC2 cannot be formed (every residual 0, a
+    point of leverage 1), the model-based error with n - 1 degrees of freedom ('covariance').
     The interval is symmetric in log10 D; where it is wider than ``profile_threshold`` of D
     (D = 10^value), or missing, it is the profile (:func:`profile_interval` over ``bounds``,
     scaled by the HC2-to-model variance ratio and with the same degrees of freedom).
@@ -167,6 +169,7 @@ def one_parameter_interval(
         robust_dof = float(bell_mccaffrey_dof(J)[0])
         if np.isfinite(robust) and robust > 0 and np.isfinite(robust_dof):
             dof = max(robust_dof, 1.0)
+            robust *= math.sqrt(variance_factor)
             se, robust_variance = robust, robust * robust
             method = "covariance, sandwich (HC2, Bell-McCaffrey dof)"
     quantile = float(stats.t.ppf(0.5 + confidence / 2.0, dof))
