@@ -246,10 +246,11 @@ def bell_mccaffrey_dof(jacobian: NDArray[np.float64]) -> NDArray[np.float64]:
     residual_maker = np.eye(J.shape[0]) - J @ rows  # M = I - H
     dof = np.empty(p)
     for k in range(p):
-        # Omega = G G^T with G = M diag(a / sqrt(1 - h)): traces from G^T G, sums of squares
-        G = residual_maker * (rows[k] / np.sqrt(1.0 - h))[np.newaxis, :]
-        inner = G.T @ G
-        trace, trace_squared = float(np.sum(G * G)), float(np.sum(inner * inner))
+        # Omega = G G^T with G = M diag(g), g = a / sqrt(1 - h); G^T G = diag(g) M diag(g)
+        # (M^T M = M): tr Omega = sum g_i^2 M_ii, tr Omega^2 = sum of the squares of G^T G
+        g = rows[k] / np.sqrt(1.0 - h)
+        inner = g[:, np.newaxis] * residual_maker * g[np.newaxis, :]
+        trace, trace_squared = float(np.trace(inner)), float(np.sum(inner * inner))
         dof[k] = trace * trace / trace_squared if trace_squared > 0 else math.nan
     return dof
 
