@@ -78,7 +78,7 @@ GRIDS: Final = {
         noises=(0.0, 0.03, 0.1, 0.3),
         outlier_noises=(0.03, 0.1),
         outlier_points=12,
-        n_series=400,  # binomial error of a 95 % coverage 1.1 % (200 series: 1.5 %)
+        n_series=1000,  # binomial error of a 95 % coverage 0.7 % (200 series: 1.5 %)
     ),
     "reduced": FitsGrid(
         points=(3, 12, 50),
