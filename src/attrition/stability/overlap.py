@@ -3,8 +3,9 @@ v sqrt(m*/k_n), up to where a particle passes through a smaller one, against the
 
 Each impact is run by the engine's own kernels with its guards off (:mod:`attrition.stability.
 impacts`), the study's ``dem.scene`` contact parameters, at a time step of ``dt_ratio`` times
-the contact time of the run's lightest particle pair (the t_c the time-step guard uses), so that
-what is measured is the contact law, not the integrator. Four impacts:
+the contact time of the run's lightest particle pair (the t_c the time-step guard uses; the
+guard's own limit where that is shorter, at e = 0.01), so that what is measured is the contact
+law, not the integrator. Four impacts:
 
 ``particle-wall``
     a 2.8 mm particle on the wall (m* = m); no pass-through: the wall's force grows without end;
@@ -93,6 +94,15 @@ def ranges(scale: str) -> OverlapRanges:
     raise ValueError(f"scale must be 'full' or 'reduced', got {scale!r}")
 
 
+def _time_step(settings: DemSceneSettings, e: float, m_light: float, dt_ratio: float) -> float:
+    """The atlas's step (s): ``dt_ratio`` times the lightest pair's contact time, or the
+    time-step guard's limit where that is shorter (e = 0.01: 0.015 t_c), so that the guarded
+    runs of the same impacts meet only the overlap guard."""
+    scene = Scene.from_settings(settings, restitution_pp=e, restitution_pw=e)
+    t_c, limit = time_step_limit(scene, m_light)
+    return min(dt_ratio * t_c, limit)
+
+
 def _column(contact: str, r_full: float, r_piece: float, density: float, speed: float):
     if contact == "particle-wall":
         return lambda gap: wall_column(r_full, density, speed, gap)
@@ -131,8 +141,7 @@ def overlap_atlas(
         m_eff = _column(contact, r_full, r_piece, settings.density, 1.0)(0.0).m_eff
         speed[c] = x * r_small / math.sqrt(m_eff / k)
         for i, e in enumerate(ranges.restitutions):
-            scene = Scene.from_settings(settings, restitution_pp=e, restitution_pw=e)
-            dt = ranges.dt_ratio * time_step_limit(scene, m_light)[0]
+            dt = _time_step(settings, e, m_light, ranges.dt_ratio)
             t_c = exact_contact_time(e, m_eff, k)
             travel[c, i] = speed[c] * dt / r_small
             for j, v in enumerate(speed[c]):
@@ -152,8 +161,7 @@ def overlap_atlas(
     for c, contact in enumerate(CONTACTS):
         for i, e in enumerate(ranges.restitutions):
             m_light = float(sphere_mass(_small_radius(contact, r_full, r_piece), settings.density))
-            scene = Scene.from_settings(settings, restitution_pp=e, restitution_pw=e)
-            t_c_light = time_step_limit(scene, m_light)[0]
+            dt = _time_step(settings, e, m_light, ranges.dt_ratio)
             m_eff = _column(contact, r_full, r_piece, settings.density, 1.0)(0.0).m_eff
             for j in np.flatnonzero(passed[c, i]):
                 for g, limit in enumerate(guards.values()):
@@ -161,7 +169,7 @@ def overlap_atlas(
                         settings,
                         _column(contact, r_full, r_piece, settings.density, float(speed[c, j])),
                         restitution=e,
-                        time_step=ranges.dt_ratio * t_c_light,
+                        time_step=dt,
                         phases=phases,
                         contact_time=exact_contact_time(e, m_eff, k),
                         overlap_limit=limit,
