@@ -428,9 +428,15 @@ def fit_curve(
     )
     refit, again = _least_squares(lm, model, x[keep], data[keep], None if s is None else s[keep],
                                   notes=[*notes, note], **options)  # fmt: skip
+    return _after_refit(refit, fit, again, x, data, [index])
+
+
+def _after_refit(refit, fit, again, x: np.ndarray, data: np.ndarray, outliers: list[int]):
+    """A refit without ``outliers``, completed: the first fit's cost added, the points named,
+    and its curve and residuals over every point (NaN where the refit failed)."""
     refit.seconds += fit.seconds
     refit.nfev += fit.nfev
-    refit.outliers = [index]
+    refit.outliers = outliers
     if refit.converged:
         refit.best_fit = np.asarray(again.eval(t=x), dtype=float)
         refit.residual = data - refit.best_fit
@@ -557,15 +563,7 @@ def _bisquare(
     refit, again = _least_squares(lm, model, x[keep], data[keep], None if s is None else s[keep],
                                   notes=notes, robust_weights=weight[keep],
                                   variance_factor=factor, **options)  # fmt: skip
-    refit.seconds += fit.seconds
-    refit.nfev += fit.nfev
-    refit.outliers = outliers
-    if refit.converged:
-        refit.best_fit = np.asarray(again.eval(t=x), dtype=float)
-        refit.residual = data - refit.best_fit
-    else:
-        refit.best_fit = refit.residual = np.full(x.size, math.nan)
-    return refit
+    return _after_refit(refit, fit, again, x, data, outliers)
 
 
 def rise_end(t: ArrayLike, fraction: ArrayLike, level: float) -> float:
