@@ -76,3 +76,17 @@ def test_the_accepted_step_is_the_largest_whole_fraction_of_the_unit_within_the_
     intervals = np.arange(1, 50) * unit * time_step  # whole tens of configured steps ...
     steps = intervals / step
     assert np.allclose(steps, np.round(steps), rtol=1e-9)  # ... are whole numbers of steps
+
+
+def test_a_particle_that_would_cross_a_radius_in_one_step_is_refused():
+    """Two particles closing at 2 v can pass through each other within one step once
+    v dt > 1.125 r (the overlap atlas: 2.25 radii per step); the guard refuses v dt > r."""
+    scene = frictional_pipe(gravity=(0.0, 0.0, 0.0))
+    state = insert_particles(scene, n_particles=5, diameter=D, density=RHO, seed=1)
+    radius = 0.5 * D
+    state.velocity[2] = (0.0, 0.0, 1.01 * radius / scene.time_step)
+    with pytest.raises(TimeStepError, match="radii of the smallest"):
+        advance(state, scene, n_steps=1)
+    state.velocity[2] = (0.0, 0.0, 0.99 * radius / scene.time_step)
+    advance(state, scene, n_steps=1)
+    assert state.step == 1

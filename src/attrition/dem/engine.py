@@ -13,13 +13,16 @@ safety checks.
   :class:`~attrition.dem.impacts.ImpactLog` (re-exported here) records impacts.
 
 Before any step the time step is checked against the contact time (refused above
-``t_c min(1/10, 0.07/|ln e|)``, :func:`attrition.dem.scene.time_step_limit`);
+``t_c min(1/10, 0.07/|ln e|)``, :func:`attrition.dem.scene.time_step_limit`) and against the
+fastest particle (refused where it would move more than one smallest radius per step,
+:func:`attrition.dem.scene.check_step_travel`);
 during a run, an overlap beyond ``scene.overlap_limit`` times the radius, a NaN or a runaway of
 the kinetic energy stops it with :class:`SimulationError`, the state saved when asked.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -28,7 +31,7 @@ import numpy as np
 from attrition.dem import kernels
 from attrition.dem.contact import restitution_damping_factor
 from attrition.dem.impacts import PARTICLE, ImpactLog
-from attrition.dem.scene import Scene, check_time_step, rebuild_neighbours
+from attrition.dem.scene import Scene, check_step_travel, check_time_step, rebuild_neighbours
 from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState, save_checkpoint
 from attrition.io.checks import positive, positive_array
@@ -149,6 +152,8 @@ def advance(
         raise ValueError("every particle needs a positive radius and mass")
     if not unguarded:
         check_time_step(scene, float(state.mass.min()), pairs=n > 1)
+        speed2 = np.einsum("ij,ij->i", state.velocity, state.velocity)
+        check_step_travel(scene, math.sqrt(float(speed2.max())), float(state.radius.min()))
     if largest_overlap is not None and (
         largest_overlap.shape != (1,) or largest_overlap.dtype != np.float64
     ):

@@ -39,9 +39,11 @@ from attrition.io.settings import DemContactSettings, DemSceneSettings
 __all__ = [
     "RESTITUTION_DECAY_LIMIT",
     "STABILITY_FRACTION",
+    "STEP_TRAVEL_LIMIT",
     "Scene",
     "TimeStepError",
     "accepted_time_step",
+    "check_step_travel",
     "check_time_step",
     "insert_particles",
     "new_state",
@@ -282,6 +284,26 @@ def check_time_step(scene: Scene, mass_min: float, *, pairs: bool = True) -> Non
             f"{scene.stiffness_normal:.4g} N/m, e = {scene.restitution_pp:g} between particles, "
             f"{scene.restitution_pw:g} on walls); above it the restitution of a contact is more "
             "than 1 % off, or the step unstable (see attrition.dem.accepted_time_step)"
+        )
+
+
+STEP_TRAVEL_LIMIT = 1.0
+"""The farthest a particle may move in one step, in radii of the scene's smallest particle:
+two particles closing at that speed each close 2 radii per step, inside the 2.25 radii per step
+at which the overlap atlas (:mod:`attrition.stability.overlap`) sees two 2.8 mm particles pass
+through each other within one step, before any overlap guard can see them touch."""
+
+
+def check_step_travel(scene: Scene, speed_max: float, radius_min: float) -> None:
+    """Refuse a step in which the fastest particle (``speed_max``, m/s) would move more than
+    :data:`STEP_TRAVEL_LIMIT` radii of the smallest one (``radius_min``, m)."""
+    travel = speed_max * scene.time_step / radius_min
+    if travel > STEP_TRAVEL_LIMIT:
+        raise TimeStepError(
+            f"the fastest particle ({speed_max:.4g} m/s) moves {travel:.3g} radii of the "
+            f"smallest ({radius_min:.4g} m) per step of {scene.time_step:.4g} s, more than "
+            f"{STEP_TRAVEL_LIMIT:g}: two particles could pass through each other within one "
+            "step; shorten the time step"
         )
 
 

@@ -36,7 +36,7 @@ import numpy as np
 from attrition.dem.contact import contact_time, damping_from_restitution, effective_mass
 from attrition.dem.contact import restitution_damping_factor as damping_ratio
 from attrition.dem.engine import ImpactLog, SimulationError, advance
-from attrition.dem.scene import Scene, new_state
+from attrition.dem.scene import Scene, TimeStepError, new_state
 from attrition.dem.spheres import sphere_mass
 from attrition.io.settings import DemSceneSettings
 
@@ -238,7 +238,7 @@ def run_column(
         scene = dataclasses.replace(scene, overlap_limit=overlap_limit)
         try:
             advance(state, scene, n_steps=n_steps, impacts=log, largest_overlap=largest)
-        except SimulationError:
+        except (SimulationError, TimeStepError):  # stopped by an overlap, or refused at once
             stopped = True
     z = state.position[:, 2].reshape(len(columns), n_spheres)
     vz = state.velocity[:, 2].reshape(len(columns), n_spheres)
