@@ -103,7 +103,8 @@ class ModelSettings:
 class FitSettings:
     """The least-squares fits (:func:`attrition.fitting.fit_curve`): the models, the confidence
     level, the threshold of the profile interval and ``robust`` (``none``: least squares over
-    every point; ``outlier-test``: a point the Bonferroni test names is left out)."""
+    every point; ``outlier-test``: a point the Bonferroni test names is left out;
+    ``bisquare``: Tukey's bisquare M-estimate, far points weighed down or left out)."""
 
     models: tuple[str, ...]
     confidence: float
