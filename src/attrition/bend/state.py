@@ -402,10 +402,18 @@ def _rescaled_scene(
     """The bend scene at the DEM time step for the lightest piece (``pieces.time_step_for_mass``,
     from the run's first ``time_step``), the gas step kept."""
     gas_dt = scene.gas_time_step if scene.gas is not None else None
-    dt = pieces.time_step_for_mass(time_step, reference_mass, smallest_mass, gas_dt)
-    dem_scene = dataclasses.replace(scene.particles, time_step=dt)
-    interval = round(gas_dt / dt) if gas_dt is not None else 1
-    return cfd_dem.CoupledScene(dem_scene, scene.gas, interval)
+    return _at_step(
+        scene, pieces.time_step_for_mass(time_step, reference_mass, smallest_mass, gas_dt)
+    )
+
+
+def _at_step(scene: cfd_dem.CoupledScene, dt: float) -> cfd_dem.CoupledScene:
+    """``scene`` at DEM time step ``dt`` (s, a whole fraction of its gas step), the gas step
+    kept."""
+    interval = round(scene.gas_time_step / dt) if scene.gas is not None else 1
+    return cfd_dem.CoupledScene(
+        dataclasses.replace(scene.particles, time_step=dt), scene.gas, interval
+    )
 
 
 def insert_pieces(run: BendRun, new_pieces: pieces.NewPieces | None) -> None:
@@ -458,14 +466,10 @@ def keep_within_guard(run: BendRun) -> None:
     if scene.time_step <= limit:
         return
     if run.scene.gas is not None:
-        gas_dt = run.scene.gas_time_step
-        dt = accepted_time_step(gas_dt, limit, unit_steps=1)
-        interval = round(gas_dt / dt)
+        dt = accepted_time_step(run.scene.gas_time_step, limit, unit_steps=1)
     else:
-        dt, interval = accepted_time_step(scene.time_step, limit), 1
-    run.scene = cfd_dem.CoupledScene(
-        dataclasses.replace(scene, time_step=dt), run.scene.gas, interval
-    )
+        dt = accepted_time_step(scene.time_step, limit)
+    run.scene = _at_step(run.scene, dt)
     run.chunk = whole_intervals(run.chunk_seconds, run.scene)
     run.time_steps.append(dt)
 

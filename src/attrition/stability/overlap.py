@@ -132,6 +132,7 @@ def overlap_atlas(
     rebound = np.full(shape, np.nan)
     speed = np.full(shape[::2], np.nan)
     travel = np.full(shape, np.nan)
+    steps = np.full(shape[:2], np.nan)  # the time step of each (contact, restitution), s
     exact = np.full(shape[1:], np.nan)
     for i, e in enumerate(ranges.restitutions):
         exact[i] = x * exact_overlap_factor(damping_ratio(e))
@@ -141,7 +142,7 @@ def overlap_atlas(
         m_eff = _column(contact, r_full, r_piece, settings.density, 1.0)(0.0).m_eff
         speed[c] = x * r_small / math.sqrt(m_eff / k)
         for i, e in enumerate(ranges.restitutions):
-            dt = _time_step(settings, e, m_light, ranges.dt_ratio)
+            dt = steps[c, i] = _time_step(settings, e, m_light, ranges.dt_ratio)
             t_c = exact_contact_time(e, m_eff, k)
             travel[c, i] = speed[c] * dt / r_small
             for j, v in enumerate(speed[c]):
@@ -160,8 +161,6 @@ def overlap_atlas(
     first = np.full((*shape, len(guards)), -1, np.int8)
     for c, contact in enumerate(CONTACTS):
         for i, e in enumerate(ranges.restitutions):
-            m_light = float(sphere_mass(_small_radius(contact, r_full, r_piece), settings.density))
-            dt = _time_step(settings, e, m_light, ranges.dt_ratio)
             m_eff = _column(contact, r_full, r_piece, settings.density, 1.0)(0.0).m_eff
             for j in np.flatnonzero(passed[c, i]):
                 for g, limit in enumerate(guards.values()):
@@ -169,7 +168,7 @@ def overlap_atlas(
                         settings,
                         _column(contact, r_full, r_piece, settings.density, float(speed[c, j])),
                         restitution=e,
-                        time_step=dt,
+                        time_step=float(steps[c, i]),
                         phases=phases,
                         contact_time=exact_contact_time(e, m_eff, k),
                         overlap_limit=limit,
