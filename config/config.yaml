@@ -111,6 +111,26 @@ dem:
     lever_arm: radius
     force_velocity: predicted
     contact_onset: resolved
+    law: linear
+    hertz:
+      material: polystyrene
+      modulus_reduction: 100.0
+      design_impact_speed: 30.0
+  materials:
+    - name: polystyrene
+      young_modulus: 3.0e+9
+      poisson_ratio: 0.33
+      source: >-
+        Callister & Rethwisch, Materials Science and Engineering (Wiley), App. B: E 2.28-3.28
+        GPa, nu 0.33; density 1040-1050 kg/m^3, the polymer bead nearest the paper's 1000
+    - name: soda_lime_glass
+      young_modulus: 6.9e+10
+      poisson_ratio: 0.23
+      source: Callister & Rethwisch, Materials Science and Engineering (Wiley), App. B
+    - name: alumina
+      young_modulus: 3.8e+11
+      poisson_ratio: 0.22
+      source: Callister & Rethwisch, Materials Science and Engineering (Wiley), App. B (99.9 %)
   crosscheck:
     duration: 0.2
     record_interval: 5.0e-3

@@ -552,15 +552,50 @@ properties:
                 exclusiveMinimum: 0
       contact:
         description: >-
-          Choices of the contact law (attrition.dem.contact), each a detail that other codes
-          (LIGGGHTS 3.8 among them) write differently; the defaults are the paper's law (Eqs.
-          6-9) that every result of the study uses. Read by the DEM stage (dem-benchmark) and
-          the LIGGGHTS cross-check (as the study's law); the conveying and bend stages run the
-          paper's law (their rules pass dem.scene only). Absent: the paper's law.
+          The contact law: linear springs (the paper's, Eqs. 6-9, with dem.scene's stiffness)
+          or Hertz-Mindlin (attrition.dem.hertz), and its choices (attrition.dem.contact), each
+          a detail that other codes (LIGGGHTS 3.8 among them) write differently; the defaults
+          are the paper's law that every result of the study uses. Read by the DEM stage
+          (dem-benchmark), the LIGGGHTS cross-check (as the study's law), and the conveying and
+          bend stages. Absent: the paper's law.
         type: object
         additionalProperties: false
-        required: [coulomb_normal, sliding_force, lever_arm, force_velocity, contact_onset]
+        required: [coulomb_normal, sliding_force, lever_arm, force_velocity, contact_onset, law]
         properties:
+          law:
+            description: >-
+              linear (the paper's spring-dashpot, k_n and k_t of dem.scene, dashpots from the
+              restitution, Eqs. 6-9) or hertz (Hertz's normal force from Young's modulus and
+              Poisson's ratio of dem.contact.hertz.material, Mindlin's tangential stiffness
+              capped by Coulomb, and Tsuji's dashpots as LIGGGHTS's model hertz writes them;
+              dem.scene.stiffness_* and tangential_damping_ratio are then not used).
+            enum: [linear, hertz]
+          hertz:
+            description: >-
+              The Hertz-Mindlin law's settings (read where law is hertz). The time-step guard
+              takes the undamped Hertz contact time at design_impact_speed for the smallest
+              particle, times min(1/10, 0.07/|ln e|), as for the linear law (restitution within
+              0.4 % at that step for e = 0.06-0.9, tests/dem/test_hertz.py).
+            type: object
+            additionalProperties: false
+            required: [material, modulus_reduction, design_impact_speed]
+            properties:
+              material:
+                description: A name of dem.materials (the particles and the walls are of it).
+                type: string
+              modulus_reduction:
+                description: >-
+                  The factor Young's modulus is lowered by (DEM codes' reduced-modulus practice;
+                  1 is the material's real modulus). The contact time grows as its 2/5 power,
+                  the number of steps a contact needs falls with it.
+                type: number
+                minimum: 1
+              design_impact_speed:
+                description: >-
+                  The fastest impact (m/s) the time step must resolve; faster impacts are
+                  shorter than the guard assumes. The sweep reaches 30 m/s gas velocity.
+                type: number
+                exclusiveMinimum: 0
           coulomb_normal:
             description: >-
               Normal force of the Coulomb bound tan(phi) |f| + c: elastic (k_n delta, Eq. 9's
@@ -590,6 +625,32 @@ properties:
               attrition.dem.contact.window_overlap) or step (a contact is on exactly when the
               overlap at the step is positive, as in LIGGGHTS).
             enum: [resolved, step]
+      materials:
+        description: >-
+          Materials of the Hertz-Mindlin law (dem.contact.hertz.material names one): Young's
+          modulus and Poisson's ratio, each with its source. The particles keep dem.scene's
+          density and size.
+        type: array
+        items:
+          type: object
+          additionalProperties: false
+          required: [name, young_modulus, poisson_ratio, source]
+          properties:
+            name:
+              description: The name dem.contact.hertz.material uses.
+              type: string
+            young_modulus:
+              description: Young's modulus E (Pa) of the material.
+              type: number
+              exclusiveMinimum: 0
+            poisson_ratio:
+              description: Poisson's ratio nu, in (-1, 0.5).
+              type: number
+              exclusiveMinimum: -1
+              exclusiveMaximum: 0.5
+            source:
+              description: Where the two values come from.
+              type: string
       crosscheck:
         description: >-
           This engine against LIGGGHTS 3.8 on the pipe scene of dem.scene without gas (the

@@ -12,7 +12,7 @@ import pytest
 
 from attrition.dem import liggghts
 from attrition.dem.benchmark import benchmark_scene
-from attrition.dem.contact import PAPER_CONTACT
+from attrition.dem.contact import CONTACT_CHOICES, PAPER_CONTACT
 from attrition.dem.crosscheck import crosscheck
 from attrition.dem.engine import advance
 from attrition.dem.scene import Scene, insert_particles, new_state
@@ -79,7 +79,7 @@ def test_each_single_choice_moves_the_trajectory_off_liggghts(tmp_path):
     """No choice is redundant: undoing any one of LIGGGHTS's choices changes the result."""
     base = _both(liggghts.LIGGGHTS_CONTACT, tmp_path)[2]
     scene = _scene(PAPER_CONTACT)
-    for name in dataclasses.asdict(PAPER_CONTACT):
+    for name in CONTACT_CHOICES:
         law = dataclasses.replace(liggghts.LIGGGHTS_CONTACT, **{name: getattr(PAPER_CONTACT, name)})
         state = _impacts(dataclasses.replace(scene, contact=law))
         advance(state, dataclasses.replace(scene, contact=law), n_steps=700)

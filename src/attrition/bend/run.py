@@ -85,7 +85,7 @@ from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_from_dataset
 from attrition.conveying.development import DEVELOPMENT_EQUATIONS, coupled_scene
 from attrition.dem import engine
-from attrition.dem.scene import rebuild_neighbours
+from attrition.dem.scene import PAPER_LAW, ContactLaw, rebuild_neighbours
 from attrition.io.checks import positive
 from attrition.io.progress import Progress, Reporter, reporter
 from attrition.io.settings import BendSettings, DemSceneSettings, GasSettings
@@ -198,8 +198,10 @@ def bend_scene(
     *,
     restitution: float,
     time_step: float,
+    law: ContactLaw = PAPER_LAW,
 ) -> cfd_dem.CoupledScene:
-    """The conveying scene with the top wall and no wrap, and the bend's overlap limit.
+    """The conveying scene with the top wall and no wrap, and the bend's overlap limit
+    (contact ``law``, default the paper's).
 
     Head-on impacts on the wall overlap far more than the glancing contacts of developed flow:
     a linear spring stops a particle of mass m arriving at v within v sqrt(m/k_n) (times a
@@ -207,7 +209,9 @@ def bend_scene(
     k_n = 1000 N/m, so the bend runs with its own ``overlap_limit``. The particles pile up at the
     wall and the gas speeds up through the pile, so the gas step is shorter than in development
     (``gas_time_step``, rounded to a whole number of DEM steps) to keep within its CFL limit."""
-    conveying = coupled_scene(scene, gas, restitution=restitution, time_step=time_step, bend=True)
+    conveying = coupled_scene(
+        scene, gas, restitution=restitution, time_step=time_step, bend=True, law=law
+    )
     particles = dataclasses.replace(conveying.particles, overlap_limit=settings.overlap_limit)
     interval = max(1, round(settings.gas_time_step / time_step))
     return cfd_dem.CoupledScene(particles, conveying.gas, interval)
@@ -223,9 +227,12 @@ def run_bend(
     variant: str | None = None,
     progress: Reporter | bool | None = None,
     progress_seconds: float = 10.0,
+    law: ContactLaw = PAPER_LAW,
 ) -> xr.Dataset:
     """Impose the wall on a developed state (a file of :func:`attrition.conveying.develop`) and
     run the bend for ``settings.duration`` s; return the result Dataset (module docstring).
+    ``law`` is the contact law (default the paper's; it may differ from the developed run's,
+    ``scene``'s stiffness too: a bend of a soft-spring state with stiff contacts).
 
     The restitution coefficient is the developed run's (its attribute ``restitution``), and so
     is the DEM time step unless ``time_step`` (s) is given: the bend of the same developed state
@@ -243,7 +250,9 @@ def run_bend(
         )
     if time_step is None:
         time_step = float(developed.attrs["time_step"])
-    coupled = bend_scene(scene, gas, settings, restitution=restitution, time_step=time_step)
+    coupled = bend_scene(
+        scene, gas, settings, restitution=restitution, time_step=time_step, law=law
+    )
     state = coupled_state_from_dataset(developed)
     particles = state.particles
     solids_velocity = float(particles.mass @ particles.velocity[:, 2] / particles.mass.sum())
@@ -266,6 +275,7 @@ def run_bend(
             "developed_time": float(state.particles.time),
             "developed_solids_velocity": solids_velocity,
             "bend_duration": duration,
+            **({} if law == PAPER_LAW else {"contact_law": law.label}),
         },
     )
 

@@ -462,7 +462,9 @@ def keep_within_guard(run: BendRun) -> None:
     if n == 0:
         return
     scene = run.dem_scene
-    _, limit = time_step_limit(scene, float(particles.mass.min()), pairs=n > 1)
+    _, limit = time_step_limit(
+        scene, float(particles.mass.min()), pairs=n > 1, radius_min=float(particles.radius.min())
+    )
     if scene.time_step <= limit:
         return
     if run.scene.gas is not None:

@@ -31,6 +31,7 @@ from attrition.cli.common import (
     section_from_args,
     settings_from_args,
 )
+from attrition.dem.scene import ContactLaw
 from attrition.fitting.names import MODEL_EQUATIONS, MODEL_NAMES
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.io.settings import BendFitSettings, FigureSettings
@@ -41,11 +42,12 @@ def _bend(args: argparse.Namespace) -> int:
 
     study = settings_from_args(args)
     settings = study.bend
+    law = ContactLaw.from_settings(study.dem)
     developed = read_dataset(args.developed)
     print(
         f"bend: from {args.developed} (e = {developed.attrs['restitution']}, seed "
         f"{developed.attrs.get('seed')}), {settings.duration} s, impacts: {settings.impacts}, "
-        f"pieces as {settings.fragments}",
+        f"pieces as {settings.fragments}, contact {law.label}",
         file=sys.stderr,
     )
     ds = run_bend(
@@ -55,6 +57,7 @@ def _bend(args: argparse.Namespace) -> int:
         study.gas,
         time_step=args.time_step,
         variant=args.variant,
+        law=law,
     )
     top = ds.sel(target="top")
     print(
@@ -77,7 +80,7 @@ def _bend(args: argparse.Namespace) -> int:
         config={
             "developed": str(args.developed),
             "developed_config_sha256": developed.attrs.get("config_sha256", ""),
-            "dem": study.dem.scene,
+            "dem": law.provenance(study.dem.scene),
             "gas": study.gas,
             "bend": settings,
         },

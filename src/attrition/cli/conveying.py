@@ -16,6 +16,7 @@ from pathlib import Path
 
 from attrition.cli.common import add_config_source, settings_from_args
 from attrition.conveying import development
+from attrition.dem.scene import ContactLaw
 from attrition.io.netcdf import write_dataset
 from attrition.io.settings import SettingsError, StudySettings
 
@@ -40,10 +41,13 @@ def _sections(settings: StudySettings, part: str):
 
 
 def _develop(args: argparse.Namespace) -> int:
-    scene, gas, settings = _sections(settings_from_args(args), "development")
+    study = settings_from_args(args)
+    scene, gas, settings = _sections(study, "development")
+    law = ContactLaw.from_settings(study.dem)
+    step = args.time_step or development.run_time_step(scene, args.restitution, law=law)
     print(
         f"develop: e = {args.restitution}, seed = {args.seed}, {settings.duration} s, "
-        f"time step {args.time_step or development.run_time_step(scene, args.restitution):.4g} s",
+        f"time step {step:.4g} s, contact {law.label}",
         file=sys.stderr,
     )
     ds = development.develop(
@@ -54,6 +58,7 @@ def _develop(args: argparse.Namespace) -> int:
         seed=args.seed,
         time_step=args.time_step,
         checkpoint=args.checkpoint,
+        law=law,
     )
     print(
         f"develop: {ds.attrs['wall_seconds']:.1f} s wall; developed = {ds.attrs['developed']} "
@@ -71,7 +76,7 @@ def _develop(args: argparse.Namespace) -> int:
             "restitution": args.restitution,
             "seed": args.seed,
             "time_step": ds.attrs["time_step"],
-            "dem": {"scene": scene},
+            "dem": law.provenance(scene),
             "gas": gas,
             "conveying": {"development": settings},
         },

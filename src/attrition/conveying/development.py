@@ -33,7 +33,14 @@ import xarray as xr
 from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_dataset, coupled_state_from_dataset
 from attrition.dem import engine
-from attrition.dem.scene import Scene, accepted_time_step, insert_particles, time_step_limit
+from attrition.dem.scene import (
+    PAPER_LAW,
+    ContactLaw,
+    Scene,
+    accepted_time_step,
+    insert_particles,
+    time_step_limit,
+)
 from attrition.dem.spheres import sphere_mass, sphere_volume
 from attrition.gas import GasParameters, coupling, make_gas_model, make_grid, superficial_velocity
 from attrition.io.netcdf import config_digest, read_dataset, variable, write_dataset
@@ -85,16 +92,18 @@ def particle_scene(
     restitution: float,
     time_step: float | None = None,
     bend: bool = False,
+    law: ContactLaw = PAPER_LAW,
 ) -> Scene:
     """The DEM scene of the pipe: periodic (development) or with a top wall and no wrap (bend).
 
     ``restitution`` (both contacts) and ``time_step`` (s, default the configured one) override
-    the ``dem.scene`` settings.
+    the ``dem.scene`` settings; ``law`` is the contact law (default the paper's).
     """
     overrides: dict[str, Any] = {
         "length": scene.pipe_length,
         "restitution_pp": restitution,
         "restitution_pw": restitution,
+        **law.scene_fields(),
     }
     if time_step is not None:
         overrides["time_step"] = time_step
@@ -103,17 +112,21 @@ def particle_scene(
     return Scene.from_settings(scene, **overrides)
 
 
-def run_time_step(scene: DemSceneSettings, restitution: float) -> float:
+def run_time_step(
+    scene: DemSceneSettings, restitution: float, *, law: ContactLaw = PAPER_LAW
+) -> float:
     """The DEM time step (s) of the pipe's runs at ``restitution``: the configured
     ``dem.scene.time_step`` where the guard accepts it (:func:`attrition.dem.scene.
     time_step_limit`, for the configured particles), else the largest step of the form
     ``10 dt / k`` below the guard's limit (:func:`attrition.dem.scene.accepted_time_step`): for
     the study's particles, 1e-5 s for e >= 0.14 and 1e-4/13 s = 7.69e-6 s at e = 0.06, whose
     restitution would be 1.15 % off at 1e-5 s. The development and the bends of one restitution
-    all use it (the bend takes the developed state's step)."""
-    particles = particle_scene(scene, restitution=restitution)
-    mass = float(sphere_mass(0.5 * scene.diameter, scene.density))
-    return accepted_time_step(float(scene.time_step), time_step_limit(particles, mass)[1])
+    all use it (the bend takes the developed state's step). ``law`` is the contact law."""
+    particles = particle_scene(scene, restitution=restitution, law=law)
+    radius = 0.5 * scene.diameter
+    mass = float(sphere_mass(radius, scene.density))
+    limit = time_step_limit(particles, mass, radius_min=radius)[1]
+    return accepted_time_step(float(scene.time_step), limit)
 
 
 def coupled_scene(
@@ -123,10 +136,14 @@ def coupled_scene(
     restitution: float,
     time_step: float | None = None,
     bend: bool = False,
+    law: ContactLaw = PAPER_LAW,
 ) -> cfd_dem.CoupledScene:
-    """The paper's pipe (``dem.scene`` settings) with its gas (``gas`` settings); the coupling
-    interval keeps the gas step fixed when ``time_step`` differs from the configured one."""
-    particles = particle_scene(scene, restitution=restitution, time_step=time_step, bend=bend)
+    """The paper's pipe (``dem.scene`` settings, contact ``law``) with its gas (``gas``
+    settings); the coupling interval keeps the gas step fixed when ``time_step`` differs from
+    the configured one."""
+    particles = particle_scene(
+        scene, restitution=restitution, time_step=time_step, bend=bend, law=law
+    )
     base_dt = float(scene.time_step)
     interval = int(gas.coupling.interval)
     if time_step is not None:
@@ -278,18 +295,23 @@ def run_identity(
     restitution: float,
     seed: int,
     time_step: float,
+    law: ContactLaw = PAPER_LAW,
 ) -> dict[str, Any]:
     """What decides whether a checkpoint may continue a run: every setting that changes its
     steps (the duration aside, so that a longer run continues a shorter one; the gas
     benchmark's settings aside), as plain config data (:func:`attrition.io.settings.as_config`)."""
     development = as_config(settings)
     development.pop("duration")
+    dem: dict[str, Any] = {"scene": as_config(scene)}
+    if law != PAPER_LAW:
+        dem["contact"] = as_config(law.contact)
+        dem["material"] = as_config(law.material)
     return {
         "restitution": restitution,
         "seed": seed,
         "time_step": time_step,
         "development": development,
-        "dem": {"scene": as_config(scene)},
+        "dem": dem,
         "gas": as_config(dataclasses.replace(gas, benchmark=None)),
     }
 
@@ -305,8 +327,10 @@ def develop(
     checkpoint: str | Path | None = None,
     progress: Callable[[str], None] | bool | None = None,
     progress_seconds: float = 10.0,
+    law: ContactLaw = PAPER_LAW,
 ) -> xr.Dataset:
     """Run the periodic conveying scene for ``settings.duration`` s; return the developed state.
+    ``law`` is the contact law (default the paper's linear springs).
 
     ``scene`` and ``gas`` describe the pipe, its particles and its gas (:func:`coupled_scene`),
     ``restitution`` both contacts' coefficient, ``seed`` the insertion's, ``time_step`` (s) the
@@ -319,14 +343,16 @@ def develop(
     """
     say = reporter(progress)
     if time_step is None:
-        time_step = run_time_step(scene, restitution)
-    coupled = coupled_scene(scene, gas, restitution=restitution, time_step=time_step)
+        time_step = run_time_step(scene, restitution, law=law)
+    coupled = coupled_scene(scene, gas, restitution=restitution, time_step=time_step, law=law)
     dt = coupled.particles.time_step
     unit = coupled.interval
     steps_per_record = max(unit, unit * round(settings.record_interval / (dt * unit)))
     n_records = round(settings.duration / (steps_per_record * dt))
     per_checkpoint = max(1, round(settings.checkpoint_interval / (steps_per_record * dt)))
-    identity = run_identity(scene, gas, settings, restitution=restitution, seed=seed, time_step=dt)
+    identity = run_identity(
+        scene, gas, settings, restitution=restitution, seed=seed, time_step=dt, law=law
+    )
     digest = config_digest(identity)
 
     times: list[float] = []
@@ -377,6 +403,8 @@ def develop(
         wall_seconds=_time.perf_counter() - start,
         run_identity_sha256=digest,
     )
+    if law != PAPER_LAW:
+        result.attrs["contact_law"] = law.label
     return result
 
 

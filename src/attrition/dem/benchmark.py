@@ -88,7 +88,7 @@ def _loop_particles(reps, dt, particles, rotation, domain, pipe, wall_touch, par
     for _ in range(reps):
         kernels._particle_pass(
             False, False, dt, 0.0, particles, rotation, domain, None, pipe, None, wall_touch,
-            None, params, nl, busy, 1.5 * dt * 12.0, info, ratio, devbuf, rmax, None,
+            None, params, nl, busy, 1.5 * dt * 12.0, info, ratio, devbuf, rmax, None, None,
         )  # fmt: skip
 
 

@@ -151,7 +151,9 @@ def advance(
     if not np.all(state.mass > 0) or not np.all(state.radius > 0):
         raise ValueError("every particle needs a positive radius and mass")
     if not unguarded:
-        check_time_step(scene, float(state.mass.min()), pairs=n > 1)
+        check_time_step(
+            scene, float(state.mass.min()), pairs=n > 1, radius_min=float(state.radius.min())
+        )
         speed2 = np.einsum("ij,ij->i", state.velocity, state.velocity)
         check_step_travel(scene, math.sqrt(float(speed2.max())), float(state.radius.min()))
     if largest_overlap is not None and (
@@ -185,6 +187,7 @@ def advance(
     pipe = scene.pipe_array()
     end_walls = scene.end_wall_array()
     contact = scene.contact_array()
+    hertz = scene.hertz_array()
     nl = state.neighbours
     info = np.zeros(kernels.N_INFO, np.int64)
     ratio = np.zeros(1)
@@ -198,7 +201,7 @@ def advance(
             nl.pair_history if rotation else _EMPTY_HIST,
             nl.pair_touch if rotation else _EMPTY_TOUCH,
             *buffers, params, nl.bookkeeping, info, ratio, timers,
-            _PARALLEL if parallel else None, contact,
+            _PARALLEL if parallel else None, contact, hertz,
         )  # fmt: skip
         nl.offsets, nl.index = offsets, index
         if rotation:

@@ -76,6 +76,7 @@ from attrition.dem.contact import (
     tangential_force,
     window_overlap,
 )
+from attrition.dem.hertz import hertz_forces, hertz_window
 from attrition.dem.neighbours import build_neighbour_list, carry_history
 
 
@@ -143,6 +144,11 @@ N_PARAMS = 8
 # paper's), passed as `contact`; None for the paper's law, which compiles the choices out
 C_COULOMB_TOTAL, C_SPRING_ONLY, C_HALF_OVERLAP_LEVER, C_HALF_STEP_VELOCITY, C_STEP_ONSET = range(5)
 N_CONTACT = 5
+# the Hertz-Mindlin law (attrition.dem.hertz; float64 array), passed as `hertz`; None for the
+# linear springs, which compiles the Hertz code out: E* and G* (Pa) and the damping factor of
+# pair and wall contacts
+H_E_PP, H_G_PP, H_BETA_PP, H_E_PW, H_G_PW, H_BETA_PW = range(6)
+N_HERTZ = 6
 # neighbour-list bookkeeping (float64 array)
 NL_ACCUM, NL_VREF_X, NL_VREF_Y, NL_VREF_Z, NL_SKIN, NL_DEV = range(6)
 N_NL = 6
@@ -268,19 +274,34 @@ def _tangential_spring(
 def _wall_force(
     delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, eta_n, dt, window, kn, kt, eta_t_ratio,
     tan_phi, cohesion, friction, hx, hy, hz, coulomb_total, spring_only, half_overlap_lever,
+    hertz_on, hertz_wall,
 ):  # fmt: skip
     """Force and torque of a wall on a particle (scalars in, scalars out; no arrays, so that the
     inlined code carries no reference counting). ``n`` points from the particle to the wall,
     ``op`` is the predicted angular velocity and ``h`` the tangential spring (both used if
     ``friction``, which brings rotation with it). ``window`` is the kick window of the onset
     (``dt``, or 0 for ``dem.contact.contact_onset = step``); the last three flags are the other
-    contact choices (:mod:`attrition.dem.contact`). Returns ``(fx, fy, fz, tx, ty, tz, hx, hy,
-    hz, w, rate)``; ``w = 0`` means no contact."""
+    contact choices (:mod:`attrition.dem.contact`). ``hertz_on`` (a constant of the
+    specialisation) switches to the Hertz-Mindlin law (:mod:`attrition.dem.hertz`) of a particle
+    against a wall of its own material, ``hertz_wall = (m, E*, G*, beta)``; then
+    ``kn``, ``kt``, ``eta_n`` and ``eta_t_ratio`` are not used. Returns ``(fx, fy, fz, tx, ty,
+    tz, hx, hy, hz, w, rate)``; ``w = 0`` means no contact."""
     rate = vpx * nx + vpy * ny + vpz * nz
-    de, w = window_overlap(delta, rate, window)
+    if hertz_on:
+        de, w, m32, m14 = hertz_window(delta, rate, window)
+    else:
+        de, w = window_overlap(delta, rate, window)
+        m32 = 0.0
+        m14 = 0.0
     if w == 0.0:
         return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, rate
-    fn = normal_force(de, w, rate, kn, eta_n)
+    if hertz_on:
+        m, e_star, g_star, beta_h = hertz_wall
+        fn, elastic, kt, eta_t = hertz_forces(de, w, m32, m14, rate, r, m, e_star, g_star, beta_h)
+    else:
+        fn = normal_force(de, w, rate, kn, eta_n)
+        elastic = kn * de
+        eta_t = eta_t_ratio * eta_n
     fx = -fn * nx
     fy = -fn * ny
     fz = -fn * nz
@@ -293,12 +314,11 @@ def _wall_force(
             arm = r - 0.5 * delta
         # contact-point velocity v + omega x (r n)
         vt = _slip_velocity(vpx, vpy, vpz, arm, opx, opy, opz, nx, ny, nz)
-        cn = kn * de
+        cn = elastic
         if coulomb_total:
             cn = fn
         ft, xi_new = _tangential_spring(
-            hx, hy, hz, nx, ny, nz, vt, w, dt, cn, kt, eta_t_ratio * eta_n, tan_phi, cohesion,
-            spring_only,
+            hx, hy, hz, nx, ny, nz, vt, w, dt, cn, kt, eta_t, tan_phi, cohesion, spring_only,
         )  # fmt: skip
         hx = xi_new[0]
         hy = xi_new[1]
@@ -326,7 +346,7 @@ def pair_rows(offsets, m):
 @numba.njit(cache=True)
 def _pair_pass(
     dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params, margin, busy,
-    info, ratio, time, pair_impacts, contact,
+    info, ratio, time, pair_impacts, contact, hertz,
 ):  # fmt: skip
     """Eqs. 6-9 for every listed pair, accumulated into ``particles.force`` (and
     ``rotation.torque``); marks both particles of a touching pair in ``busy`` (bit 0).
@@ -336,7 +356,8 @@ def _pair_pass(
     ``pair_impacts`` (None unless pair impacts are logged, which needs friction: the contact flag
     ``pair_touch`` says when a contact is new) receives one entry per new pair contact at its
     first step: time ``time`` (s), the two particles, and the normal approach speed (m/s).
-    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags).
+    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags), ``hertz``
+    (None: the linear springs) the Hertz-Mindlin law's moduli (``H_*``).
 
     One flat loop over the list's entries (``rows[k]``, ``index[k]``), in row order: no branch
     on empty rows, which with 10^5 particles the branch predictor could not learn."""
@@ -414,7 +435,10 @@ def _pair_pass(
         rvy = viy - vjy
         rvz = viz - vjz
         rate = rvx * nx + rvy * ny + rvz * nz
-        de, w = window_overlap(delta, rate, window)
+        if hertz is not None:
+            de, w, m32, m14 = hertz_window(delta, rate, window)
+        else:
+            de, w = window_overlap(delta, rate, window)
         if w == 0.0:
             if rotation is not None:
                 pair_touch[k] = 0
@@ -427,8 +451,14 @@ def _pair_pass(
             info[I_PARTICLE] = i
         mi = mass[i]
         mj = mass[j]
-        eta_n = damping_coefficient(beta, mi * mj / (mi + mj), kn)
-        fn = normal_force(de, w, rate, kn, eta_n)
+        if hertz is not None:
+            fn, elastic, kt, eta_t = hertz_forces(
+                de, w, m32, m14, rate, ri * rj / (ri + rj), mi * mj / (mi + mj),
+                hertz[H_E_PP], hertz[H_G_PP], hertz[H_BETA_PP],
+            )  # fmt: skip
+        else:
+            eta_n = damping_coefficient(beta, mi * mj / (mi + mj), kn)
+            fn = normal_force(de, w, rate, kn, eta_n)
         fx = -fn * nx
         fy = -fn * ny
         fz = -fn * nz
@@ -460,13 +490,17 @@ def _pair_pass(
                 rvx, rvy, rvz, 1.0, ai * oix + aj * ojx, ai * oiy + aj * ojy,
                 ai * oiz + aj * ojz, nx, ny, nz,
             )  # fmt: skip
-            cn = kn * de
+            if hertz is not None:
+                cn = elastic
+            else:
+                cn = kn * de
+                kt = params[P_KT]
+                eta_t = params[P_ETA_T_RATIO] * eta_n
             if coulomb_total:
                 cn = fn
             ft, xi_new = _tangential_spring(
                 pair_hist[k, 0], pair_hist[k, 1], pair_hist[k, 2], nx, ny, nz, vt, w, dt,
-                cn, params[P_KT], params[P_ETA_T_RATIO] * eta_n, params[P_TAN_PHI],
-                params[P_COHESION], spring_only,
+                cn, kt, eta_t, params[P_TAN_PHI], params[P_COHESION], spring_only,
             )  # fmt: skip
             pair_hist[k, 0] = xi_new[0]
             pair_hist[k, 1] = xi_new[1]
@@ -495,6 +529,7 @@ def _pair_pass(
 def _particle_pass(
     last, full, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
     wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max, contact,
+    hertz,
 ):  # fmt: skip
     """Walls, external force, gravity; the kick that ends this step; unless ``last``, the next
     step's kick and drift, periodic wrap and the largest speed relative to the list's reference.
@@ -510,7 +545,8 @@ def _particle_pass(
     ``rotation`` (None without friction) brings the wall springs and the angular update;
     ``wall_touch`` (None unless friction or impacts) flags each particle's wall contacts;
     ``wall_impacts`` (None unless logged) receives one entry per new wall contact;
-    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags).
+    ``contact`` (None: the paper's law) holds the contact choices (``C_*`` flags), ``hertz``
+    (None: the linear springs) the Hertz-Mindlin law's moduli (``H_*``).
     """
     pos = _flat(particles.position)
     vel = _flat(particles.velocity)
@@ -565,6 +601,16 @@ def _particle_pass(
             hp = 0.0
         if contact[C_STEP_ONSET] != 0.0:
             window = 0.0
+    hertz_on = False
+    e_star = 0.0
+    g_star = 0.0
+    beta_h = 0.0
+    if hertz is not None:
+        hertz_on = True
+        e_star = hertz[H_E_PW]
+        g_star = hertz[H_G_PW]
+        beta_h = hertz[H_BETA_PW]
+        mass = particles.mass
     dev2 = 0.0
     inner_free = -1.0
     if pipe is not None:
@@ -639,10 +685,14 @@ def _particle_pass(
                     hx = wall_hist[9 * i + 3 * wall + 0]
                     hy = wall_hist[9 * i + 3 * wall + 1]
                     hz = wall_hist[9 * i + 3 * wall + 2]
+            m = 0.0
+            if hertz is not None:
+                m = mass[i]
             wf = _wall_force(
                 delta, nx, ny, nz, vpx, vpy, vpz, opx, opy, opz, r, wall_eta[i], dt, window, kn,
                 kt, eta_t_ratio, tan_phi, cohesion, rotation is not None, hx, hy, hz,
-                coulomb_total, spring_only, half_overlap_lever,
+                coulomb_total, spring_only, half_overlap_lever, hertz_on,
+                (m, e_star, g_star, beta_h),
             )  # fmt: skip
             if wf[9] == 0.0:
                 if wall_touch is not None:
@@ -858,7 +908,7 @@ def reference_velocity(vel, nl):
 def run_chunk(
     n_steps, dt, time, particles, rotation, domain, external, pipe, end_walls, wall_touch,
     offsets, index, pair_hist, pair_touch, wall_impacts, pair_impacts, params, nl, info, ratio,
-    timers, parallel, contact=None,
+    timers, parallel, contact=None, hertz=None,
 ):  # fmt: skip
     """Advance ``n_steps`` steps from a whole-step state; return the (possibly rebuilt) list.
 
@@ -874,7 +924,8 @@ def run_chunk(
     (uint64, ``N_TIMERS``) compiles cycle counters in; ``parallel`` (not None) runs the
     per-particle pass on Numba's threads (then ``wall_impacts`` must be None). ``contact``
     (float64, ``N_CONTACT``) holds the contact law's choices; None, the paper's law, compiles
-    them out.
+    them out. ``hertz`` (float64, ``N_HERTZ``) switches the linear springs to the Hertz-Mindlin
+    law (:mod:`attrition.dem.hertz`); None, the linear springs, compiles it out.
 
     Stops early, at a whole step, when an overlap exceeds ``params[P_OVERLAP_LIMIT]`` times the
     radius (``info[I_STATUS] = STATUS_OVERLAP``) or when the event buffer could overflow in the
@@ -927,7 +978,7 @@ def run_chunk(
             timers[T_NEIGHBOURS] += c1 - c0
         _pair_pass(
             dt, particles, rotation, period, rows, index, pair_hist, pair_touch, params,
-            margin_pair, busy, info, ratio, t, pair_impacts, contact,
+            margin_pair, busy, info, ratio, t, pair_impacts, contact, hertz,
         )  # fmt: skip
         if timers is not None:
             c2 = cycle_counter()
@@ -946,13 +997,13 @@ def run_chunk(
             dev = _particle_pass_parallel(
                 last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
                 wall_touch, None, params, nl, busy, wall_margin, info, ratio, devbuf, radius_max,
-                contact,
+                contact, hertz,
             )  # fmt: skip
         else:
             dev = _particle_pass(
                 last, s == 0, dt, t, particles, rotation, domain, external, pipe, end_walls,
                 wall_touch, wall_impacts, params, nl, busy, wall_margin, info, ratio, devbuf,
-                radius_max, contact,
+                radius_max, contact, hertz,
             )  # fmt: skip
         if timers is not None:
             timers[T_PARTICLES] += cycle_counter() - c2

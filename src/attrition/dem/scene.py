@@ -30,16 +30,24 @@ from attrition.dem.contact import (
     damping_from_restitution,
     restitution_damping_factor,
 )
+from attrition.dem.hertz import (
+    HertzMaterial,
+    hertz_contact_time,
+    hertz_damping_factor,
+    hertz_material,
+)
 from attrition.dem.neighbours import build_neighbour_list
 from attrition.dem.spheres import sphere_inertia, sphere_mass
 from attrition.dem.state import NeighbourList, ParticleState
 from attrition.io.checks import positive
-from attrition.io.settings import DemContactSettings, DemSceneSettings
+from attrition.io.settings import DemContactSettings, DemSceneSettings, DemSettings
 
 __all__ = [
+    "PAPER_LAW",
     "RESTITUTION_DECAY_LIMIT",
     "STABILITY_FRACTION",
     "STEP_TRAVEL_LIMIT",
+    "ContactLaw",
     "Scene",
     "TimeStepError",
     "accepted_time_step",
@@ -76,8 +84,11 @@ class Scene:
         overlap_limit: a run stops when an overlap exceeds this fraction of the (smaller) radius.
         max_energy_ratio: a run stops when its kinetic energy exceeds this multiple of the
             reference (initial kinetic energy plus the work gravity can do across the domain).
-        contact: the choices of the contact law (:mod:`attrition.dem.contact`; the default is
-            the paper's law).
+        contact: the contact law (:mod:`attrition.dem.contact`): ``law`` linear (the springs
+            above) or hertz, and its choices; the default is the paper's law.
+        material: the Hertz-Mindlin law's material (:mod:`attrition.dem.hertz`), needed with
+            ``contact.law = "hertz"`` (then ``stiffness_*`` and ``tangential_damping_ratio``
+            are not used), None with the linear law.
     """
 
     geometry: str = "pipe"
@@ -100,6 +111,7 @@ class Scene:
     overlap_limit: float = 0.1
     max_energy_ratio: float = 100.0
     contact: DemContactSettings = PAPER_CONTACT
+    material: HertzMaterial | None = None
 
     def __post_init__(self) -> None:
         if self.geometry not in ("pipe", "box"):
@@ -134,6 +146,17 @@ class Scene:
         if len(self.gravity) != 3 or not all(math.isfinite(g) for g in self.gravity):
             raise ValueError(f"gravity must be three finite numbers, got {self.gravity!r}")
         check_contact_choices(self.contact)
+        if self.is_hertz and self.material is None:
+            raise ValueError(
+                "dem.contact.law = 'hertz' needs a material (dem.contact.hertz.material)"
+            )
+        if not self.is_hertz and self.material is not None:
+            raise ValueError("a material is the Hertz law's; dem.contact.law is 'linear'")
+
+    @property
+    def is_hertz(self) -> bool:
+        """The Hertz-Mindlin law (else the paper's linear springs)."""
+        return self.contact.law == "hertz"
 
     @classmethod
     def from_settings(cls, settings: DemSceneSettings, **overrides: Any) -> Scene:
@@ -202,9 +225,9 @@ class Scene:
 
     def contact_array(self) -> np.ndarray | None:
         """The contact choices as the kernels' flags (``kernels.C_*``), or None for the paper's
-        law (which compiles them out of the kernels)."""
+        choices (which compiles them out of the kernels), whichever the law."""
         c = self.contact
-        if c == PAPER_CONTACT:
+        if dataclasses.replace(c, law=PAPER_CONTACT.law, hertz=None) == PAPER_CONTACT:
             return None
         flags = np.zeros(kernels.N_CONTACT)
         flags[kernels.C_COULOMB_TOTAL] = c.coulomb_normal == "total"
@@ -213,6 +236,18 @@ class Scene:
         flags[kernels.C_HALF_STEP_VELOCITY] = c.force_velocity == "half_step"
         flags[kernels.C_STEP_ONSET] = c.contact_onset == "step"
         return flags
+
+    def hertz_array(self) -> np.ndarray | None:
+        """The Hertz-Mindlin law's moduli and damping factors (``kernels.H_*``), or None for the
+        linear springs (which compiles the Hertz code out of the kernels)."""
+        if self.material is None:
+            return None
+        h = np.zeros(kernels.N_HERTZ)
+        h[kernels.H_E_PP] = h[kernels.H_E_PW] = self.material.effective_modulus
+        h[kernels.H_G_PP] = h[kernels.H_G_PW] = self.material.effective_shear_modulus
+        h[kernels.H_BETA_PP] = hertz_damping_factor(self.restitution_pp)
+        h[kernels.H_BETA_PW] = hertz_damping_factor(self.restitution_pw)
+        return h
 
     def pipe_array(self) -> np.ndarray | None:
         return np.array([self.half_width()]) if self.geometry == "pipe" else None
@@ -223,6 +258,48 @@ class Scene:
         return np.array(
             [0.0 if self.bottom_wall else -np.inf, self.length if self.top_wall else np.inf]
         )
+
+
+@dataclass(frozen=True)
+class ContactLaw:
+    """The contact law a pipe run uses, as :class:`Scene` takes it: the choices and law of
+    ``dem.contact`` and, for the Hertz law, its material (``dem.materials``, resolved)."""
+
+    contact: DemContactSettings = PAPER_CONTACT
+    material: HertzMaterial | None = None
+
+    @classmethod
+    def from_settings(cls, dem: DemSettings | None) -> ContactLaw:
+        """The law of the ``dem`` settings (``contact``, ``materials``); the paper's where they
+        give none."""
+        contact = dem.contact if dem is not None and dem.contact is not None else PAPER_CONTACT
+        if contact.law == "linear":
+            return cls(contact)
+        if contact.law != "hertz":
+            raise ValueError(f"dem.contact.law must be linear or hertz, got {contact.law!r}")
+        return cls(contact, hertz_material(contact.hertz, dem.materials if dem else None))
+
+    def scene_fields(self) -> dict[str, Any]:
+        """The :class:`Scene` fields of this law."""
+        return {"contact": self.contact, "material": self.material}
+
+    def provenance(self, scene: DemSceneSettings) -> dict[str, Any]:
+        """The ``dem`` part of a result's config attribute: ``scene``, and this law where it is
+        not the paper's (so that the paper's runs record what they always have)."""
+        if self == PAPER_LAW:
+            return {"scene": scene}
+        return {"scene": scene, "contact": self.contact, "material": self.material}
+
+    @property
+    def label(self) -> str:
+        """``linear``, or ``hertz <material> E/<reduction>``, for run titles and attributes."""
+        if self.material is None:
+            return "linear"
+        return f"hertz {self.material.name} E/{self.material.reduction:g}"
+
+
+PAPER_LAW = ContactLaw()
+"""The paper's linear springs with the paper's choices."""
 
 
 class TimeStepError(ValueError):
@@ -240,15 +317,30 @@ STABILITY_FRACTION = 0.1
 measures the first blow-up of a contact at ``dt / t_c`` = 0.112 for e = 0.01, later above)."""
 
 
-def _contact_kinds(scene: Scene, mass_min: float, pairs: bool) -> list[tuple[float, float]]:
-    """(restitution, reduced mass) of the contacts a scene can have for its lightest particle."""
-    kinds = [(scene.restitution_pp, 0.5 * mass_min)] if pairs else []
+def _contact_kinds(
+    scene: Scene, mass_min: float, radius_min: float, pairs: bool
+) -> list[tuple[float, float, float]]:
+    """(restitution, reduced mass, effective radius) of the contacts a scene can have for its
+    lightest (and smallest) particle."""
+    kinds = [(scene.restitution_pp, 0.5 * mass_min, 0.5 * radius_min)] if pairs else []
     if scene.has_walls:
-        kinds.append((scene.restitution_pw, mass_min))
+        kinds.append((scene.restitution_pw, mass_min, radius_min))
     return kinds
 
 
-def time_step_limit(scene: Scene, mass_min: float, *, pairs: bool = True) -> tuple[float, float]:
+def _contact_duration(scene: Scene, e: float, m_eff: float, r_eff: float) -> float:
+    """The contact time (s) the guard resolves: the damped linear spring's, or the undamped
+    Hertz contact at the material's design impact speed (shorter than the damped one)."""
+    if scene.material is not None:
+        e_star = scene.material.effective_modulus
+        return hertz_contact_time(m_eff, r_eff, e_star, scene.material.design_impact_speed)
+    eta = damping_from_restitution(e, m_eff, scene.stiffness_normal)
+    return contact_time(scene.stiffness_normal, m_eff, eta)
+
+
+def time_step_limit(
+    scene: Scene, mass_min: float, *, pairs: bool = True, radius_min: float | None = None
+) -> tuple[float, float]:
     """Shortest contact time ``t_c`` (s) for the lightest particle, and the guard's limit (s).
 
     The limit is the least, over the scene's contacts (particle pairs, of reduced mass
@@ -256,13 +348,16 @@ def time_step_limit(scene: Scene, mass_min: float, *, pairs: bool = True) -> tup
     ``t_c min(1/10, 0.07 / |ln e|)`` with that contact's ``t_c`` and ``e``: a tenth of the
     contact time keeps the integration stable, and ``|ln e| dt / t_c <= 0.07``
     (:data:`RESTITUTION_DECAY_LIMIT`) keeps the restitution within 1 %, which binds for
-    e below 0.5.
+    e below 0.5. For the Hertz law ``t_c`` is the undamped Hertz contact time at
+    ``material.design_impact_speed`` (:mod:`attrition.dem.hertz`), which needs the smallest
+    particle's radius ``radius_min`` (m; effective radius ``radius_min / 2`` for pairs).
     """
+    if scene.material is not None and radius_min is None:
+        raise ValueError("the Hertz law's time-step guard needs the smallest radius radius_min")
     t_c = math.inf
     limit = math.inf
-    for e, m_eff in _contact_kinds(scene, mass_min, pairs):
-        eta = damping_from_restitution(e, m_eff, scene.stiffness_normal)
-        t_c_kind = contact_time(scene.stiffness_normal, m_eff, eta)
+    for e, m_eff, r_eff in _contact_kinds(scene, mass_min, radius_min or 0.0, pairs):
+        t_c_kind = _contact_duration(scene, e, m_eff, r_eff)
         decay = abs(math.log(e))
         fraction = STABILITY_FRACTION
         if decay > 0.0:
@@ -272,16 +367,25 @@ def time_step_limit(scene: Scene, mass_min: float, *, pairs: bool = True) -> tup
     return t_c, limit
 
 
-def check_time_step(scene: Scene, mass_min: float, *, pairs: bool = True) -> None:
+def check_time_step(
+    scene: Scene, mass_min: float, *, pairs: bool = True, radius_min: float | None = None
+) -> None:
     """Refuse a time step above :func:`time_step_limit` (``pairs``: whether particle pairs can
-    touch, False for a single particle)."""
-    t_c, limit = time_step_limit(scene, mass_min, pairs=pairs)
+    touch, False for a single particle; ``radius_min``, m, needed by the Hertz law)."""
+    t_c, limit = time_step_limit(scene, mass_min, pairs=pairs, radius_min=radius_min)
     if scene.time_step > limit:
+        if scene.material is not None:
+            law = (
+                f"Hertz, E = {scene.material.young_modulus:.4g} Pa at "
+                f"{scene.material.design_impact_speed:g} m/s"
+            )
+        else:
+            law = f"k_n = {scene.stiffness_normal:.4g} N/m"
         raise TimeStepError(
             f"time_step = {scene.time_step:.4g} s exceeds the limit {limit:.4g} s: "
             f"t_c min(1/10, {RESTITUTION_DECAY_LIMIT} / |ln e|), the shortest contact time "
-            f"t_c = {t_c:.4g} s for the lightest particle (m = {mass_min:.4g} kg, k_n = "
-            f"{scene.stiffness_normal:.4g} N/m, e = {scene.restitution_pp:g} between particles, "
+            f"t_c = {t_c:.4g} s for the lightest particle (m = {mass_min:.4g} kg, {law}, "
+            f"e = {scene.restitution_pp:g} between particles, "
             f"{scene.restitution_pw:g} on walls); above it the restitution of a contact is more "
             "than 1 % off, or the step unstable (see attrition.dem.accepted_time_step)"
         )

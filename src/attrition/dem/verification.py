@@ -19,7 +19,9 @@ import numpy as np
 from attrition.dem import spheres
 from attrition.dem.contact import contact_time, damping_from_restitution
 from attrition.dem.engine import advance
+from attrition.dem.hertz import HertzMaterial, hertz_contact_time
 from attrition.dem.scene import Scene, new_state
+from attrition.io.settings import DemContactSettings, HertzSettings
 
 __all__ = ["ImpactResult", "damped_contact_error", "head_on_impact", "oblique_impact"]
 
@@ -42,12 +44,22 @@ class ImpactResult:
     max_friction_ratio: float = math.nan  # max over the contact of |f_t| / (tan(phi) k_n delta)
 
 
-def _wall_scene(dt: float, e: float, k: float, friction: float = 0.0) -> Scene:
+def _law(material: HertzMaterial | None) -> dict:
+    """The Scene fields of the linear springs (None) or of the Hertz law of ``material``."""
+    if material is None:
+        return {}
+    hertz = HertzSettings(material.name, material.reduction, material.design_impact_speed)
+    return {"contact": DemContactSettings(law="hertz", hertz=hertz), "material": material}
+
+
+def _wall_scene(
+    dt: float, e: float, k: float, friction: float = 0.0, material: HertzMaterial | None = None
+) -> Scene:
     return Scene(
         geometry="pipe", length=0.05, pipe_diameter=0.04, periodic=False, bottom_wall=True,
         stiffness_normal=k, stiffness_tangential=2.0 / 7.0 * k, friction=friction,
         restitution_pp=e, restitution_pw=e, time_step=dt, gravity=(0.0, 0.0, 0.0),
-        skin=RADIUS,
+        skin=RADIUS, **_law(material),
     )  # fmt: skip
 
 
@@ -71,32 +83,41 @@ def head_on_impact(
     speed: float = 1.0,
     phase: float = 0.37,
     seam: bool = False,
+    material: HertzMaterial | None = None,
+    time_step: float | None = None,
 ) -> ImpactResult:
-    """Head-on impact at closing ``speed`` (m/s), ``dt = dt_fraction * t_c``; contact begins
-    ``phase`` of a step after a step point. ``seam`` (pair only) puts the contact across the
-    periodic boundary of a box."""
+    """Head-on impact at closing ``speed`` (m/s), ``dt = dt_fraction * t_c`` (or ``time_step``,
+    s); contact begins ``phase`` of a step after a step point. ``seam`` (pair only) puts the
+    contact across the periodic boundary of a box. With a ``material`` the contact is the Hertz
+    law's (:mod:`attrition.dem.hertz`) and ``t_c`` its undamped contact time at ``speed``."""
     m = sphere_mass()
     m_eff = m if wall else 0.5 * m
-    eta = damping_from_restitution(e, m_eff, k)
-    t_c = contact_time(k, m_eff, eta)
-    dt = t_c * dt_fraction
     r = RADIUS
+    if material is None:
+        eta = damping_from_restitution(e, m_eff, k)
+        t_c = contact_time(k, m_eff, eta)
+    else:
+        r_eff = r if wall else 0.5 * r
+        t_c = hertz_contact_time(m_eff, r_eff, material.effective_modulus, speed)
+    dt = t_c * dt_fraction if time_step is None else time_step
     lead = (3.0 + phase) * dt * speed
     if wall:
-        scene = _wall_scene(dt, e, k)
+        scene = _wall_scene(dt, e, k, material=material)
         pos = np.array([[0.0, 0.0, r + lead]])
         vel = np.array([[0.0, 0.0, -speed]])
     else:
         scene = Scene(
             geometry="box", length=0.03, box_width=0.03, stiffness_normal=k, friction=0.0,
             restitution_pp=e, restitution_pw=e, time_step=dt, gravity=(0.0, 0.0, 0.0), skin=r,
+            **_law(material),
         )  # fmt: skip
         zc = 0.0 if seam else 0.015
         z = np.array([zc - r - lead / 2, zc + r + lead / 2]) % 0.03
         pos = np.array([[0.015, 0.015, z[0]], [0.015, 0.015, z[1]]])
         vel = np.array([[0.0, 0.0, 0.5 * speed], [0.0, 0.0, -0.5 * speed]])
     state = new_state(scene, pos, vel, np.full(len(pos), r), DENSITY)
-    n_steps = math.ceil(3.0 + phase + 1.5 * t_c / dt + 3.0)
+    # a damped Hertz contact outlasts the undamped t_c (by 60 % at e = 0.06)
+    n_steps = math.ceil(3.0 + phase + (1.5 if material is None else 2.5) * t_c / dt + 3.0)
     times = [state.time]
     gaps = [_gap(state, wall, scene)]
     for _ in range(n_steps):

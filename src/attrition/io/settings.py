@@ -40,8 +40,10 @@ __all__ = [
     "GasGridSettings",
     "GasSettings",
     "GhadiriSettings",
+    "HertzSettings",
     "HistogramSettings",
     "LiteratureSettings",
+    "MaterialSettings",
     "ModelLimitsSettings",
     "ModelSettings",
     "PdeVerificationSettings",
@@ -237,14 +239,41 @@ class DemBenchmarkSettings:
 
 
 @dataclass(frozen=True)
+class HertzSettings:
+    """The Hertz-Mindlin law's settings (:mod:`attrition.dem.hertz`): the material (a name of
+    ``dem.materials``), the factor its Young's modulus is lowered by (the reduced-modulus
+    practice of DEM codes; 1: the real modulus) and the largest impact speed the time step
+    must resolve (m/s)."""
+
+    material: str
+    modulus_reduction: float = 1.0
+    design_impact_speed: float = 30.0
+
+
+@dataclass(frozen=True)
 class DemContactSettings:
-    """Choices of the contact law (:mod:`attrition.dem.contact`); the defaults are the paper's."""
+    """The contact law (:mod:`attrition.dem.contact`): ``law`` ``linear`` (the paper's springs,
+    ``dem.scene.stiffness_*``) or ``hertz`` (``hertz``), and its choices; the defaults are the
+    paper's."""
 
     coulomb_normal: str = "elastic"
     sliding_force: str = "spring_and_dashpot"
     lever_arm: str = "radius"
     force_velocity: str = "predicted"
     contact_onset: str = "resolved"
+    law: str = "linear"
+    hertz: HertzSettings | None = None
+
+
+@dataclass(frozen=True)
+class MaterialSettings:
+    """One material of ``dem.materials``: Young's modulus (Pa), Poisson's ratio and the source
+    of both values."""
+
+    name: str
+    young_modulus: float
+    poisson_ratio: float
+    source: str
 
 
 @dataclass(frozen=True)
@@ -263,6 +292,7 @@ class DemSettings:
     benchmark: DemBenchmarkSettings | None = None
     contact: DemContactSettings | None = None
     crosscheck: DemCrosscheckSettings | None = None
+    materials: tuple[MaterialSettings, ...] | None = None
 
 
 # --- conveying (the coupled CFD-DEM development runs) -----------------------------------------
@@ -435,9 +465,12 @@ def _build(cls: type[T], mapping: Mapping[str, Any], where: str, source: str) ->
         names = ", ".join(f"'{where}.{k}'" if where else f"'{k}'" for k in unknown)
         raise SettingsError(f"{source}: unknown field(s) {names} for {cls.__name__}")
     values = {}
+    defaults = {f.name for f in dataclasses.fields(cls) if f.default is not dataclasses.MISSING}
     for name in fields:
         path = f"{where}.{name}" if where else name
         annotation, optional = _optional(hints[name])
+        if name not in mapping and name in defaults:
+            continue  # the dataclass's default
         if name not in mapping or (optional and mapping[name] is None):
             if not optional:
                 raise SettingsError(f"{source}: field '{path}' is missing")
