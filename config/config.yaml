@@ -122,7 +122,7 @@ dem:
       poisson_ratio: 0.33
       source: >-
         Callister & Rethwisch, Materials Science and Engineering (Wiley), App. B: E 2.28-3.28
-        GPa, nu 0.33; density 1040-1050 kg/m^3, the polymer bead nearest the paper's 1000
+        GPa, nu 0.33; density 1040-1050 kg/m^3, the polymer bead nearest the density of the paper (1000)
     - name: soda_lime_glass
       young_modulus: 6.9e+10
       poisson_ratio: 0.23

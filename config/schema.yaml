@@ -649,8 +649,11 @@ properties:
               exclusiveMinimum: -1
               exclusiveMaximum: 0.5
             source:
-              description: Where the two values come from.
+              description: >-
+                Where the two values come from (no single quote: the rules pass the settings
+                to the verbs inside single quotes).
               type: string
+              pattern: "^[^']*$"
       crosscheck:
         description: >-
           This engine against LIGGGHTS 3.8 on the pipe scene of dem.scene without gas (the

@@ -21,6 +21,7 @@ wildcard_constraints:
     variant="|".join(VARIANTS),
     series="[a-z0-9_]+",
     study="|".join(MODEL_STUDIES),
+    law="|_hertz",
 
 
 def _config_at(mapping, path):

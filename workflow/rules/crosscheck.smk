@@ -4,6 +4,9 @@
 # not. Needs the liggghts program (scripts/install_liggghts.sh, as root).
 
 
+include: "crosscheck_inputs.smk"
+
+
 rule crosscheck_liggghts:
     output:
         nc="results/crosscheck/liggghts.nc",
@@ -20,17 +23,41 @@ rule crosscheck_liggghts:
         "> {log} 2>&1"
 
 
+# The same against LIGGGHTS's model hertz: the Hertz-Mindlin law of dem.contact.hertz (its
+# material, modulus reduction and design impact speed), at the largest step its guard accepts.
+rule crosscheck_liggghts_hertz:
+    output:
+        nc="results/crosscheck/liggghts_hertz.nc",
+    log:
+        "results/logs/crosscheck/liggghts_hertz.log",
+    benchmark:
+        "results/benchmarks/rules/crosscheck_liggghts_hertz.tsv"
+    conda:
+        "../envs/attrition.yaml"
+    params:
+        settings=config_settings(
+            "dem.scene",
+            "dem.contact",
+            "dem.materials",
+            "dem.crosscheck",
+            overrides=hertz_law,
+        ),
+    shell:
+        "attrition crosscheck-liggghts --settings '{params.settings}' --out {output.nc} "
+        "> {log} 2>&1"
+
+
 rule crosscheck_liggghts_figure:
     input:
-        nc=rules.crosscheck_liggghts.output.nc,
+        nc="results/crosscheck/liggghts{law}.nc",
     output:
         png=report(
-            "results/figures/crosscheck_liggghts.png",
+            "results/figures/crosscheck_liggghts{law}.png",
             caption="../report/crosscheck_liggghts.rst",
             category="crosscheck",
         ),
     log:
-        "results/logs/crosscheck/liggghts_figure.log",
+        "results/logs/crosscheck/liggghts{law}_figure.log",
     conda:
         "../envs/attrition.yaml"
     shell:
@@ -40,4 +67,5 @@ rule crosscheck_liggghts_figure:
 rule crosscheck:
     input:
         rules.crosscheck_liggghts.output.nc,
-        rules.crosscheck_liggghts_figure.output.png,
+        rules.crosscheck_liggghts_hertz.output.nc,
+        expand(rules.crosscheck_liggghts_figure.output.png, law=["", "_hertz"]),

@@ -12,6 +12,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 import tempfile
 from pathlib import Path
@@ -24,9 +25,13 @@ from attrition.io.settings import as_config
 def _crosscheck(args: argparse.Namespace) -> int:
     from attrition.dem import liggghts
     from attrition.dem.benchmark import benchmark_scene
-    from attrition.dem.contact import PAPER_CONTACT
     from attrition.dem.crosscheck import EQUATIONS, crosscheck
-    from attrition.dem.scene import insert_particles
+    from attrition.dem.scene import (
+        ContactLaw,
+        accepted_time_step,
+        insert_particles,
+        time_step_limit,
+    )
 
     dem = settings_from_args(args).dem
     if dem is None or dem.crosscheck is None:
@@ -36,9 +41,13 @@ def _crosscheck(args: argparse.Namespace) -> int:
         raise FileNotFoundError(
             "liggghts is not on PATH: install it with scripts/install_liggghts.sh (as root)"
         )
-    contact = dem.contact or PAPER_CONTACT
-    scene, insertion = benchmark_scene(dem.scene, dem.scene.n_particles, contact)
+    law = ContactLaw.from_settings(dem)
+    scene, insertion = benchmark_scene(dem.scene, dem.scene.n_particles, law.contact, law.material)
     state = insert_particles(scene, **insertion)
+    # the Hertz law's guard may need a shorter step than the configured one
+    radius = 0.5 * dem.scene.diameter
+    limit = time_step_limit(scene, float(state.mass.min()), radius_min=radius)[1]
+    scene = dataclasses.replace(scene, time_step=accepted_time_step(scene.time_step, limit))
 
     def progress(line: str) -> None:
         print(f"crosscheck-liggghts: {line}", file=sys.stderr, flush=True)
@@ -52,11 +61,15 @@ def _crosscheck(args: argparse.Namespace) -> int:
     write_dataset(
         ds,
         args.out,
-        title="This DEM engine against LIGGGHTS 3.8 on the pipe scene without gas",
+        title=(
+            "This DEM engine against LIGGGHTS 3.8 on the pipe scene without gas, "
+            f"contact {law.label}"
+        ),
         config={
             "dem": {
                 "scene": as_config(dem.scene),
-                "contact": as_config(contact),
+                "contact": as_config(law.contact),
+                **({"materials": as_config(dem.materials)} if law.material else {}),
                 "crosscheck": as_config(dem.crosscheck),
             }
         },

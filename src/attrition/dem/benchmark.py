@@ -32,6 +32,7 @@ import xarray as xr
 from attrition.dem import kernels
 from attrition.dem.contact import PAPER_CONTACT
 from attrition.dem.engine import advance, diagnostics, kernel_arrays
+from attrition.dem.hertz import HertzMaterial
 from attrition.dem.ordering import sort_particles
 from attrition.dem.scene import Scene, insert_particles
 from attrition.dem.state import state_arrays, state_from_arrays
@@ -58,16 +59,20 @@ the interval, one that overturns it sets it back to this."""
 
 
 def benchmark_scene(
-    settings: DemSceneSettings, n_particles: int, contact: DemContactSettings | None = None
+    settings: DemSceneSettings,
+    n_particles: int,
+    contact: DemContactSettings | None = None,
+    material: HertzMaterial | None = None,
 ) -> tuple[Scene, dict]:
     """The issue's benchmark scene (the pipe of ``dem.scene``), the pipe lengthened so the solid
-    fraction stays the same, with the contact law's choices ``contact`` (None: the paper's); and
-    the keyword arguments of its insertion."""
+    fraction stays the same, with the contact law ``contact`` (None: the paper's) and, for the
+    Hertz law, its ``material``; and the keyword arguments of its insertion."""
     b = settings
     length = b.pipe_length * n_particles / b.n_particles
     scene = Scene.from_settings(
-        b, geometry="pipe", length=length, periodic=True, contact=contact or PAPER_CONTACT
-    )
+        b, geometry="pipe", length=length, periodic=True, contact=contact or PAPER_CONTACT,
+        material=material,
+    )  # fmt: skip
     insertion = {
         "n_particles": n_particles,
         "diameter": b.diameter,

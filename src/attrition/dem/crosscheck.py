@@ -47,7 +47,8 @@ __all__ = [
 
 EQUATIONS = (
     "Eqs. 4-5 (translation and rotation of each particle)",
-    "Eqs. 6-9 (linear spring-dashpot contacts with Coulomb sliding)",
+    "Eqs. 6-9 (linear spring-dashpot contacts with Coulomb sliding), or the Hertz-Mindlin law "
+    "in their place (attrition.dem.hertz)",
 )
 
 _QUANTITIES = {
@@ -148,8 +149,13 @@ def _cases(study: DemContactSettings) -> dict[str, DemContactSettings]:
         value = getattr(liggghts.LIGGGHTS_CONTACT, name)
         if getattr(study, name) != value:
             cases[f"{name}={value}"] = dataclasses.replace(study, **{name: value})
-    cases["liggghts_choices"] = liggghts.LIGGGHTS_CONTACT
+    cases["liggghts_choices"] = _liggghts_choices(study)
     return cases
+
+
+def _liggghts_choices(study: DemContactSettings) -> DemContactSettings:
+    """LIGGGHTS's choices under the study's law (linear or Hertz)."""
+    return dataclasses.replace(liggghts.LIGGGHTS_CONTACT, law=study.law, hertz=study.hertz)
 
 
 def crosscheck(
@@ -302,7 +308,7 @@ def _dataset(
             "second-half mean wall contacts, this engine with the study's law - LIGGGHTS",
         ),
     )
-    laws = [cases[c] if c in cases else liggghts.LIGGGHTS_CONTACT for c in names]
+    laws = [cases[c] if c in cases else cases["liggghts_choices"] for c in names]
     for choice in CONTACT_CHOICES:
         data[f"contact_{choice}"] = text_variable(
             "case", [getattr(law, choice) for law in laws], f"dem.contact.{choice} of the case"
@@ -313,8 +319,16 @@ def _dataset(
         "time": variable("time", times, "s", "time since the common initial state"),
     }
     ds = xr.Dataset(data, coords=coords)
+    model = "hertz" if scene.material is not None else "hooke/stiffness"
     ds.attrs["engines"] = (
-        "case 'liggghts': LIGGGHTS (liggghts program, pair_style gran model hooke/stiffness "
+        f"case 'liggghts': LIGGGHTS (liggghts program, pair_style gran model {model} "
         "tangential history); every other case: this engine under the case's contact law"
     )
+    ds.attrs["contact_law"] = "hertz" if scene.material is not None else "linear"
+    ds.attrs["time_step"] = scene.time_step
+    if scene.material is not None:
+        ds.attrs["material"] = scene.material.name
+        ds.attrs["young_modulus"] = scene.material.young_modulus
+        ds.attrs["modulus_reduction"] = scene.material.reduction
+        ds.attrs["poisson_ratio"] = scene.material.poisson_ratio
     return ds

@@ -11,6 +11,10 @@ and compared (:mod:`attrition.dem.crosscheck`). The deck uses:
   (``gamman_abs``, ``gammat_abs``, kg/s): this engine's ``eta = 2 beta sqrt(m* k_n)`` for the
   pair (``m* = m/2``) and the wall (``m* = m``), and ``eta_t = tangential_damping_ratio eta_n``;
   so the scene must be monodisperse (one coefficient per type pair).
+* or, for the Hertz-Mindlin law (:mod:`attrition.dem.hertz`), ``model hertz tangential history``
+  with the material's Young's modulus and Poisson's ratio (particles and wall alike) and the
+  restitution coefficients, from which LIGGGHTS derives the same Tsuji dashpots as this engine;
+  its wall contacts take the particle's radius and mass as R* and m*, as here.
 * the pipe as the primitive wall ``fix wall/gran ... primitive type 2 zcylinder R 0 0`` with the
   same contact model (one tangential history per particle, as here), z periodic.
 * ``fix nve/sphere`` (velocity Verlet), ``fix gravity``, the same time step and skin.
@@ -153,6 +157,43 @@ def _pair_matrix(name: str, pair: float, wall: float) -> str:
     return f"fix {name} all property/global {name} peratomtypepair {WALL_TYPE} {values}"
 
 
+def _contact_model(scene: Scene, mass: float) -> tuple[str, str, list[str]]:
+    """The deck's contact model, its options and its ``fix property/global`` lines.
+
+    The linear law: ``hooke/stiffness`` with k_n, k_t and the absolute dashpots of this engine
+    (``eta = 2 beta sqrt(m* k_n)``, ``m* = m/2`` for the pair and ``m`` at the wall). The Hertz
+    law (:mod:`attrition.dem.hertz`): ``hertz`` with the material's Young's modulus (as lowered
+    by its reduction) and Poisson's ratio for both the particles and the wall, and the
+    restitution coefficients themselves, from which LIGGGHTS derives the same dashpots."""
+    # the model's settings follow the wall's definition in fix wall/gran
+    if scene.material is not None:
+        young = scene.material.young_modulus
+        nu = scene.material.poisson_ratio
+        return (
+            "model hertz tangential history",
+            "tangential_damping on",
+            [
+                f"fix m1 all property/global youngsModulus peratomtype {young:.17g} {young:.17g}",
+                f"fix m2 all property/global poissonsRatio peratomtype {nu:.17g} {nu:.17g}",
+                _pair_matrix("coefficientRestitution", scene.restitution_pp, scene.restitution_pw),
+            ],
+        )
+    kn = scene.stiffness_normal
+    eta_pp = damping_coefficient(restitution_damping_factor(scene.restitution_pp), 0.5 * mass, kn)
+    eta_pw = damping_coefficient(restitution_damping_factor(scene.restitution_pw), mass, kn)
+    ratio = scene.tangential_damping_ratio
+    return (
+        "model hooke/stiffness tangential history",
+        "tangential_damping on absolute_damping on",
+        [
+            _pair_matrix("kn", kn, kn),
+            _pair_matrix("kt", scene.stiffness_tangential, scene.stiffness_tangential),
+            _pair_matrix("gamman_abs", eta_pp, eta_pw),
+            _pair_matrix("gammat_abs", ratio * eta_pp, ratio * eta_pw),
+        ],
+    )
+
+
 def input_deck(
     scene: Scene,
     state: ParticleState,
@@ -165,18 +206,11 @@ def input_deck(
     """The LIGGGHTS input deck of ``scene`` from ``state`` (written to ``data_path``): ``steps``
     time steps, the state dumped to ``dump_path`` every ``dump_every`` steps (and at step 0)."""
     _check_scene(scene)
-    mass = float(state.mass[0])
     _density(state)
-    kn = scene.stiffness_normal
-    eta_pp = damping_coefficient(restitution_damping_factor(scene.restitution_pp), 0.5 * mass, kn)
-    eta_pw = damping_coefficient(restitution_damping_factor(scene.restitution_pw), mass, kn)
-    ratio = scene.tangential_damping_ratio
     g = np.asarray(scene.gravity, dtype=np.float64)
     g_norm = float(np.linalg.norm(g))
     direction = g / g_norm if g_norm > 0 else np.array([0.0, 0.0, -1.0])
-    model = "model hooke/stiffness tangential history"
-    # the model's settings follow the wall's definition in fix wall/gran
-    options = "tangential_damping on absolute_damping on"
+    model, options, properties = _contact_model(scene, float(state.mass[0]))
     fmt = " ".join(["%d"] + ["%.17g"] * (len(_DUMP_COLUMNS) - 1))
     return "\n".join(
         [
@@ -191,10 +225,7 @@ def input_deck(
             f"read_data {data_path}",
             f"neighbor {scene.skin:.17g} bin",
             "neigh_modify delay 0",
-            _pair_matrix("kn", kn, kn),
-            _pair_matrix("kt", scene.stiffness_tangential, scene.stiffness_tangential),
-            _pair_matrix("gamman_abs", eta_pp, eta_pw),
-            _pair_matrix("gammat_abs", ratio * eta_pp, ratio * eta_pw),
+            *properties,
             _pair_matrix("coefficientFriction", scene.friction, scene.friction),
             f"pair_style gran {model} {options}",
             "pair_coeff * *",
