@@ -2,7 +2,8 @@
 # and benchmark; `snakemake --cores 2 sweep` the sweep of what sets D (workflow/rules/sweep.smk),
 # `snakemake --cores 2 stability` the stability atlas (workflow/rules/stability.smk),
 # `snakemake --cores 2 crosscheck` this DEM engine against LIGGGHTS
-# (workflow/rules/crosscheck.smk).
+# (workflow/rules/crosscheck.smk), `snakemake --cores 2 realism` and `sweep_stiff` whether D
+# survives a physical contact (workflow/rules/realism.smk).
 # Threads and resources come from the workflow profile profiles/default/ (beside this file;
 # Snakemake reads it by itself); the study itself is config/config.yaml.
 from snakemake.utils import min_version
@@ -28,6 +29,7 @@ include: "workflow/rules/bend.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/crosscheck.smk"
+include: "workflow/rules/realism.smk"
 
 
 rule all:

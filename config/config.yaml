@@ -203,3 +203,18 @@ stability:
   scale: full
   figures:
     dpi: 150
+
+realism:
+  velocity: 20.0
+  restitutions: [0.06, 0.3, 0.4]
+  seeds: [20051030, 20051031, 20051032]
+  stiffnesses: [1.0e+3, 1.0e+4, 1.0e+5, 1.0e+6]
+  hertz: true
+  developed_stiffnesses: [1.0e+5]
+  sweep:
+    stiffness: 1.0e+5
+    velocities: [20.0, 25.0, 30.0]
+    restitutions: [0.06, 0.3, 0.4]
+    seeds: [20051030, 20051031, 20051032]
+  figures:
+    dpi: 150

@@ -1115,3 +1115,94 @@ properties:
             description: Resolution of the PNG files.
             type: integer
             minimum: 50
+  realism:
+    description: >-
+      Does D survive a physical contact? `snakemake --cores 2 realism` bends the study's
+      developed states (at velocity, restitutions and seeds below) with stiffer linear springs
+      and with the Hertz-Mindlin law of dem.contact.hertz, develops and bends them at
+      developed_stiffnesses as well (whether bending a soft-spring state with stiff contacts is
+      a valid shortcut), and writes results/realism/contact.nc and its figure.
+      `snakemake --cores 2 sweep_stiff` runs the sweep section below (development and bend at
+      its stiffness) by the sweep's own summary and laws, under results/realism/sweep/.
+      Neither is part of the study's default target.
+    type: object
+    additionalProperties: false
+    required: [velocity, restitutions, seeds, stiffnesses, hertz, developed_stiffnesses, sweep, figures]
+    properties:
+      velocity:
+        description: Superficial gas velocity (m/s) of the bends; the study's is 20 m/s.
+        type: number
+        exclusiveMinimum: 0
+      restitutions:
+        description: Coefficients of restitution (both contacts); the paper's three.
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+      seeds:
+        description: Seeds of the developed states bent (the study's seeds).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: integer, minimum: 0}
+      stiffnesses:
+        description: >-
+          The ladder of linear normal stiffnesses k_n (N/m); k_t/k_n stays dem.scene's (the
+          paper's 2/7). The entry equal to dem.scene.stiffness_normal is the study's own bend.
+          Contacts of the soft developed state are carried over to the stiffer springs with
+          each contact's elastic energy kept (attrition.bend.carry_over).
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      hertz:
+        description: Also bend with the Hertz-Mindlin law of dem.contact.hertz.
+        type: boolean
+      developed_stiffnesses:
+        description: >-
+          Stiffnesses of the ladder at which the whole run is made (development and bend), to
+          judge the shortcut of bending the soft-spring developed state.
+        type: array
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0}
+      sweep:
+        description: >-
+          The sweep past 20 m/s at a stiffness that carries it (the paper's springs overlap
+          more than 0.9 radii at 25-30 m/s): every velocity x restitution x seed developed and
+          bent at that stiffness.
+        type: object
+        additionalProperties: false
+        required: [stiffness, velocities, restitutions, seeds]
+        properties:
+          stiffness:
+            description: Linear normal stiffness k_n (N/m) of the sweep's runs.
+            type: number
+            exclusiveMinimum: 0
+          velocities:
+            description: Superficial gas velocities (m/s).
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0}
+          restitutions:
+            description: Coefficients of restitution (both contacts).
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, maximum: 1}
+          seeds:
+            description: Seeds of the insertion.
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 0}
+      figures:
+        description: Figures of the realism stage.
+        type: object
+        additionalProperties: false
+        required: [dpi]
+        properties:
+          dpi:
+            description: Resolution of the PNG files.
+            type: integer
+            minimum: 10

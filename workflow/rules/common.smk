@@ -22,6 +22,8 @@ wildcard_constraints:
     series="[a-z0-9_]+",
     study="|".join(MODEL_STUDIES),
     law="|_hertz",
+    contact=r"kn[0-9]+|hertz",
+    start="|_own",
 
 
 def _config_at(mapping, path):

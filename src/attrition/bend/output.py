@@ -109,6 +109,7 @@ def bend_dataset(
         time_step=run.time_steps[0],
         time_steps=np.array(run.time_steps),
         smallest_time_step=min(run.time_steps),
+        largest_overlap=float(run.largest_overlap[0]),
         coupling_interval=run.scene.interval,
         chunk_steps=run.chunk,
         chunk_seconds=run.chunk_seconds,

@@ -63,6 +63,7 @@ import numpy as np
 import xarray as xr
 
 from attrition.bend import breakage
+from attrition.bend.carry_over import carry_over, developed_springs, same_springs
 from attrition.bend.output import bend_dataset
 from attrition.bend.state import (
     TARGET_NAMES,
@@ -255,6 +256,16 @@ def run_bend(
     )
     state = coupled_state_from_dataset(developed)
     particles = state.particles
+    springs = developed_springs(developed)
+    carried: dict[str, Any] = {}
+    if not same_springs(coupled.particles, springs):
+        moved = carry_over(particles, springs, coupled.particles)
+        carried = {
+            "carried_over_from": _springs_label(springs),
+            "carried_over_contacts": f"{moved.wall_contacts} wall, {moved.pair_contacts} pair",
+            "carried_over_largest_overlap_before": moved.largest_before,
+            "carried_over_largest_overlap_after": moved.largest_after,
+        }
     solids_velocity = float(particles.mass @ particles.velocity[:, 2] / particles.mass.sum())
     duration = bend_duration(settings, solids_velocity, scene.pipe_length)
     settings = dataclasses.replace(settings, duration=duration)
@@ -276,8 +287,16 @@ def run_bend(
             "developed_solids_velocity": solids_velocity,
             "bend_duration": duration,
             **({} if law == PAPER_LAW else {"contact_law": law.label}),
+            **carried,
         },
     )
+
+
+def _springs_label(springs: tuple[float, float, Any]) -> str:
+    k_n, k_t, material = springs
+    if material is not None:
+        return f"hertz {material.name} E = {material.young_modulus:g} Pa"
+    return f"linear k_n = {k_n:g} N/m, k_t = {k_t:g} N/m"
 
 
 def run_bend_state(

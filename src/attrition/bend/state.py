@@ -190,6 +190,7 @@ class BendRun:
     inserted: int = 0
     inserted_mass: float = 0.0
     smallest_inserted: float = math.inf
+    largest_overlap: np.ndarray = field(default_factory=lambda: np.zeros(1))
 
     @property
     def dem_scene(self) -> Scene:
@@ -287,7 +288,10 @@ def record_snapshot(run: BendRun) -> None:
 
 def _advance(run: BendRun, n_steps: int) -> None:
     try:
-        run.state = cfd_dem.advance(run.state, run.scene, n_steps=n_steps, impacts=run.log)
+        run.state = cfd_dem.advance(
+            run.state, run.scene, n_steps=n_steps, impacts=run.log,
+            largest_overlap=run.largest_overlap,
+        )  # fmt: skip
     except engine.SimulationError as err:
         if not run.inserted:
             raise

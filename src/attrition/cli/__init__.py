@@ -39,6 +39,8 @@ VERB_MODULES: Final = {
     "sweep-summary": "attrition.cli.sweep",
     "sweep-laws": "attrition.cli.sweep",
     "plot-sweep": "attrition.cli.sweep",
+    "realism-summary": "attrition.cli.realism",
+    "plot-realism": "attrition.cli.realism",
     "compare": "attrition.cli.compare",
     "inspect": "attrition.cli.inspect",
     "report-table": "attrition.cli.report",

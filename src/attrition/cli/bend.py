@@ -80,7 +80,7 @@ def _bend(args: argparse.Namespace) -> int:
         config={
             "developed": str(args.developed),
             "developed_config_sha256": developed.attrs.get("config_sha256", ""),
-            "dem": law.provenance(study.dem.scene),
+            "dem": law.provenance(study.dem),
             "gas": study.gas,
             "bend": settings,
         },

@@ -76,7 +76,7 @@ def _develop(args: argparse.Namespace) -> int:
             "restitution": args.restitution,
             "seed": args.seed,
             "time_step": ds.attrs["time_step"],
-            "dem": law.provenance(scene),
+            "dem": law.provenance(study.dem),
             "gas": gas,
             "conveying": {"development": settings},
         },

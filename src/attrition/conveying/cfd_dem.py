@@ -158,8 +158,11 @@ def advance(
     timers: dict[str, float] | None = None,
     parallel: bool = False,
     check_stability: bool = True,
+    largest_overlap: np.ndarray | None = None,
 ) -> CoupledState:
     """Advance ``n_steps`` DEM steps (a multiple of ``scene.interval`` when there is gas).
+    ``largest_overlap`` (float64, shape (1,)) receives the largest overlap met, in radii of the
+    smaller particle (:func:`attrition.dem.engine.advance`).
 
     The particle state is advanced in place; the returned state holds the new gas and drag.
     ``timers`` (benchmarks only) accumulates wall seconds under ``particles``, ``gas`` and
@@ -178,6 +181,7 @@ def advance(
             impacts=impacts,
             failure_checkpoint=failure_checkpoint,
             parallel=parallel,
+            largest_overlap=largest_overlap,
         )
         return state
     if n_steps % scene.interval:
@@ -195,6 +199,7 @@ def advance(
             impacts=impacts,
             failure_checkpoint=failure_checkpoint,
             parallel=parallel,
+            largest_overlap=largest_overlap,
         )
         clock.lap("particles")
         # eps and F of Eq. 16 of this instant in one pass; the particles' cells are kept for

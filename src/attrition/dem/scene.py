@@ -283,12 +283,13 @@ class ContactLaw:
         """The :class:`Scene` fields of this law."""
         return {"contact": self.contact, "material": self.material}
 
-    def provenance(self, scene: DemSceneSettings) -> dict[str, Any]:
-        """The ``dem`` part of a result's config attribute: ``scene``, and this law where it is
-        not the paper's (so that the paper's runs record what they always have)."""
+    def provenance(self, dem: DemSettings) -> dict[str, Any]:
+        """The ``dem`` part of a result's config attribute: the scene, and the contact law and
+        materials where the law is not the paper's (so that the paper's runs record what they
+        always have); :meth:`from_settings` reads this law back from it."""
         if self == PAPER_LAW:
-            return {"scene": scene}
-        return {"scene": scene, "contact": self.contact, "material": self.material}
+            return {"scene": dem.scene}
+        return {"scene": dem.scene, "contact": dem.contact, "materials": dem.materials}
 
     @property
     def label(self) -> str:

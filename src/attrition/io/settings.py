@@ -49,8 +49,10 @@ __all__ = [
     "PdeVerificationSettings",
     "PiecesSettings",
     "PoiseuilleSettings",
+    "RealismSettings",
     "SeriesBenchmarkSettings",
     "SettingsError",
+    "StiffSweepSettings",
     "StudySettings",
     "as_config",
     "section",
@@ -385,6 +387,35 @@ class SweepSettings:
     figures: FigureSettings | None = None
 
 
+# --- the realism stage (does D survive a physical contact?) -----------------------------------
+
+
+@dataclass(frozen=True)
+class StiffSweepSettings:
+    """The sweep past 20 m/s at one linear stiffness ``stiffness`` (N/m)."""
+
+    stiffness: float
+    velocities: tuple[float, ...]
+    restitutions: tuple[float, ...]
+    seeds: tuple[int, ...]
+
+
+@dataclass(frozen=True)
+class RealismSettings:
+    """The realism stage: bends of the developed states at ``velocity`` (m/s), ``restitutions``
+    and ``seeds`` with each linear stiffness of ``stiffnesses`` (N/m) and, with ``hertz``, the
+    Hertz law; the whole run at ``developed_stiffnesses``; and the stiff sweep."""
+
+    velocity: float
+    restitutions: tuple[float, ...]
+    seeds: tuple[int, ...]
+    stiffnesses: tuple[float, ...]
+    hertz: bool
+    developed_stiffnesses: tuple[float, ...]
+    sweep: StiffSweepSettings
+    figures: FigureSettings | None = None
+
+
 # --- the stability atlas ---------------------------------------------------------------------
 
 
@@ -411,6 +442,7 @@ class StudySettings:
     bend: BendSettings | None = None
     sweep: SweepSettings | None = None
     stability: StabilitySettings | None = None
+    realism: RealismSettings | None = None
 
 
 T = TypeVar("T")
