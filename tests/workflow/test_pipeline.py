@@ -48,6 +48,20 @@ out.write_text("stand-in\\n")
 RULES_CONFIG = {
     "conveying": {"restitutions": [0.3, 0.4], "seeds": [1, 2]},
     "sweep": {"velocities": [20.0, 25.0], "restitutions": [0.3, 0.6], "seeds": [1]},
+    # the study's springs (its own bends), one stiffer, Hertz, the whole run at the stiffer;
+    # a stiff sweep that meets that whole run at U = 20 m/s
+    "realism": {
+        "restitutions": [0.3],
+        "seeds": [1],
+        "stiffnesses": [1.0e3, 1.0e5],
+        "developed_stiffnesses": [1.0e5],
+        "sweep": {
+            "stiffness": 1.0e5,
+            "velocities": [20.0, 25.0],
+            "restitutions": [0.3],
+            "seeds": [1],
+        },
+    },
 }
 
 # What each verb receives as --settings: the config at these dotted paths, less these.
@@ -83,6 +97,11 @@ SETTINGS = {
     "stability-atlas": ([], []),  # the solver's SECTIONS (below)
     "plot-stability": (["stability.figures"], []),
     "crosscheck-liggghts": (["dem.scene", "dem.contact", "dem.crosscheck"], []),
+    "realism-summary": (
+        ["dem.scene", "conveying.development", "bend"],
+        ["bend.figures", "bend.comparison_impacts", "bend.comparison_seeds"],
+    ),
+    "plot-realism": (["realism.figures"], []),
 }
 VERBS_WITHOUT_SETTINGS = {"plot-model", "sweep-laws", "report-table", "plot-crosscheck"}
 
@@ -116,7 +135,7 @@ def rules_project(tmp_path_factory):
     stand_in = bin_dir / "attrition"
     stand_in.write_text(STAND_IN.replace("{python}", sys.executable))
     stand_in.chmod(0o755)
-    for target in ("all", "sweep", "stability", "crosscheck"):
+    for target in ("all", "sweep", "stability", "crosscheck", "realism", "sweep_stiff"):
         result = snakemake(workdir, target, path=f"{bin_dir}:")
         assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return workdir
@@ -136,20 +155,76 @@ def test_the_rules_call_every_verb(calls):
     assert set(calls) == set(SETTINGS) | VERBS_WITHOUT_SETTINGS
     # the study's 4 developments and the sweep's 3 that are not the study's (U 20, e 0.3, seed 1
     # is both: run once)
-    developed = sorted(Path(c[c.index("--out") + 1]).name for c in calls["develop"])
+    study = [c for c in calls["develop"] if "/realism/" not in c[c.index("--out") + 1]]
+    developed = sorted(Path(c[c.index("--out") + 1]).name for c in study)
     assert len(developed) == 7 and len(set(developed)) == 7
     assert "developed_U20_e0.3_s1.nc" in developed and "developed_U25_e0.6_s1.nc" in developed
-    variants = sorted(c[c.index("--variant") + 1] for c in calls["bend"])
+    study = [c for c in calls["bend"] if "/realism/" not in c[c.index("--out") + 1]]
+    variants = sorted(c[c.index("--variant") + 1] for c in study)
     assert variants == ["", "", "", "", "", "", "", "_halfdt", "_halfdt", "_walls", "_walls"]
 
 
-def test_the_sweep_summary_pairs_each_bend_with_its_developed_state(calls):
-    (arguments,) = calls["sweep-summary"]
+def _outs(calls, verb, folder):
+    return sorted(
+        Path(c[c.index("--out") + 1]).name for c in calls[verb] if folder in c[c.index("--out") + 1]
+    )
+
+
+def test_the_realism_rules_bend_each_contact_choice_once(calls):
+    """The stiffer springs and Hertz bend the study's state, the whole run at 1e5 N/m develops
+    its own; the study's springs are the study's own bend; the stiff sweep shares the whole run
+    at U = 20 m/s."""
+    assert _outs(calls, "bend", "/realism/") == [
+        "bend_hertz_U20_e0.3_s1.nc",
+        "bend_kn100000_U20_e0.3_s1.nc",
+        "bend_kn100000_own_U20_e0.3_s1.nc",
+        "bend_kn100000_own_U25_e0.3_s1.nc",
+    ]
+    assert _outs(calls, "develop", "/realism/") == [
+        "developed_kn100000_U20_e0.3_s1.nc",
+        "developed_kn100000_U25_e0.3_s1.nc",
+    ]
+    (summary,) = calls["realism-summary"]
+    bends = summary[summary.index("--bends") + 1 : summary.index("--developed")]
+    contacts = summary[summary.index("--contacts") + 1 : summary.index("--settings")]
+    assert contacts == ["kn1000", "kn100000", "hertz", "kn100000_own"]
+    assert bends[0] == "results/bend/bend_U20_e0.3_s1.nc"
+
+
+def test_the_realism_rules_set_the_contact_of_each_run(calls):
+    config = merged(shipped_config(), RULES_CONFIG)
+    ratio = (
+        config["dem"]["scene"]["stiffness_tangential"] / config["dem"]["scene"]["stiffness_normal"]
+    )
+    for verb in ("develop", "bend"):
+        for arguments in calls[verb]:
+            out = arguments[arguments.index("--out") + 1]
+            if "/realism/" not in out:
+                continue
+            given = json.loads(arguments[arguments.index("--settings") + 1])
+            assert given["dem"]["materials"] == config["dem"]["materials"]
+            if "_hertz_" in out:
+                assert given["dem"]["contact"]["law"] == "hertz"
+                assert given["dem"]["scene"] == config["dem"]["scene"]
+            else:
+                assert given["dem"]["contact"]["law"] == "linear"
+                assert given["dem"]["scene"]["stiffness_normal"] == 1.0e5
+                assert given["dem"]["scene"]["stiffness_tangential"] == pytest.approx(1.0e5 * ratio)
+            if verb == "bend":
+                step = float(arguments[arguments.index("--time-step") + 1])
+                assert step < config["dem"]["scene"]["time_step"]
+                assert arguments[arguments.index("--variant") + 1] == ""
+
+
+@pytest.mark.parametrize(("out", "runs"), [("results/sweep/", 4), ("results/realism/sweep/", 2)])
+def test_the_sweep_summary_pairs_each_bend_with_its_developed_state(calls, out, runs):
+    (arguments,) = [c for c in calls["sweep-summary"] if c[c.index("--out") + 1].startswith(out)]
     bends = arguments[arguments.index("--bends") + 1 : arguments.index("--developed")]
     developed = arguments[arguments.index("--developed") + 1 : arguments.index("--settings")]
-    assert len(bends) == len(developed) == 4
+    assert len(bends) == len(developed) == runs
     for bend, start in zip(bends, developed, strict=True):
-        assert Path(bend).name.removeprefix("bend_") == Path(start).name.removeprefix("developed_")
+        name = Path(bend).name.removeprefix("bend_").replace("_own", "")
+        assert name == Path(start).name.removeprefix("developed_")
 
 
 @pytest.mark.parametrize("verb", sorted(SETTINGS))
@@ -158,7 +233,15 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
     paths, without = SETTINGS[verb]
     expected = expected_settings(config, paths, without)
     for arguments in calls[verb]:
+        if "--out" in arguments and "/realism/" in arguments[arguments.index("--out") + 1]:
+            if verb in ("develop", "bend"):
+                continue  # their contact: test_the_realism_rules_set_the_contact_of_each_run
         given = json.loads(arguments[arguments.index("--settings") + 1])
+        if verb == "crosscheck-liggghts" and "hertz" in arguments[arguments.index("--out") + 1]:
+            hertz = expected_settings(config, [*paths, "dem.materials"], without)
+            hertz["dem"]["contact"]["law"] = "hertz"
+            assert given == hertz
+            continue
         if verb == "stability-atlas":  # each atlas reads the sections its module names
             atlas = importlib.import_module(f"attrition.stability.{arguments[1]}")
             expected = expected_settings(config, list(atlas.SECTIONS), [])
@@ -189,6 +272,7 @@ ONE_SECTION = {
     "animate": ("bend.figures", FigureSettings),
     "plot-stability": ("stability.figures", FigureSettings),
     "plot-sweep": ("sweep.figures", FigureSettings),
+    "plot-realism": ("realism.figures", FigureSettings),
 }
 
 
