@@ -15,33 +15,16 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition.cli.common import add_config_source, save_figure, section_from_args
+from attrition.cli.common import add_config_source, save_figure
+from attrition.cli.sweep import summary_inputs
 from attrition.io.netcdf import read_dataset, write_dataset
-from attrition.io.settings import BendSettings, DemSceneSettings, DevelopmentSettings
 
 
 def _summary(args: argparse.Namespace) -> int:
     from attrition.realism.contact import realism_summary  # lmfit: this verb only
 
-    scene = section_from_args(args, "dem.scene", DemSceneSettings)
-    development = section_from_args(args, "conveying.development", DevelopmentSettings)
-    bend = section_from_args(args, "bend", BendSettings)
-    if bend.fit is None:
-        raise ValueError("--settings: bend.fit is missing (the realism fits are the bend's)")
-    runs = [read_dataset(p) for p in args.bends]
-    developed = [read_dataset(p) for p in args.developed]
-    ds = realism_summary(
-        runs,
-        developed,
-        args.contacts,
-        bend.fit,
-        pipe_length=scene.pipe_length,
-        pipe_diameter=scene.pipe_diameter,
-        near_wall_distance=bend.near_wall_distance,
-        developed_window=development.developed_window,
-        chipping_speed=bend.ghadiri.chipping_speed,
-        fragmentation_speed=bend.ghadiri.fragmentation_speed,
-    )
+    given = summary_inputs(args)
+    ds = realism_summary(given.runs, given.developed, args.contacts, given.fit, **given.measures)
     for c in ds.contact.values:
         row = ds.sel(contact=c)
         cells = ", ".join(
@@ -55,14 +38,7 @@ def _summary(args: argparse.Namespace) -> int:
         ds,
         args.out,
         title="Does D survive a physical contact? D, W' and the impacts per contact choice",
-        config={
-            "bends": [str(p) for p in args.bends],
-            "developed": [str(p) for p in args.developed],
-            "contacts": list(args.contacts),
-            "dem": {"scene": scene},
-            "conveying": {"development": development},
-            "bend": bend,
-        },
+        config={**given.config, "contacts": list(args.contacts)},
         equations=("Eq. 3 (D fitted to W'(t) of each bend run)",),
     )
     return 0

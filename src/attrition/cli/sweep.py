@@ -15,11 +15,14 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from attrition.cli.common import add_config_source, save_figure, section_from_args
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.io.settings import (
+    BendFitSettings,
     BendSettings,
     DemSceneSettings,
     DevelopmentSettings,
@@ -28,27 +31,53 @@ from attrition.io.settings import (
 FIGURES = ("temperature", "velocity")
 
 
-def _summary(args: argparse.Namespace) -> int:
-    from attrition.sweep.summary import sweep_summary  # lmfit: this verb only
+@dataclass(frozen=True)
+class SummaryInputs:
+    """What a summary of bend runs reads (``sweep-summary``, ``realism-summary``): the bend runs
+    and their developed states, the fit settings and the measures of
+    :func:`attrition.sweep.summary.sweep_summary`, and the config they record."""
 
+    runs: list
+    developed: list
+    fit: BendFitSettings
+    measures: dict[str, float]
+    config: dict[str, Any]
+
+
+def summary_inputs(args: argparse.Namespace) -> SummaryInputs:
+    """The :class:`SummaryInputs` of a summary verb's ``--bends``, ``--developed`` and
+    settings (``dem.scene``, ``conveying.development``, ``bend``)."""
     scene = section_from_args(args, "dem.scene", DemSceneSettings)
     development = section_from_args(args, "conveying.development", DevelopmentSettings)
     bend = section_from_args(args, "bend", BendSettings)
     if bend.fit is None:
-        raise ValueError("--settings: bend.fit is missing (the sweep's fits are the bend's)")
+        raise ValueError("--settings: bend.fit is missing (the summary's fits are the bend's)")
+    measures = {
+        "pipe_length": scene.pipe_length,
+        "pipe_diameter": scene.pipe_diameter,
+        "near_wall_distance": bend.near_wall_distance,
+        "developed_window": development.developed_window,
+        "chipping_speed": bend.ghadiri.chipping_speed,
+        "fragmentation_speed": bend.ghadiri.fragmentation_speed,
+    }
+    config = {
+        "bends": [str(p) for p in args.bends],
+        "developed": [str(p) for p in args.developed],
+        "dem": {"scene": scene},
+        "conveying": {"development": development},
+        "bend": bend,
+    }
     runs = [read_dataset(p) for p in args.bends]
     developed = [read_dataset(p) for p in args.developed]
-    summary = sweep_summary(
-        runs,
-        developed,
-        bend.fit,
-        pipe_length=scene.pipe_length,
-        pipe_diameter=scene.pipe_diameter,
-        near_wall_distance=bend.near_wall_distance,
-        developed_window=development.developed_window,
-        chipping_speed=bend.ghadiri.chipping_speed,
-        fragmentation_speed=bend.ghadiri.fragmentation_speed,
-    )
+    return SummaryInputs(runs, developed, bend.fit, measures, config)
+
+
+def _summary(args: argparse.Namespace) -> int:
+    from attrition.sweep.summary import sweep_summary  # lmfit: this verb only
+
+    given = summary_inputs(args)
+    runs = given.runs
+    summary = sweep_summary(runs, given.developed, given.fit, **given.measures)
     flagged = {
         name: int((summary.has_run - summary[name]).clip(min=0).sum())
         for name in ("conveys", "attrites", "levelled_off", "developed_flag")
@@ -64,13 +93,7 @@ def _summary(args: argparse.Namespace) -> int:
         summary,
         args.out,
         title="The sweep: D and the flow and impact quantities of every run",
-        config={
-            "bends": [str(p) for p in args.bends],
-            "developed": [str(p) for p in args.developed],
-            "dem": {"scene": scene},
-            "conveying": {"development": development},
-            "bend": bend,
-        },
+        config=given.config,
         equations=("Eq. 3 (D fitted to W'(t) of each bend run)",),
     )
     return 0

@@ -20,7 +20,6 @@ def contact_figure(ds: xr.Dataset) -> Figure:
     hertz = ds.law.values == "hertz"
     k = ds.stiffness_normal.values
     k_max = np.nanmax(k) if np.isfinite(k).any() else 1.0
-    colours = figure.get_facecolor(), None
     for name, ax, label in (
         ("D_rise", axes[0], "D_rise (1/s)"),
         ("final_attrited_fraction", axes[1], "W' at the end of the bend"),
@@ -44,9 +43,11 @@ def contact_figure(ds: xr.Dataset) -> Figure:
                 ax.axhline(float(ds.paper_D.isel(restitution=r)), color=colour, ls="--", lw=1)
         ax.set(xscale="log", yscale="log", xlabel="k_n (N/m); Hertz at the right", ylabel=label)
         ax.grid(True, which="both", alpha=0.3)
-    del colours
     axes[0].set_title("D_rise (dashed: the paper's D)")
     axes[1].set_title("W' per bend")
     axes[1].legend(fontsize=7, ncol=1, loc="best")
-    figure.suptitle("Does D survive a physical contact? (U = 20 m/s bends, 3 seeds)")
+    figure.suptitle(
+        f"Does D survive a physical contact? (bends at U = {float(ds.velocity):g} m/s, "
+        f"{ds.sizes['seed']} seeds)"
+    )
     return figure

@@ -23,7 +23,13 @@ import xarray as xr
 
 from attrition.bend.variants import paper_D
 from attrition.io.netcdf import text_variable, variable
-from attrition.io.settings import BendFitSettings, DemSettings, section
+from attrition.io.settings import (
+    BendFitSettings,
+    DemSceneSettings,
+    DemSettings,
+    SettingsError,
+    section,
+)
 from attrition.sweep.summary import sweep_summary
 
 __all__ = ["HEADLINES", "RUN_ATTRIBUTES", "contact_of", "realism_summary"]
@@ -52,7 +58,10 @@ def contact_of(bend: xr.Dataset) -> dict[str, Any]:
     """The contact law of a bend file: law, k_n (N/m; NaN for the Hertz law), and the modulus
     (Pa; NaN for the linear law), from its config attribute."""
     config = json.loads(bend.attrs["config"])
-    dem = section(config, "dem", DemSettings, source="the bend's config")
+    try:
+        dem = section(config, "dem", DemSettings, source="the bend's config")
+    except SettingsError:  # written before the contact law was recorded: the paper's springs
+        dem = DemSettings(scene=section(config, "dem", DemSceneSettings, source="the bend's"))
     hertz = dem.contact is not None and dem.contact.law == "hertz"
     young = math.nan
     if hertz:
@@ -90,7 +99,7 @@ def realism_summary(
                              **measures)  # fmt: skip
         if part.sizes["velocity"] != 1:
             raise ValueError(f"the runs of contact {choice!r} are at more than one gas velocity")
-        part = part.isel(velocity=0, drop=True)
+        part = part.isel(velocity=0)
         extra = {name: np.full((part.sizes["restitution"], part.sizes["seed"]), np.nan)
                  for name in RUN_ATTRIBUTES}  # fmt: skip
         laws = set()
