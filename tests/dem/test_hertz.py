@@ -301,3 +301,30 @@ def test_liggghts_model_hertz_gives_the_same_trajectories_to_round_off(tmp_path)
     assert np.abs(state.position - there.position).max() < 1e-12
     assert np.abs(state.velocity - there.velocity).max() < 1e-10
     assert np.abs(state.angular_velocity - there.angular_velocity).max() < 1e-7
+
+
+@needs_liggghts
+def test_the_hertz_crosscheck_of_the_pipe_scene_agrees_with_the_same_choices(tmp_path):
+    """The verb's computation under the shipped Hertz law (polystyrene at E/100) on the first
+    0.01 s of the paper's scene, two replicas, at the step its guard accepts."""
+    from attrition.dem.benchmark import benchmark_scene
+    from attrition.dem.crosscheck import crosscheck
+    from attrition.dem.scene import accepted_time_step, insert_particles
+    from attrition.io.settings import DemCrosscheckSettings
+
+    dem = study_settings(_config()).dem
+    law = ContactLaw.from_settings(dem)
+    scene, insertion = benchmark_scene(dem.scene, 1000, law.contact, law.material)
+    state = insert_particles(scene, **insertion)
+    limit = time_step_limit(scene, float(state.mass.min()), radius_min=0.5 * dem.scene.diameter)
+    scene = dataclasses.replace(scene, time_step=accepted_time_step(scene.time_step, limit[1]))
+    check = DemCrosscheckSettings(duration=0.01, record_interval=0.005, replicas=2,
+                                  perturbation=1e-6)  # fmt: skip
+    ds = crosscheck(scene, state, check, seed=1, workdir=tmp_path)
+    assert ds.attrs["contact_law"] == "hertz"
+    v = ds.mean_axial_velocity
+    assert float(np.abs(v.sel(case="liggghts_choices") - v.sel(case="liggghts")).max()) < 1e-9
+    assert np.array_equal(
+        ds.wall_contacts.sel(case="liggghts_choices"), ds.wall_contacts.sel(case="liggghts")
+    )
+    assert str(ds.contact_law_of_case.sel(case="liggghts_choices").values) == "hertz"

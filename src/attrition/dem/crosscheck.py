@@ -313,6 +313,9 @@ def _dataset(
         data[f"contact_{choice}"] = text_variable(
             "case", [getattr(law, choice) for law in laws], f"dem.contact.{choice} of the case"
         )
+    data["contact_law_of_case"] = text_variable(
+        "case", [law.law for law in laws], "dem.contact.law of the case"
+    )
     coords = {
         "case": text_variable("case", names, "engine and contact law"),
         "replica": variable("replica", np.arange(settings.replicas), "1", "replica (0: exact)"),
