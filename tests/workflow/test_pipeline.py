@@ -385,6 +385,14 @@ LITERATURE_FIGURES = {"literature_fig1", "literature_fig2", "literature_gwyn_com
                 *BEND_AND_AFTER,
             },
         ),
+        # the paper's law: the study's runs do not pass the Hertz settings, so they do not rerun
+        ("dem.contact.hertz.modulus_reduction", 10.0, {"dem_benchmark", "dem_benchmark_develop"}),
+        # another law: the study's runs pass it (contact_paths)
+        (
+            "dem.contact.law",
+            "hertz",
+            {"dem_benchmark", "dem_benchmark_develop", "develop", *BEND_AND_AFTER},
+        ),
         ("conveying.development.duration", 4.0, {"develop", *BEND_AND_AFTER}),
         ("conveying.benchmark.cost_duration", 0.1, {"coupled_benchmark"}),
         ("bend.duration", 0.4, BEND_AND_AFTER),

@@ -22,6 +22,7 @@ rule bend:
     params:
         settings=config_settings(
             "dem.scene",
+            *contact_paths(),
             "gas",
             "bend",
             without=[

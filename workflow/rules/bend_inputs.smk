@@ -44,7 +44,7 @@ def bend_time_step(wildcards):
     """The bend's DEM time step: its developed run's (run_time_step: the configured one, or
     shorter where the restitution needs it), or half of it for the _halfdt variant."""
     scene = section(config, "dem.scene", DemSceneSettings, source="config")
-    step = run_time_step(scene, float(wildcards.e))
+    step = run_time_step(scene, float(wildcards.e), law=study_law())
     return step / 2 if wildcards.variant == "_halfdt" else step
 
 

@@ -1,6 +1,7 @@
 # Shared by all stages: config validation, the wildcards' forms, and the one way a rule passes
 # configuration to a verb (config_settings).
 import copy
+import dataclasses
 import json
 
 from snakemake.utils import validate
@@ -40,6 +41,29 @@ def _set_at(mapping, path, value):
     for key in parents:
         node = node.setdefault(key, {})
     node[last] = value
+
+
+def study_law():
+    """The study's contact law (dem.contact and dem.materials, typed): the paper's where the
+    config gives the paper's choices and the linear law."""
+    from attrition.dem.scene import ContactLaw
+    from attrition.io.settings import DemSettings, section
+
+    return ContactLaw.from_settings(
+        section(config, "dem", DemSettings, source="config")
+    )
+
+
+def contact_paths():
+    """The config paths of the study's contact law that its runs pass: none for the paper's
+    law (so that the paper's runs pass what they always have), else dem.contact and
+    dem.materials."""
+    from attrition.dem.scene import PAPER_LAW
+
+    law = study_law()
+    if dataclasses.replace(law.contact, hertz=None) == PAPER_LAW.contact:
+        return []
+    return ["dem.contact", "dem.materials"]
 
 
 def config_settings(*paths, without=(), overrides=None):

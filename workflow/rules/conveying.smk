@@ -19,6 +19,7 @@ rule develop:
     params:
         settings=config_settings(
             "dem.scene",
+            *contact_paths(),
             "gas",
             "conveying.development",
             without=["gas.benchmark"],

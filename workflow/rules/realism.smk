@@ -83,7 +83,11 @@ rule realism_summary:
             "dem.scene",
             "conveying.development",
             "bend",
-            without=["bend.figures", "bend.comparison_impacts", "bend.comparison_seeds"],
+            without=[
+                "bend.figures",
+                "bend.comparison_impacts",
+                "bend.comparison_seeds",
+            ],
         ),
         contacts=realism_contacts,
     shell:
@@ -129,7 +133,11 @@ rule stiff_sweep_summary:
             "dem.scene",
             "conveying.development",
             "bend",
-            without=["bend.figures", "bend.comparison_impacts", "bend.comparison_seeds"],
+            without=[
+                "bend.figures",
+                "bend.comparison_impacts",
+                "bend.comparison_seeds",
+            ],
         ),
     shell:
         "attrition sweep-summary --bends {input.bends} --developed {input.developed} "

@@ -58,14 +58,18 @@ def contact_time_step(wildcards):
 
 
 def contact_developed_file(contact, U, e, seed):
-    return expand(rules.develop_contact.output.nc, contact=contact, U=U, e=e, seed=seed)[0]
+    return expand(
+        rules.develop_contact.output.nc, contact=contact, U=U, e=e, seed=seed
+    )[0]
 
 
 def contact_bend_start(wildcards):
     """The developed state a realism bend starts from: its own development ('_own') or the
     study's."""
     if wildcards.start == "_own":
-        return contact_developed_file(wildcards.contact, wildcards.U, wildcards.e, wildcards.seed)
+        return contact_developed_file(
+            wildcards.contact, wildcards.U, wildcards.e, wildcards.seed
+        )
     return developed_file(wildcards.U, wildcards.e, wildcards.seed)
 
 
@@ -102,7 +106,11 @@ def realism_runs():
                     else developed_file(U, e, seed)
                 )
                 runs.append(
-                    (contact + start, contact_bend_file(contact, start, U, e, seed), developed)
+                    (
+                        contact + start,
+                        contact_bend_file(contact, start, U, e, seed),
+                        developed,
+                    )
                 )
     return runs
 
