@@ -18,8 +18,12 @@ Eq. 9's contact kinematics (the slip velocity of the contact points, rotation in
 capped by Coulomb's rule: :func:`_tangential_spring`) are written once, for walls and pairs alike.
 
 Numba's on-disk cache keys each function on its own source file only: after editing
-``contact.py`` or ``neighbours.py``, whose functions are compiled into these kernels, delete
-``src/attrition/dem/__pycache__`` (a fresh checkout, as in CI, has no cache).
+``contact.py``, ``hertz.py`` or ``neighbours.py``, whose functions are compiled into these
+kernels, delete ``src/attrition/dem/__pycache__`` (a fresh checkout, as in CI, has no cache).
+
+Contact laws: the paper's linear springs, or the Hertz-Mindlin law of :mod:`attrition.dem.hertz`
+where the ``hertz`` argument (its moduli and damping factors) is given; ``hertz=None``, the
+linear law, compiles the Hertz code out, so that the linear kernels are those of before it.
 
 Layout: flat arrays, one per quantity (vectors as ``(N, 3)``), grouped into named tuples
 (:class:`Particles`, :class:`Rotation`, :class:`Domain`, :class:`WallImpacts`,
