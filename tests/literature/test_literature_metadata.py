@@ -72,13 +72,13 @@ def test_no_synthetic_points_in_data():
 @pytest.mark.parametrize(
     ("change", "field", "words"),
     [
-        (lambda d: d.pop("material"), "(top level)", "'material' is a required property"),
+        (lambda d: d.pop("material"), "material", "is missing"),
         (lambda d: d["lim_wang_2005"].update(reported_D=-1.0), "lim_wang_2005.reported_D", "-1.0"),
         (lambda d: d["lim_wang_2005"].update(figure="3"), "lim_wang_2005.figure", "'3'"),
         (lambda d: d["axes"].update(time_units="fortnight"), "axes.time_units", "'fortnight'"),
         (lambda d: d["condition"].update(units="psi"), "condition.units", "'psi'"),
         (lambda d: d["window"].update(stop=0), "window.stop", "0"),
-        (lambda d: d.update(colour="red"), "(top level)", "'colour' was unexpected"),
+        (lambda d: d.update(colour="red"), "colour", "= 'red': unknown key"),
         (lambda d: d.update(points="absent.csv"), "points", "no such file"),
         (lambda d: d.update(id="other"), "id", "file name stem"),
         (

@@ -10,8 +10,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-import jsonschema
-import yaml
+from attrition.io.errors import InputError
+from attrition.io.yaml_record import read_yaml, schema_problems
 
 __all__ = [
     "ConfigError",
@@ -22,7 +22,7 @@ __all__ = [
 ]
 
 
-class ConfigError(ValueError):
+class ConfigError(InputError):
     """The configuration does not satisfy its schema."""
 
 
@@ -38,12 +38,9 @@ def default_config_path() -> Path:
 
 def _read_yaml(path: Path) -> Any:
     try:
-        with path.open() as handle:
-            return yaml.safe_load(handle)
+        return read_yaml(path, what="configuration file", error=ConfigError)
     except FileNotFoundError:
         raise ConfigError(f"{path}: file not found") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
 
 
 def validate_config(
@@ -51,14 +48,9 @@ def validate_config(
 ) -> dict[str, Any]:
     """Check ``config`` against the schema; raise :class:`ConfigError` naming field and value."""
     schema = _read_yaml(Path(schema_path) if schema_path else default_schema_path())
-    validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
-    if errors:
-        lines = []
-        for error in errors:
-            field = ".".join(str(p) for p in error.absolute_path) or "(top level)"
-            lines.append(f"{source}: field '{field}' = {error.instance!r}: {error.message}")
-        raise ConfigError("\n".join(lines))
+    problems = schema_problems(config, schema, source=source)
+    if problems:
+        raise ConfigError("\n".join(problems))
     return config
 
 

@@ -9,13 +9,17 @@ the file, as JSON), ``config_sha256`` (their digest), ``equations`` (paper equat
 ``history`` (creation time, UTC) and ``complete = "true"``.
 
 The file is first written to a temporary name in the same folder, then renamed over the target,
-so a killed job never leaves a half-written file under the final name.
+so a killed job never leaves a half-written file under the final name; a write that fails removes
+its temporary file, and the next write of the same output removes those a killed job left. A file
+that cannot be read (truncated, not netCDF) is refused in one line naming it
+(:class:`ProvenanceError`, an :class:`attrition.io.errors.InputError`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import datetime as _dt
+import glob
 import hashlib
 import json
 import os
@@ -30,6 +34,8 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
+from attrition.io.errors import InputError
+
 __all__ = [
     "ProvenanceError",
     "config_digest",
@@ -39,6 +45,7 @@ __all__ = [
     "parameters",
     "provenance_attributes",
     "read_dataset",
+    "temporary_files",
     "text_variable",
     "variable",
     "write_dataset",
@@ -47,8 +54,8 @@ __all__ = [
 CONVENTIONS = "CF-1.10"
 
 
-class ProvenanceError(ValueError):
-    """A dataset lacks the attributes that make it self-describing."""
+class ProvenanceError(InputError):
+    """A dataset lacks the attributes that make it self-describing, or cannot be read."""
 
 
 def package_version() -> str:
@@ -190,9 +197,14 @@ def write_dataset(
         **ds.attrs,
         **provenance_attributes(title=title, config=config, equations=equations),
     }
-    handle, temporary = tempfile.mkstemp(
-        prefix=f".{target.name}.", suffix=".tmp.nc", dir=target.parent
-    )
+    for left in temporary_files(target):  # of a write killed before it could remove them
+        left.unlink(missing_ok=True)
+    try:
+        handle, temporary = tempfile.mkstemp(
+            prefix=f".{target.name}.", suffix=_TEMPORARY_SUFFIX, dir=target.parent
+        )
+    except OSError as exc:
+        raise _naming(exc, target) from None
     os.close(handle)
     try:
         out.to_netcdf(temporary, engine="netcdf4")
@@ -200,10 +212,30 @@ def write_dataset(
         os.umask(umask)
         os.chmod(temporary, 0o666 & ~umask)  # mkstemp makes 0600; results are for everyone
         os.replace(temporary, target)
+    except OSError as exc:
+        Path(temporary).unlink(missing_ok=True)
+        raise _naming(exc, target) from None
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
     return target
+
+
+_TEMPORARY_SUFFIX = ".tmp.nc"
+
+
+def _naming(exc: OSError, target: Path) -> OSError:
+    """``exc`` naming the output ``target`` rather than its temporary file."""
+    return type(exc)(exc.errno, exc.strerror or str(exc), str(target))
+
+
+def temporary_files(path: str | os.PathLike[str]) -> list[Path]:
+    """The temporary files of :func:`write_dataset` for the output ``path`` now in its folder
+    (left by a write that was killed)."""
+    target = Path(path)
+    if not target.parent.is_dir():
+        return []
+    return sorted(target.parent.glob(f".{glob.escape(target.name)}.*{_TEMPORARY_SUFFIX}"))
 
 
 def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
@@ -211,8 +243,14 @@ def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
     source = Path(path)
     if not source.is_file():
         raise FileNotFoundError(f"{source}: no such result file")
-    with xr.open_dataset(source, engine="netcdf4") as ds:
-        loaded = ds.load()
+    try:
+        with xr.open_dataset(source, engine="netcdf4") as ds:
+            loaded = ds.load()
+    except (OSError, ValueError, KeyError, RuntimeError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ProvenanceError(
+            f"{source}: cannot be read as a netCDF result (truncated or not netCDF: {reason})"
+        ) from None
     if loaded.attrs.get("complete") != "true":
         raise ProvenanceError(f"{source}: not marked complete; it was not written by attrition")
     return loaded

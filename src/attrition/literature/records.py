@@ -26,8 +26,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Final
 
-import jsonschema
 import yaml
+
+from attrition.io.errors import InputError, shown
+from attrition.io.yaml_record import read_yaml, schema_problems
 
 __all__ = [
     "FRACTION_UNITS",
@@ -199,7 +201,7 @@ _SCHEMA: Final[dict[str, Any]] = {
 }
 
 
-class MetadataError(ValueError):
+class MetadataError(InputError):
     """A literature metadata record is missing a field or holds a bad value."""
 
 
@@ -286,31 +288,17 @@ class Record:
         }
 
 
-def _field(error: jsonschema.ValidationError) -> str:
-    return ".".join(str(p) for p in error.absolute_path) or "(top level)"
-
-
 def _fail(path: Path, field: str, value: Any, why: str) -> MetadataError:
-    return MetadataError(f"{path}: field '{field}' = {value!r}: {why}")
+    return MetadataError(f"{path}: field '{field}' = {shown(value)}: {why}")
 
 
 def load_record(path: str | os.PathLike[str]) -> Record:
     """Read and check one metadata record; raise :class:`MetadataError` naming file/field/value."""
     source = Path(path)
-    try:
-        text = source.read_text()
-    except FileNotFoundError:
-        raise FileNotFoundError(f"{source}: no such metadata record") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        raise MetadataError(f"{source}: not valid YAML: {exc}") from None
-    validator = jsonschema.Draft202012Validator(_SCHEMA)
-    errors = sorted(validator.iter_errors(data), key=lambda e: list(e.absolute_path))
-    if errors:
-        raise MetadataError(
-            "\n".join(_fail(source, _field(e), e.instance, e.message).args[0] for e in errors)
-        )
+    data = read_yaml(source, what="metadata record", error=MetadataError)
+    problems = schema_problems(data, _SCHEMA, source=str(source))
+    if problems:
+        raise MetadataError("\n".join(problems))
     if data["id"] != source.stem:
         raise _fail(source, "id", data["id"], f"must equal the file name stem {source.stem!r}")
     window = data["window"]
