@@ -126,3 +126,48 @@ def test_half_time_step_keeps_the_gas_step(settings):
     half = scene_of(settings, restitution=0.3, time_step=settings.dem.scene.time_step / 2)
     assert half.interval == 2 * base.interval
     assert half.gas_time_step == pytest.approx(base.gas_time_step)
+
+
+def test_checkpoint_past_the_end_is_set_aside_not_resumed(settings, tmp_path):
+    """Issue 24, case 1: a checkpoint of a longer run (duration 0.04 s) is not resumed by a
+    shorter one (0.02 s): the result holds the shorter run's records only, bit for bit."""
+    checkpoint = tmp_path / "run.checkpoint.nc"
+    develop(settings, restitution=0.3, seed=3, checkpoint=checkpoint, progress=quiet)  # 0.04 s
+    assert checkpoint.is_file()
+    lines = []
+    short = develop(
+        settings, restitution=0.3, seed=3, duration=0.02, checkpoint=checkpoint,
+        progress=lines.append,
+    )  # fmt: skip
+    fresh = develop(settings, restitution=0.3, seed=3, duration=0.02, progress=quiet)
+    assert not any("resuming" in line for line in lines)
+    assert any("past this run's end" in line and "set aside" in line for line in lines)
+    assert (tmp_path / "run.checkpoint.nc.stale").is_file()
+    assert short.sizes["time"] == fresh.sizes["time"] == 3
+    assert data_only(short).identical(data_only(fresh))
+
+
+@pytest.mark.parametrize("damage", ["truncated", "other_version", "other_seed"])
+def test_unreadable_or_foreign_checkpoint_is_set_aside(settings, tmp_path, damage):
+    """Issue 24, case 3: a truncated checkpoint, or one of another package version or seed, is
+    renamed .stale with a one-line message naming it, and the run starts afresh."""
+    checkpoint = tmp_path / "run.checkpoint.nc"
+    develop(settings, restitution=0.3, seed=3, duration=0.02, checkpoint=checkpoint, progress=quiet)
+    if damage == "truncated":
+        data = checkpoint.read_bytes()
+        checkpoint.write_bytes(data[: len(data) // 2])
+    else:
+        saved = read_dataset(checkpoint)
+        key, value = {
+            "other_version": ("checkpoint_package_version", "0.0.0"),
+            "other_seed": ("checkpoint_seed", 4),
+        }[damage]
+        write_dataset(saved.assign_attrs({key: value}), checkpoint, title="t")
+    lines = []
+    ran = develop(settings, restitution=0.3, seed=3, checkpoint=checkpoint, progress=lines.append)
+    fresh = develop(settings, restitution=0.3, seed=3, progress=quiet)
+    aside = [line for line in lines if "set aside" in line]
+    assert len(aside) == 1 and str(checkpoint) in aside[0] and "\n" not in aside[0]
+    assert (tmp_path / "run.checkpoint.nc.stale").is_file()
+    assert not any("resuming" in line for line in lines)
+    assert data_only(ran).identical(data_only(fresh))

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from attrition.cli.common import add_config_source, settings_from_args
 from attrition.conveying import development
-from attrition.io.netcdf import write_dataset
+from attrition.io.netcdf import remove_dataset, write_dataset
 from attrition.io.settings import SettingsError, StudySettings
 
 
@@ -78,7 +78,7 @@ def _develop(args: argparse.Namespace) -> int:
         equations=development.DEVELOPMENT_EQUATIONS,
     )
     if args.checkpoint is not None:
-        Path(args.checkpoint).unlink(missing_ok=True)
+        remove_dataset(args.checkpoint)
     return 0
 
 

@@ -6,9 +6,19 @@ spring histories of every contact), the gas state (:mod:`attrition.gas.io`) and 
 the particles, under names prefixed ``state_``. :func:`coupled_state_from_dataset` reads them
 back; all fields are float64 or integers and round-trip bit for bit, so a run continued from a
 file takes exactly the steps it would have taken without stopping.
+
+:func:`checkpoint_identity` is what a development's checkpoint carries to say what made it (the
+SHA-256 of the settings that shape the run, the seed, the package version) and
+:func:`resumable_checkpoint` the one door a checkpoint comes back through: a checkpoint that
+cannot be read, was made by other settings, another seed or another version of the package, or
+runs past the end of the run now asked for is set aside (renamed ``<name>.stale``, not deleted)
+with a one-line message naming it, and the run starts afresh.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 import xarray as xr
@@ -17,9 +27,16 @@ from attrition.conveying.cfd_dem import CoupledState
 from attrition.dem.state import state_arrays, state_from_arrays
 from attrition.gas.grid import PipeGrid
 from attrition.gas.io import gas_state_dataset, gas_state_from_dataset
-from attrition.io.netcdf import variable
+from attrition.io.errors import InputError
+from attrition.io.netcdf import package_version, read_dataset, variable
 
-__all__ = ["coupled_state_dataset", "coupled_state_from_dataset"]
+__all__ = [
+    "checkpoint_identity",
+    "coupled_state_dataset",
+    "coupled_state_from_dataset",
+    "resumable_checkpoint",
+    "set_aside",
+]
 
 PREFIX = "state_"
 
@@ -99,3 +116,58 @@ def coupled_state_from_dataset(ds: xr.Dataset) -> CoupledState:
     particles = state_from_arrays(flat)
     gas = gas_state_from_dataset(ds) if "gas_u_z" in ds else None
     return CoupledState(particles, gas, drag)
+
+
+def checkpoint_identity(digest: str, seed: int) -> dict[str, str | int]:
+    """The attributes by which a checkpoint says what made it: ``run_identity_sha256`` (the
+    SHA-256 of the settings that shape the run, :func:`attrition.conveying.development.
+    run_identity`), ``checkpoint_seed`` and ``checkpoint_package_version``."""
+    return {
+        "run_identity_sha256": digest,
+        "checkpoint_seed": int(seed),
+        "checkpoint_package_version": package_version(),
+    }
+
+
+def set_aside(path: str | Path, why: str, say: Callable[[str], None]) -> Path:
+    """Rename ``path`` to ``<path>.stale`` (replacing an older one) and say so in one line."""
+    source = Path(path)
+    stale = source.with_name(source.name + ".stale")
+    source.replace(stale)
+    say(f"checkpoint {source} set aside as {stale.name} ({why}); starting afresh")
+    return stale
+
+
+def resumable_checkpoint(
+    path: str | Path,
+    identity: dict[str, str | int],
+    *,
+    records: int,
+    end_time: float,
+    say: Callable[[str], None],
+) -> xr.Dataset | None:
+    """The checkpoint at ``path`` if it continues the run of ``identity``
+    (:func:`checkpoint_identity`) and holds at most the run's ``records`` records (times,
+    the start included), the last of which is at ``end_time`` (s); None where there is none, and
+    where it cannot be read or belongs to another run it is set aside (:func:`set_aside`)."""
+    source = Path(path)
+    if not source.is_file():
+        return None
+    try:
+        saved = read_dataset(source)
+        held, reached = saved.sizes["time"], float(saved.time.values[-1])
+    except (InputError, OSError, AttributeError, IndexError, KeyError) as exc:
+        set_aside(source, f"unreadable: {str(exc).splitlines()[0]}", say)
+        return None
+    for key, wanted in identity.items():
+        found = saved.attrs.get(key)
+        if str(found) != str(wanted):
+            what = {"run_identity_sha256": "made with other settings"}.get(key, key)
+            set_aside(source, f"{what}: {found} here, {wanted} for this run", say)
+            return None
+    if held > records:
+        set_aside(
+            source, f"it reaches t = {reached:g} s, past this run's end at {end_time:g} s", say
+        )
+        return None
+    return saved

@@ -31,12 +31,17 @@ import numpy as np
 import xarray as xr
 
 from attrition.conveying import cfd_dem
-from attrition.conveying.checkpoint import coupled_state_dataset, coupled_state_from_dataset
+from attrition.conveying.checkpoint import (
+    checkpoint_identity,
+    coupled_state_dataset,
+    coupled_state_from_dataset,
+    resumable_checkpoint,
+)
 from attrition.dem import engine
 from attrition.dem.scene import Scene, accepted_time_step, insert_particles, time_step_limit
 from attrition.dem.spheres import sphere_mass, sphere_volume
 from attrition.gas import GasParameters, coupling, make_gas_model, make_grid, superficial_velocity
-from attrition.io.netcdf import config_digest, read_dataset, variable, write_dataset
+from attrition.io.netcdf import config_digest, variable, write_dataset
 from attrition.io.progress import Progress, reporter
 from attrition.io.settings import (
     DemSceneSettings,
@@ -313,8 +318,10 @@ def develop(
     DEM step (default :func:`run_time_step`: the configured one, unless the restitution needs
     a shorter one). With ``checkpoint``, the run writes its state and
     diagnostics there every ``checkpoint_interval`` s and, if that file already holds a run of the
-    same :func:`run_identity` (any duration), continues from it; the result is bit for bit the
-    uninterrupted run's. ``progress``: where progress lines go (:func:`attrition.io.progress.
+    same :func:`run_identity`, seed and package version that ends no later than this one,
+    continues from it (the result is bit for bit the uninterrupted run's); any other checkpoint is
+    set aside as ``<checkpoint>.stale`` (:func:`attrition.conveying.checkpoint.
+    resumable_checkpoint`). ``progress``: where progress lines go (:func:`attrition.io.progress.
     reporter`; stderr by default), at most every ``progress_seconds`` s.
     """
     say = reporter(progress)
@@ -332,14 +339,19 @@ def develop(
     times: list[float] = []
     rows: list[dict[str, float]] = []
     state = None
-    if checkpoint is not None and Path(checkpoint).is_file():
-        saved = read_dataset(checkpoint)
-        if saved.attrs.get("run_identity_sha256") == digest:
-            state = coupled_state_from_dataset(saved)
-            times = [float(t) for t in saved.time.values]
-            rows = [{name: float(saved[name].values[i]) for name in _DIAGNOSTICS} for i in
+    marks = checkpoint_identity(digest, seed)
+    saved = None
+    if checkpoint is not None:
+        end = n_records * steps_per_record * dt
+        saved = resumable_checkpoint(
+            checkpoint, marks, records=n_records + 1, end_time=end, say=say
+        )
+    if saved is not None:
+        state = coupled_state_from_dataset(saved)
+        times = [float(t) for t in saved.time.values]
+        rows = [{name: float(saved[name].values[i]) for name in _DIAGNOSTICS} for i in
                     range(len(times))]  # fmt: skip
-            say(f"develop: resuming from {checkpoint} at t = {state.particles.time:.4g} s")
+        say(f"develop: resuming from {checkpoint} at t = {state.particles.time:.4g} s")
     if state is None:
         state = initial_state(scene, coupled, seed=seed)
         times, rows = [0.0], [flow_diagnostics(coupled, state)]
@@ -360,7 +372,7 @@ def develop(
         if checkpoint is not None and (record + 1) % per_checkpoint == 0:
             partial = _assemble(coupled, state, times, rows, settings)
             write_dataset(
-                partial.assign_attrs(run_identity_sha256=digest),
+                partial.assign_attrs(marks),
                 checkpoint,
                 title="checkpoint of a development run (incomplete)",
                 config=identity,

@@ -45,6 +45,7 @@ __all__ = [
     "parameters",
     "provenance_attributes",
     "read_dataset",
+    "remove_dataset",
     "temporary_files",
     "text_variable",
     "variable",
@@ -259,3 +260,10 @@ def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
 def parameters(ds: xr.Dataset) -> dict[str, Any]:
     """The parameters recorded in a dataset's ``config`` attribute."""
     return json.loads(ds.attrs.get("config", "{}"))
+
+
+def remove_dataset(path: str | os.PathLike[str]) -> None:
+    """Remove the file ``path`` (if there) and any temporary file of a write of it
+    (:func:`temporary_files`): a checkpoint once the run it continues is written."""
+    for name in (Path(path), *temporary_files(path)):
+        name.unlink(missing_ok=True)
