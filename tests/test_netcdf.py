@@ -7,6 +7,7 @@ import pytest
 import xarray as xr
 
 from attrition.io import netcdf
+from attrition.io.netcdf import ProvenanceError, read_dataset, variable, write_dataset
 
 
 def described_dataset() -> xr.Dataset:
@@ -69,3 +70,42 @@ def test_file_not_written_by_attrition_is_refused(tmp_path):
         netcdf.read_dataset(tmp_path / "foreign.nc")
     with pytest.raises(FileNotFoundError, match=r"missing\.nc"):
         netcdf.read_dataset(tmp_path / "missing.nc")
+
+
+def _small():
+    return xr.Dataset({"x": variable("i", np.arange(3.0), "m", "x")})
+
+
+def test_a_killed_writes_temporary_file_is_removed_by_the_next_write(tmp_path):
+    """Issue 24, case 4: a job killed during its final write left .<name>.XXXX.tmp.nc behind."""
+    target = tmp_path / "bend_U20_e0.3_s1.nc"
+    left = tmp_path / f".{target.name}.k1ll3d.tmp.nc"
+    left.write_bytes(b"half a file")
+    other = tmp_path / ".other.nc.abcd.tmp.nc"
+    other.write_bytes(b"another output's")
+    write_dataset(_small(), target, title="t")
+    assert sorted(p.name for p in tmp_path.iterdir()) == [other.name, target.name]
+
+
+def test_a_failed_write_removes_its_temporary_and_names_the_output(tmp_path, monkeypatch):
+    """Issue 24, case 7: an unwritable output (a read-only folder, simulated: the tests may run
+    as root) gives a PermissionError naming the output, not the temporary file."""
+
+    def refuse(self, path, **kwargs):
+        raise PermissionError(13, "Permission denied", str(path))
+
+    monkeypatch.setattr(xr.Dataset, "to_netcdf", refuse)
+    target = tmp_path / "out.nc"
+    with pytest.raises(PermissionError) as caught:
+        write_dataset(_small(), target, title="t")
+    assert caught.value.filename == str(target) and ".tmp" not in str(caught.value)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_truncated_file_is_refused_in_one_line(tmp_path):
+    """Issue 24, cases 3 and 5: a truncated result is one ProvenanceError naming the file."""
+    target = write_dataset(_small(), tmp_path / "r.nc", title="t")
+    target.write_bytes(target.read_bytes()[:200])
+    with pytest.raises(ProvenanceError, match=r"r\.nc: cannot be read as a netCDF result") as e:
+        read_dataset(target)
+    assert "\n" not in str(e.value)

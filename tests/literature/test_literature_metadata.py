@@ -169,3 +169,15 @@ def test_record_names_the_webplotdigitizer_dataset(record_data, write_record, tm
     record_data["digitisation"]["dataset"] = "Green"
     with pytest.raises(ValueError, match=r"wpd\.csv, line 1: no dataset 'Green'.*'Blue', 'Red'"):
         series_dataset(load_record(write_record(record_data)), n_points=20)
+
+
+def test_an_unknown_top_level_key_of_a_record_is_named_not_the_record(tmp_path, record_data):
+    """Case 16: the unknown key was reported as field '(top level)' = <the whole record>."""
+    data = {**record_data, "colour": "red " * 500}
+    path = tmp_path / "silica_shear_25kpa.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(MetadataError) as caught:
+        load_record(path)
+    message = str(caught.value)
+    assert message.startswith(f"{path}: field 'colour' = 'red red")
+    assert message.endswith("...: unknown key") and len(message) < len(str(path)) + 120

@@ -76,6 +76,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     try:
         return int(args.handler(args) or 0)
-    except (ValueError, FileNotFoundError) as exc:
+    except (ValueError, OSError) as exc:  # InputError (a ValueError) and unwritable outputs
         print(f"attrition {args.verb}: error: {exc}", file=sys.stderr)
         return 2

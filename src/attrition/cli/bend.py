@@ -37,11 +37,12 @@ from attrition.io.settings import BendFitSettings, FigureSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
+    from attrition.bend.developed import read_developed
     from attrition.bend.run import BEND_EQUATIONS, run_bend  # the simulation: this verb only
 
     study = settings_from_args(args)
     settings = study.bend
-    developed = read_dataset(args.developed)
+    developed = read_developed(args.developed, study.dem.scene, study.gas)
     print(
         f"bend: from {args.developed} (e = {developed.attrs['restitution']}, seed "
         f"{developed.attrs.get('seed')}), {settings.duration} s, impacts: {settings.impacts}, "

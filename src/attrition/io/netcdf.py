@@ -248,7 +248,7 @@ def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
         with xr.open_dataset(source, engine="netcdf4") as ds:
             loaded = ds.load()
     except (OSError, ValueError, KeyError, RuntimeError) as exc:
-        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        reason = (getattr(exc, "strerror", None) or str(exc) or type(exc).__name__).splitlines()[0]
         raise ProvenanceError(
             f"{source}: cannot be read as a netCDF result (truncated or not netCDF: {reason})"
         ) from None
