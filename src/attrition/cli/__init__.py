@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 from collections.abc import Sequence
 from typing import Final
@@ -55,10 +56,23 @@ COMMAND_MODULES: Final = tuple(dict.fromkeys(VERB_MODULES.values()))
 """The verb modules, in the order ``attrition --help`` lists their verbs."""
 
 
+class Parser(argparse.ArgumentParser):
+    """An argument parser that reads every negative number (``-5``, ``-1e-3``, ``-.5``,
+    ``-inf``) as a value, never as an option: argparse's own test knows ``-5`` and ``-0.5`` but
+    not ``-1e-3``, so ``--D -1e-3`` was "expected one argument". The verbs' parsers are made of
+    this class too (``add_subparsers`` makes its parsers of the parent's class)."""
+
+    NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.I)
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = self.NEGATIVE_NUMBER
+
+
 def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     """The parser of every verb or, when ``argv`` starts with a known verb, of that verb's
     module only (the other modules are not imported)."""
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="attrition",
         description="Granular attrition as diffusion in particle-size space (Lim & Wang 2005).",
     )

@@ -26,6 +26,7 @@ from attrition.bend.variants import VARIANTS
 from attrition.cli.common import (
     add_config_source,
     add_fit_options,
+    bounded,
     fit_settings_from_args,
     save_figure,
     section_from_args,
@@ -188,7 +189,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_config_source(run, "dem.scene, gas and bend")
     run.add_argument(
         "--time-step",
-        type=float,
+        type=bounded(float, "dem.scene.time_step"),
         default=None,
         help="DEM time step of the bend, s (default: the developed run's)",
     )
@@ -222,7 +223,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--literature", type=Path, default=None, help="the literature fits (gwyn-comparison-all)"
     )
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    plot.add_argument(
+        "--dpi",
+        type=bounded(int, "bend.figures.dpi"),
+        default=None,
+        help="resolution (overrides the settings)",
+    )
     add_config_source(plot, "bend.figures")
     plot.set_defaults(handler=_plot_bend)
 
@@ -232,7 +238,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     film.add_argument("input", type=Path, help="a bend file of `attrition bend`")
     film.add_argument("--out", type=Path, required=True, help="GIF file to write")
-    film.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    film.add_argument(
+        "--dpi",
+        type=bounded(int, "bend.figures.dpi"),
+        default=None,
+        help="resolution (overrides the settings)",
+    )
     film.add_argument("--fps", type=int, default=8, help="frames per second")
     add_config_source(film, "bend.figures")
     film.set_defaults(handler=_animate)

@@ -36,6 +36,25 @@ T = TypeVar("T")
 FigureFunction = Callable[[xr.Dataset], "Figure"]
 
 
+def bounded(kind: Callable[[str], T], key: str) -> Callable[[str], T]:
+    """The ``type=`` of an option that stands for the config key ``key`` (dotted, ``[]`` for a
+    list's item): the text read as ``kind``, then held to the schema's bound for that key
+    (:func:`attrition.io.config.bound_problem`), so that argparse refuses it, naming the option,
+    before the verb does anything."""
+
+    def read(text: str) -> T:
+        from attrition.io.config import bound_problem  # yaml and jsonschema: only when given
+
+        value = kind(text)
+        problem = bound_problem(value, key)
+        if problem is not None:
+            raise argparse.ArgumentTypeError(problem)
+        return value
+
+    read.__name__ = getattr(kind, "__name__", "value")  # argparse's "invalid float value"
+    return read
+
+
 def add_config_source(parser: argparse.ArgumentParser, sections: str) -> None:
     """``--settings JSON`` (``sections`` of the configuration) or ``--config FILE``."""
     source = parser.add_mutually_exclusive_group()
@@ -114,7 +133,8 @@ def add_plot_verb(
     plot.add_argument("figure", choices=list(figures))
     plot.add_argument("input", type=Path, help=input_help)
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    dpi = int if figure_settings is None else bounded(int, f"{figure_settings}.dpi")
+    plot.add_argument("--dpi", type=dpi, default=None, help="resolution (overrides the settings)")
     if figure_settings is not None:
         add_config_source(plot, figure_settings)
     plot.set_defaults(handler=handler)
@@ -136,11 +156,14 @@ def add_fit_options(
         help=f"{help} (default: {section}.models)",
     )
     parser.add_argument(
-        "--confidence", type=float, default=None, help=f"confidence level (default: {section})"
+        "--confidence",
+        type=bounded(float, f"{section}.confidence"),
+        default=None,
+        help=f"confidence level (default: {section})",
     )
     parser.add_argument(
         "--profile-threshold",
-        type=float,
+        type=bounded(float, f"{section}.profile_threshold"),
         default=None,
         help="relative half-width of the covariance interval above which the "
         f"profile-likelihood interval is used instead (default: {section})",

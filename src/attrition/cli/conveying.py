@@ -14,7 +14,7 @@ import dataclasses
 import sys
 from pathlib import Path
 
-from attrition.cli.common import add_config_source, settings_from_args
+from attrition.cli.common import add_config_source, bounded, settings_from_args
 from attrition.conveying import development
 from attrition.io.netcdf import remove_dataset, write_dataset
 from attrition.io.settings import SettingsError, StudySettings
@@ -110,10 +110,23 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "develop", help="run the periodic CFD-DEM conveying scene until it is developed"
     )
     add_config_source(develop, "dem.scene, gas (without gas.benchmark), conveying.development")
-    develop.add_argument("--restitution", type=float, required=True, help="e, both contacts")
-    develop.add_argument("--seed", type=int, required=True, help="seed of the insertion")
     develop.add_argument(
-        "--time-step", type=float, default=None, help="DEM time step, s (default: the settings')"
+        "--restitution",
+        type=bounded(float, "conveying.restitutions[]"),
+        required=True,
+        help="e, both contacts",
+    )
+    develop.add_argument(
+        "--seed",
+        type=bounded(int, "conveying.seeds[]"),
+        required=True,
+        help="seed of the insertion",
+    )
+    develop.add_argument(
+        "--time-step",
+        type=bounded(float, "dem.scene.time_step"),
+        default=None,
+        help="DEM time step, s (default: the settings')",
     )
     develop.add_argument(
         "--checkpoint", type=Path, default=None, help="checkpoint file (deleted on success)"

@@ -8,7 +8,7 @@ import sys
 
 import xarray as xr
 
-from attrition.cli.common import add_config_source, settings_from_args
+from attrition.cli.common import add_config_source, bounded, settings_from_args
 from attrition.io.netcdf import write_dataset
 
 EQUATIONS = (
@@ -145,13 +145,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_config_source(p, "dem (scene and benchmark)")
     p.add_argument("--out", required=True, help="netCDF file to write")
     p.add_argument(
-        "--particles", type=int, nargs="+", default=None, help="override dem.benchmark.particles"
+        "--particles",
+        type=bounded(int, "dem.benchmark.particles[]"),
+        nargs="+",
+        default=None,
+        help="override dem.benchmark.particles",
     )
     p.add_argument(
-        "--threads", type=int, nargs="+", default=None, help="override dem.benchmark.threads"
+        "--threads",
+        type=bounded(int, "dem.benchmark.threads[]"),
+        nargs="+",
+        default=None,
+        help="override dem.benchmark.threads",
     )
     p.add_argument(
-        "--steps", type=int, default=None, help="override dem.benchmark.steps (development)"
+        "--steps",
+        type=bounded(int, "dem.benchmark.steps"),
+        default=None,
+        help="override dem.benchmark.steps (development)",
     )
     p.add_argument("--skip-accuracy", action="store_true", help="throughput only")
     p.add_argument(

@@ -33,6 +33,7 @@ from attrition.cli.common import (
     add_config_source,
     add_fit_options,
     add_plot_verb,
+    bounded,
     fit_settings_from_args,
     settings_from_args,
 )
@@ -203,7 +204,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     dig.add_argument("--out", **out)
     dig.add_argument(
         "--reported-points",
-        type=int,
+        type=bounded(int, "literature.reported_points"),
         default=None,
         help="times at which a series without points samples the paper's reported curve "
         "(overrides literature.reported_points)",

@@ -105,10 +105,11 @@ def _figures():
 def _evaluate(args: argparse.Namespace) -> int:
     from attrition import model
 
-    print(f"{'t':>14} {'W_prime':>24} {'dW_prime_dt':>24}")
-    for t in args.t:
-        w = model.attrited_fraction(t, args.D)
-        rate = model.attrition_rate(t, args.D)
+    rows = [
+        (t, model.attrited_fraction(t, args.D), model.attrition_rate(t, args.D)) for t in args.t
+    ]
+    print(f"{'t':>14} {'W_prime':>24} {'dW_prime_dt':>24}")  # after every refusal
+    for t, w, rate in rows:
         print(f"{t:>14.6g} {w:>24.17g} {rate:>24.17g}")
     return 0
 

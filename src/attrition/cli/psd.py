@@ -13,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from attrition.cli.common import bounded
 from attrition.io.netcdf import write_dataset
 from attrition.literature.psd import SIZE_UNITS
 from attrition.literature.records import FRACTION_UNITS, TIME_UNITS
@@ -106,10 +107,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="residuals measured - model (none) or divided by measured (relative: errors "
         "proportional to W); default none",
     )
-    fit.add_argument("--confidence", type=float, default=0.95, help="confidence level")
+    fit.add_argument(  # the bounds of literature.fit's options of the same name
+        "--confidence",
+        type=bounded(float, "literature.fit.confidence"),
+        default=0.95,
+        help="confidence level",
+    )
     fit.add_argument(
         "--profile-threshold",
-        type=float,
+        type=bounded(float, "literature.fit.profile_threshold"),
         default=0.25,
         help="relative half-width of the covariance interval above which lmfit's "
         "profile-likelihood interval is used instead",

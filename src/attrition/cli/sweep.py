@@ -17,7 +17,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from attrition.cli.common import add_config_source, save_figure, section_from_args
+from attrition.cli.common import add_config_source, bounded, save_figure, section_from_args
 from attrition.io.netcdf import read_dataset, write_dataset
 from attrition.io.settings import (
     BendSettings,
@@ -163,6 +163,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     plot.add_argument("input", type=Path, help="the summary of `attrition sweep-summary`")
     plot.add_argument("--laws", type=Path, required=True, help="the file of `sweep-laws`")
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    plot.add_argument(
+        "--dpi",
+        type=bounded(int, "sweep.figures.dpi"),
+        default=None,
+        help="resolution (overrides the settings)",
+    )
     add_config_source(plot, "sweep.figures")
     plot.set_defaults(handler=_plot)

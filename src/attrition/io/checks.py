@@ -11,6 +11,8 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from attrition.io.errors import shown
+
 __all__ = ["positive", "positive_array"]
 
 
@@ -21,7 +23,9 @@ def positive(name: str, value: float, *, allow_zero: bool = False, units: str = 
     ok = math.isfinite(number) and (number >= 0.0 if allow_zero else number > 0.0)
     if not ok:
         bound = "finite and >= 0" if allow_zero else "finite and > 0"
-        raise ValueError(f"{name} must be {bound}, got {value!r}" + (f" {units}" if units else ""))
+        raise ValueError(
+            f"{name} must be {bound}, got {shown(value)}" + (f" {units}" if units else "")
+        )
     return number
 
 
@@ -33,5 +37,5 @@ def positive_array(name: str, value: ArrayLike, *, allow_zero: bool = False) -> 
     if not np.all(ok):
         bad = array[~ok].flat[0]
         bound = "finite and >= 0" if allow_zero else "finite and > 0"
-        raise ValueError(f"{name} must be {bound}, got {bad!r}")
+        raise ValueError(f"{name} must be {bound}, got {shown(bad)}")
     return array

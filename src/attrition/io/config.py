@@ -15,6 +15,7 @@ from attrition.io.yaml_record import read_yaml, schema_problems
 
 __all__ = [
     "ConfigError",
+    "bound_problem",
     "default_config_path",
     "default_schema_path",
     "load_config",
@@ -60,3 +61,28 @@ def load_config(
     """Read and validate a YAML configuration file."""
     source = Path(path)
     return validate_config(_read_yaml(source), source=str(source), schema_path=schema_path)
+
+
+def bound_problem(
+    value: Any, key: str, *, schema_path: str | os.PathLike[str] | None = None
+) -> str | None:
+    """What is wrong with ``value`` as the config key ``key`` (dotted; ``conveying.seeds[]``
+    for an item of that list) by the schema's rule for that key, or None where nothing is: how
+    a command-line option that stands for a key checks the same bound. A number must also be
+    finite (JSON has no infinity or NaN)."""
+    import math
+
+    import jsonschema
+
+    node = _read_yaml(Path(schema_path) if schema_path else default_schema_path())
+    for part in key.split("."):
+        items = part.endswith("[]")
+        node = node["properties"][part.removesuffix("[]")]
+        if items:
+            node = node["items"]
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"{value!r} is not a finite number"
+    error = jsonschema.exceptions.best_match(
+        jsonschema.Draft202012Validator(node).iter_errors(value)
+    )
+    return None if error is None else f"{error.message} (the bound of {key} in the schema)"

@@ -43,6 +43,7 @@ from typing import Final
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from attrition.io.errors import shown
 from attrition.model import kernels
 
 __all__ = [
@@ -74,11 +75,11 @@ def _as_array(value: ArrayLike, name: str) -> NDArray[np.float64]:
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
-        raise ValueError(f"{name} must be numeric, got {value!r}") from exc
+        raise ValueError(f"{name} must be numeric, got {shown(value)}") from exc
     if np.isnan(array).any():
-        raise ValueError(f"{name} must not be NaN, got {value!r}")
+        raise ValueError(f"{name} must not be NaN, got {shown(value)}")
     if (array < 0).any():
-        raise ValueError(f"{name} must be >= 0, got minimum {array.min()!r}")
+        raise ValueError(f"{name} must be >= 0, got minimum {shown(array.min())}")
     return array
 
 
