@@ -7,6 +7,10 @@
 #   scripts/slurm_one_node.sh status    # sinfo
 #   scripts/slurm_one_node.sh stop      # scontrol shutdown, munged stopped
 #
+# `stop` ends only the daemons this script started, by the pid files it keeps in its state
+# folder (slurmctld's and slurmd's, as slurm.conf names them, and munged's where `start` started
+# it), each only while that pid is still a process of that name: never a daemon by name.
+#
 # No accounting (no slurmdbd): the profile asks the executor for `squeue` status checks, and
 # MinJobAge keeps finished jobs visible to squeue long enough for Snakemake to see them end.
 # The node offers the CPUs and memory that `slurmd -C` finds (RealMemory above that would
@@ -14,9 +18,9 @@
 # otherwise (the test skips with it). SLURM_ONE_NODE_TIMEOUT bounds apt and start-up (s).
 set -u
 limit="${SLURM_ONE_NODE_TIMEOUT:-600}"
-conf_dir=/etc/slurm
-state_dir=/var/lib/slurm-one-node
-log_dir=/var/log/slurm-one-node
+conf_dir="${SLURM_ONE_NODE_CONF_DIR:-/etc/slurm}"
+state_dir="${SLURM_ONE_NODE_STATE_DIR:-/var/lib/slurm-one-node}"
+log_dir="${SLURM_ONE_NODE_LOG_DIR:-/var/log/slurm-one-node}"
 marker="Written by scripts/slurm_one_node.sh"
 
 fail() {
@@ -56,6 +60,9 @@ start_munge() {
   chmod 0755 /run/munge
   if ! munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
     runuser -u munge -- /usr/sbin/munged || fail "munged did not start"
+    # ours to stop: munged's own pid file, copied where `stop` looks (munged cannot write there)
+    mkdir -p "$state_dir"
+    cp /run/munge/munged.pid "$state_dir/munged.pid" 2>/dev/null
   fi
   munge -n | unmunge >/dev/null 2>&1 || fail "munge does not answer"
 }
@@ -133,16 +140,35 @@ stop() {
     fail "$conf_dir/slurm.conf was not written by this script: leaving that SLURM alone"
   fi
   scontrol shutdown >/dev/null 2>&1
-  local pid
-  for pidfile in "$state_dir/slurmctld.pid" "$state_dir/slurmd.pid" /run/munge/munged.pid; do
-    pid=$(cat "$pidfile" 2>/dev/null) || continue
-    kill "$pid" 2>/dev/null
+  local name
+  for name in slurmctld slurmd munged; do
+    stop_own "$name" "$state_dir/$name.pid"
   done
-  sleep 1
-  pkill -x slurmctld 2>/dev/null
-  pkill -x slurmd 2>/dev/null
-  pkill -x munged 2>/dev/null
   echo "slurm_one_node: stopped"
+}
+
+# Whether process `pid` is running (not a zombie) as `name`.
+running_as() {
+  local state
+  state=$(ps -o stat=,comm= -p "$1" 2>/dev/null) || return 1
+  case "$state" in Z*) return 1 ;; esac
+  [ "${state##* }" = "$2" ]
+}
+
+# End the daemon `name` whose pid `pidfile` holds, if that pid is still a process of that name
+# (a pid file outlives its process, and pids are reused): TERM, then KILL after 10 s.
+stop_own() {
+  local name="$1" pidfile="$2" pid waited=0
+  pid=$(cat "$pidfile" 2>/dev/null) || return 0
+  if running_as "$pid" "$name"; then
+    kill "$pid" 2>/dev/null
+    while running_as "$pid" "$name" && [ "$waited" -lt 10 ]; do
+      sleep 1
+      waited=$((waited + 1))
+    done
+    running_as "$pid" "$name" && kill -9 "$pid" 2>/dev/null
+  fi
+  rm -f "$pidfile"
 }
 
 case "${1:-}" in
