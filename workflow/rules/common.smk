@@ -6,8 +6,12 @@ import json
 from snakemake.utils import validate
 
 from attrition.bend.variants import VARIANTS
+from attrition.sweep.preflight import check_study
 
 validate(config, schema="../../config/schema.yaml")
+# what the config alone says no job can run (solid fraction, time-step guard, CFL, held drag),
+# refused now, naming the key, before any job deletes its output
+check_study(config)
 
 # The model stage's studies: one rule each (model.smk), named as the study, and one figure each.
 MODEL_STUDIES = ["series_benchmark", "pde_verification", "model_limits"]

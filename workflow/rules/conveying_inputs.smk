@@ -1,6 +1,7 @@
 # Named input functions of the conveying stage (functions only; rules in conveying.smk).
-import math
 from pathlib import Path
+
+from attrition.sweep.preflight import velocity_changes
 
 
 def velocity_label(U):
@@ -14,23 +15,10 @@ def study_velocity():
 
 
 def velocity_settings(wildcards, bend=False):
-    """What the {U} wildcard sets in a rule's settings: the superficial gas velocity and, above
-    the study's gas.superficial_velocity, gas steps shortened in proportion (the coupling
-    interval, rounded down, and with ``bend`` the bend's gas_time_step), so that no run's gas
-    Courant number exceeds the study's (at 30 m/s the study's 5e-4 s gas step breaks the CFL
-    limit). At or below the study's velocity nothing else changes: those runs are the study's
-    where they coincide."""
-    U = float(wildcards.U)
-    changes = {"gas.superficial_velocity": U}
-    ratio = float(config["gas"]["superficial_velocity"]) / U
-    if ratio < 1.0:
-        interval = int(config["gas"]["coupling"]["interval"])
-        changes["gas.coupling.interval"] = max(1, math.floor(interval * ratio))
-        if bend:
-            changes["bend.gas_time_step"] = (
-                float(config["bend"]["gas_time_step"]) * ratio
-            )
-    return changes
+    """What the {U} wildcard sets in a rule's settings (attrition.sweep.preflight.
+    velocity_changes: the superficial gas velocity and, above the study's, gas steps shortened
+    in proportion, so that no run's gas Courant number exceeds the study's)."""
+    return velocity_changes(config, float(wildcards.U), bend=bend)
 
 
 def conveying_runs():
