@@ -175,8 +175,8 @@ def test_yaml_records(changes, removed, raw):
     for path in removed:
         try:
             _pop(data, path)
-        except (KeyError, TypeError):
-            pass
+        except (KeyError, TypeError, AttributeError):
+            pass  # a change replaced a parent by a value that holds no keys
     text = yaml.safe_dump(data).encode() if raw is None else raw
     if isinstance(text, str):
         text = text.encode()

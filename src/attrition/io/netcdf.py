@@ -247,10 +247,11 @@ def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
     try:
         with xr.open_dataset(source, engine="netcdf4") as ds:
             loaded = ds.load()
-    except (OSError, ValueError, KeyError, RuntimeError) as exc:
+    except Exception as exc:  # netCDF4 and HDF5 raise OSError, AttributeError... on corrupt files
         reason = (getattr(exc, "strerror", None) or str(exc) or type(exc).__name__).splitlines()[0]
         raise ProvenanceError(
-            f"{source}: cannot be read as a netCDF result (truncated or not netCDF: {reason})"
+            f"{source}: cannot be read as a netCDF result (truncated, damaged or not netCDF: "
+            f"{type(exc).__name__}: {reason})"
         ) from None
     if loaded.attrs.get("complete") != "true":
         raise ProvenanceError(f"{source}: not marked complete; it was not written by attrition")
