@@ -61,8 +61,9 @@ def test_a_coupling_interval_past_the_held_drag_bound_is_refused(config, monkeyp
 
 
 def test_velocity_changes_shorten_the_gas_steps_above_the_studys_velocity(config):
-    assert velocity_changes(config, 20.0) == {"gas.superficial_velocity": 20.0}
-    faster = velocity_changes(config, 30.0, bend=True)
+    study = preflight.study_settings(config)
+    assert velocity_changes(study.gas, 20.0) == {"gas.superficial_velocity": 20.0}
+    faster = velocity_changes(study.gas, 30.0, bend=study.bend)
     assert faster["gas.coupling.interval"] == 33
     assert faster["bend.gas_time_step"] == pytest.approx(2.0e-4 * 20 / 30)
 

@@ -1,6 +1,7 @@
 # Named input functions of the conveying stage (functions only; rules in conveying.smk).
 from pathlib import Path
 
+from attrition.io.settings import BendSettings, GasSettings, section
 from attrition.sweep.preflight import velocity_changes
 
 
@@ -18,7 +19,11 @@ def velocity_settings(wildcards, bend=False):
     """What the {U} wildcard sets in a rule's settings (attrition.sweep.preflight.
     velocity_changes: the superficial gas velocity and, above the study's, gas steps shortened
     in proportion, so that no run's gas Courant number exceeds the study's)."""
-    return velocity_changes(config, float(wildcards.U), bend=bend)
+    gas = section(config, "gas", GasSettings, source="config")
+    bend_settings = (
+        section(config, "bend", BendSettings, source="config") if bend else None
+    )
+    return velocity_changes(gas, float(wildcards.U), bend=bend_settings)
 
 
 def conveying_runs():

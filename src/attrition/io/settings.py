@@ -20,6 +20,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, TypeVar
 
+from attrition.io.errors import InputError, shown
+
 __all__ = [
     "BendFitSettings",
     "BendSettings",
@@ -56,7 +58,7 @@ __all__ = [
 ]
 
 
-class SettingsError(ValueError):
+class SettingsError(InputError):
     """A configuration mapping does not fit the settings it is read into."""
 
 
@@ -399,7 +401,7 @@ def _optional(annotation: Any) -> tuple[Any, bool]:
 
 def _convert(value: Any, annotation: Any, where: str, source: str) -> Any:
     def refuse(expected: str) -> SettingsError:
-        return SettingsError(f"{source}: field '{where}' = {value!r}: expected {expected}")
+        return SettingsError(f"{source}: field '{where}' = {shown(value)}: expected {expected}")
 
     if dataclasses.is_dataclass(annotation):
         if not isinstance(value, Mapping):
@@ -461,14 +463,14 @@ def section(config: Mapping[str, Any], path: str, cls: type[T], *, source: str =
             raise SettingsError(f"{source}: field '{'.'.join(walked)}' is missing")
         node = node[key]
     if not isinstance(node, Mapping):
-        raise SettingsError(f"{source}: field '{path}' = {node!r}: expected a mapping")
+        raise SettingsError(f"{source}: field '{path}' = {shown(node)}: expected a mapping")
     return _build(cls, node, path, source)
 
 
 def study_settings(config: Mapping[str, Any], *, source: str = "<config>") -> StudySettings:
     """The whole configuration (or the sections of it present) as :class:`StudySettings`."""
     if not isinstance(config, Mapping):
-        raise SettingsError(f"{source}: expected a mapping of config sections, got {config!r}")
+        raise SettingsError(f"{source}: expected a mapping of config sections, got {shown(config)}")
     return _build(StudySettings, config, "", source)
 
 

@@ -35,7 +35,7 @@ from attrition.dem.scene import STEP_TRAVEL_LIMIT
 from attrition.gas import init_gas
 from attrition.gas.solver import stability_limits
 from attrition.io.errors import InputError
-from attrition.io.settings import DemSceneSettings, GasSettings, study_settings
+from attrition.io.settings import BendSettings, DemSceneSettings, GasSettings, study_settings
 from attrition.stability.coupling import held_drag_bound, linear_response_time
 
 __all__ = [
@@ -54,27 +54,28 @@ class StudyError(InputError):
     """A configuration no job of the study can run (one line per problem, naming the key)."""
 
 
-def velocity_changes(config: Mapping[str, Any], U: float, *, bend: bool = False) -> dict[str, Any]:
+def velocity_changes(
+    gas: GasSettings, U: float, *, bend: BendSettings | None = None
+) -> dict[str, Any]:
     """What a run at the superficial gas velocity ``U`` (m/s) changes in the settings (dotted
-    keys): the velocity and, above the study's ``gas.superficial_velocity``, gas steps
-    shortened in proportion (the coupling interval, rounded down, and with ``bend`` the bend's
-    ``gas_time_step``), so that no run's gas Courant number exceeds the study's. At or below
-    the study's velocity nothing else changes: those runs are the study's where they coincide.
+    keys), from the study's ``gas`` settings: the velocity and, above the study's
+    ``gas.superficial_velocity``, gas steps shortened in proportion (the coupling interval,
+    rounded down, and with the ``bend`` settings the bend's ``gas_time_step``), so that no run's
+    gas Courant number exceeds the study's. At or below the study's velocity nothing else
+    changes: those runs are the study's where they coincide.
     """
     changes: dict[str, Any] = {"gas.superficial_velocity": float(U)}
-    ratio = float(config["gas"]["superficial_velocity"]) / float(U)
+    ratio = float(gas.superficial_velocity) / float(U)
     if ratio < 1.0:
-        interval = int(config["gas"]["coupling"]["interval"])
-        changes["gas.coupling.interval"] = max(1, math.floor(interval * ratio))
-        if bend:
-            changes["bend.gas_time_step"] = float(config["bend"]["gas_time_step"]) * ratio
+        changes["gas.coupling.interval"] = max(1, math.floor(gas.coupling.interval * ratio))
+        if bend is not None:
+            changes["bend.gas_time_step"] = float(bend.gas_time_step) * ratio
     return changes
 
 
-def _gas_at(config: Mapping[str, Any], gas: GasSettings, U: float) -> GasSettings:
-    changes = velocity_changes(config, U)
-    interval = int(changes.get("gas.coupling.interval", gas.coupling.interval))
-    coupling = dataclasses.replace(gas.coupling, interval=interval)
+def _gas_at(gas: GasSettings, U: float) -> GasSettings:
+    interval = velocity_changes(gas, U).get("gas.coupling.interval", gas.coupling.interval)
+    coupling = dataclasses.replace(gas.coupling, interval=int(interval))
     return dataclasses.replace(gas, superficial_velocity=float(U), coupling=coupling)
 
 
@@ -121,14 +122,14 @@ def study_problems(config: Mapping[str, Any], *, source: str = "config") -> list
     for key, values in velocities.items():
         for i, U in enumerate(values):
             where = key if key == "gas.superficial_velocity" else f"{key}[{i}]"
-            problems += _velocity_problems(config, scene, gas, U, phi, steps, radius, source, where)
+            problems += _velocity_problems(scene, gas, U, phi, steps, radius, source, where)
     return problems
 
 
-def _velocity_problems(config, scene, gas, U, phi, steps, radius, source, where) -> list[str]:
+def _velocity_problems(scene, gas, U, phi, steps, radius, source, where) -> list[str]:
     """The problems at one velocity, the first of each kind only (over the DEM steps)."""
     found: dict[str, str] = {}
-    at_U = _gas_at(config, gas, U)
+    at_U = _gas_at(gas, U)
     tau = linear_response_time(scene, at_U).linear
     for dt, restitution in sorted(steps.items()):
         travel = U / (1.0 - phi) * dt / radius
