@@ -8,6 +8,7 @@ import pytest
 
 from attrition.io.config import ConfigError, default_config_path, load_config
 from attrition.io.csv_table import csv_rows
+from attrition.io.settings import FigureSettings, SettingsError, section
 from attrition.literature.psd import SizeDistributionError, read_size_distributions
 
 TABLE = "time,size,cumulative_undersize\n0,100,0\n0,200,0.4\n0,400,1\n60,100,0.05\n60,200,0.45\n"
@@ -61,3 +62,11 @@ def test_a_config_not_in_utf8_is_one_line(tmp_path):
     config.write_bytes("model: {}\n# réglé\n".encode("latin-1"))
     with pytest.raises(ConfigError, match=r"config\.yaml, line 2: byte 0xe9 is not UTF-8"):
         load_config(config)
+
+
+def test_a_quoted_number_in_the_rules_settings_gets_the_hint_too():
+    """Case 16, for --settings JSON (what the rules pass): the typed settings say it as well."""
+    settings = {"bend": {"figures": {"dpi": "150"}}}
+    with pytest.raises(SettingsError, match=r"field 'bend\.figures\.dpi' = '150': expected int; "
+                       r"'150' is text: write the number without quotes"):  # fmt: skip
+        section(settings, "bend.figures", FigureSettings)

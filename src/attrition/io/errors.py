@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["InputError", "cut", "shown"]
+__all__ = ["InputError", "cut", "number_as_text_hint", "shown"]
 
 
 class InputError(ValueError):
@@ -33,3 +33,18 @@ def shown(value: Any, limit: int = 80) -> str:
 def cut(text: str, limit: int = 80) -> str:
     """``text``, cut to ``limit`` characters (ending ``...``) where longer."""
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def number_as_text_hint(value: Any) -> str:
+    """Where ``value`` is text that reads as a number (``"1.0"`` in quotes, or ``1e-3``, which
+    YAML 1.1 reads as text for want of a dot), the hint how to write it as a number; else ''."""
+    if not isinstance(value, str):
+        return ""
+    try:
+        float(value)
+    except ValueError:
+        return ""
+    return (
+        f"; {value!r} is text: write the number without quotes, with a dot before any "
+        "exponent (1.0e-3, not 1e-3)"
+    )

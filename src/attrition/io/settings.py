@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, TypeVar
 
-from attrition.io.errors import InputError, shown
+from attrition.io.errors import InputError, number_as_text_hint, shown
 
 __all__ = [
     "BendFitSettings",
@@ -419,7 +419,7 @@ def _convert(value: Any, annotation: Any, where: str, source: str) -> Any:
         if annotation is str and not isinstance(value, str):
             raise refuse("a string")
         if annotation is not str and isinstance(value, str):
-            raise refuse(annotation.__name__)
+            raise refuse(annotation.__name__ + number_as_text_hint(value))
         return _SCALARS[annotation](value)
     if typing.get_origin(annotation) is tuple:
         (item, _ellipsis) = typing.get_args(annotation)

@@ -14,7 +14,7 @@ from typing import Any
 import jsonschema
 import yaml
 
-from attrition.io.errors import InputError, cut, shown
+from attrition.io.errors import InputError, cut, number_as_text_hint, shown
 
 __all__ = ["read_yaml", "schema_problems"]
 
@@ -49,19 +49,6 @@ def _path(parts: Any) -> str:
     return ".".join(str(p) for p in parts)
 
 
-def _number_hint(value: Any, rule: str) -> str:
-    if rule != "type" or not isinstance(value, str):
-        return ""
-    try:
-        float(value)
-    except ValueError:
-        return ""
-    return (
-        f"; YAML reads {value!r} as text: write the number without quotes, with a dot "
-        "before any exponent (1.0e-3, not 1e-3)"
-    )
-
-
 def schema_problems(data: Any, schema: dict[str, Any], *, source: str) -> list[str]:
     """Every way ``data`` breaks ``schema``, one line each: ``<source>: field '<key path>' =
     <value, cut>: <rule>``; an unknown key is named as its own path, a missing one too."""
@@ -86,6 +73,6 @@ def schema_problems(data: Any, schema: dict[str, Any], *, source: str) -> list[s
         rule = error.message.replace(repr(error.instance), "the value", 1)
         lines.append(
             f"{source}: field '{field}' = {shown(error.instance)}: {cut(rule, 200)}"
-            + _number_hint(error.instance, str(error.validator))
+            + (number_as_text_hint(error.instance) if error.validator == "type" else "")
         )
     return lines
