@@ -157,7 +157,7 @@ def resumable_checkpoint(
         saved = read_dataset(source)
         held, reached = saved.sizes["time"], float(saved.time.values[-1])
     except (InputError, OSError, AttributeError, IndexError, KeyError) as exc:
-        set_aside(source, f"unreadable: {str(exc).splitlines()[0]}", say)
+        set_aside(source, f"unreadable: {(str(exc) or type(exc).__name__).splitlines()[0]}", say)
         return None
     for key, wanted in identity.items():
         found = saved.attrs.get(key)

@@ -350,7 +350,7 @@ def develop(
         state = coupled_state_from_dataset(saved)
         times = [float(t) for t in saved.time.values]
         rows = [{name: float(saved[name].values[i]) for name in _DIAGNOSTICS} for i in
-                    range(len(times))]  # fmt: skip
+                range(len(times))]  # fmt: skip
         say(f"develop: resuming from {checkpoint} at t = {state.particles.time:.4g} s")
     if state is None:
         state = initial_state(scene, coupled, seed=seed)
