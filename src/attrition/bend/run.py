@@ -84,7 +84,12 @@ from attrition.bend.variants import (
 )
 from attrition.conveying import cfd_dem
 from attrition.conveying.checkpoint import coupled_state_from_dataset
-from attrition.conveying.development import DEVELOPMENT_EQUATIONS, coupled_scene
+from attrition.conveying.development import (
+    DEVELOPMENT_EQUATIONS,
+    coupled_scene,
+    particle_scene,
+    run_time_step,
+)
 from attrition.dem import engine
 from attrition.dem.scene import PAPER_LAW, ContactLaw, rebuild_neighbours
 from attrition.io.checks import positive
@@ -236,11 +241,12 @@ def run_bend(
     ``scene``'s stiffness too: a bend of a soft-spring state with stiff contacts).
 
     The restitution coefficient is the developed run's (its attribute ``restitution``), and so
-    is the DEM time step unless ``time_step`` (s) is given: the bend of the same developed state
-    at another step measures the numerical error of the bend alone. ``variant`` labels the run
-    for the fits (:data:`VARIANTS`; default from the time step). The rest of the scene comes from
-    ``scene`` (``dem.scene``) and ``gas``. Progress lines go to stderr unless ``progress`` is
-    False or a function that takes them.
+    is the DEM time step unless ``time_step`` (s) is given (the bend of the same developed state
+    at another step measures the numerical error of the bend alone) or the springs are not the
+    developed run's (then :func:`attrition.conveying.development.run_time_step` of the bend's).
+    ``variant`` labels the run for the fits (:data:`VARIANTS`; default from the time step). The
+    rest of the scene comes from ``scene`` (``dem.scene``) and ``gas``. Progress lines go to
+    stderr unless ``progress`` is False or a function that takes them.
     """
     restitution = float(developed.attrs["restitution"])
     developed_U = float(developed.attrs.get("superficial_velocity", gas.superficial_velocity))
@@ -249,14 +255,17 @@ def run_bend(
             f"the developed state was run at a superficial gas velocity of {developed_U} m/s, "
             f"the bend's gas settings say {gas.superficial_velocity} m/s"
         )
+    springs = developed_springs(developed)
     if time_step is None:
         time_step = float(developed.attrs["time_step"])
+        probe = particle_scene(scene, restitution=restitution, time_step=time_step, law=law)
+        if not same_springs(probe, springs):  # other springs: the step their guard accepts
+            time_step = run_time_step(scene, restitution, law=law)
     coupled = bend_scene(
         scene, gas, settings, restitution=restitution, time_step=time_step, law=law
     )
     state = coupled_state_from_dataset(developed)
     particles = state.particles
-    springs = developed_springs(developed)
     carried: dict[str, Any] = {}
     if not same_springs(coupled.particles, springs):
         moved = carry_over(particles, springs, coupled.particles)

@@ -26,6 +26,7 @@ from attrition.bend.variants import VARIANTS
 from attrition.cli.common import (
     add_config_source,
     add_fit_options,
+    bounded,
     fit_settings_from_args,
     save_figure,
     section_from_args,
@@ -38,12 +39,13 @@ from attrition.io.settings import BendFitSettings, FigureSettings
 
 
 def _bend(args: argparse.Namespace) -> int:
+    from attrition.bend.developed import read_developed
     from attrition.bend.run import BEND_EQUATIONS, run_bend  # the simulation: this verb only
 
     study = settings_from_args(args)
     settings = study.bend
     law = ContactLaw.from_settings(study.dem)
-    developed = read_dataset(args.developed)
+    developed = read_developed(args.developed, study.dem.scene, study.gas)
     print(
         f"bend: from {args.developed} (e = {developed.attrs['restitution']}, seed "
         f"{developed.attrs.get('seed')}), {settings.duration} s, impacts: {settings.impacts}, "
@@ -190,7 +192,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_config_source(run, "dem.scene, gas and bend")
     run.add_argument(
         "--time-step",
-        type=float,
+        type=bounded(float, "dem.scene.time_step"),
         default=None,
         help="DEM time step of the bend, s (default: the developed run's)",
     )
@@ -224,7 +226,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--literature", type=Path, default=None, help="the literature fits (gwyn-comparison-all)"
     )
     plot.add_argument("--out", type=Path, required=True, help="PNG file to write")
-    plot.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    plot.add_argument(
+        "--dpi",
+        type=bounded(int, "bend.figures.dpi"),
+        default=None,
+        help="resolution (overrides the settings)",
+    )
     add_config_source(plot, "bend.figures")
     plot.set_defaults(handler=_plot_bend)
 
@@ -234,7 +241,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     film.add_argument("input", type=Path, help="a bend file of `attrition bend`")
     film.add_argument("--out", type=Path, required=True, help="GIF file to write")
-    film.add_argument("--dpi", type=int, default=None, help="resolution (overrides the settings)")
+    film.add_argument(
+        "--dpi",
+        type=bounded(int, "bend.figures.dpi"),
+        default=None,
+        help="resolution (overrides the settings)",
+    )
     film.add_argument("--fps", type=int, default=8, help="frames per second")
     add_config_source(film, "bend.figures")
     film.set_defaults(handler=_animate)

@@ -10,11 +10,12 @@ import os
 from pathlib import Path
 from typing import Any
 
-import jsonschema
-import yaml
+from attrition.io.errors import InputError
+from attrition.io.yaml_record import read_yaml, schema_problems
 
 __all__ = [
     "ConfigError",
+    "bound_problem",
     "default_config_path",
     "default_schema_path",
     "load_config",
@@ -22,7 +23,7 @@ __all__ = [
 ]
 
 
-class ConfigError(ValueError):
+class ConfigError(InputError):
     """The configuration does not satisfy its schema."""
 
 
@@ -38,12 +39,9 @@ def default_config_path() -> Path:
 
 def _read_yaml(path: Path) -> Any:
     try:
-        with path.open() as handle:
-            return yaml.safe_load(handle)
+        return read_yaml(path, what="configuration file", error=ConfigError)
     except FileNotFoundError:
         raise ConfigError(f"{path}: file not found") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
 
 
 def validate_config(
@@ -51,14 +49,9 @@ def validate_config(
 ) -> dict[str, Any]:
     """Check ``config`` against the schema; raise :class:`ConfigError` naming field and value."""
     schema = _read_yaml(Path(schema_path) if schema_path else default_schema_path())
-    validator = jsonschema.Draft202012Validator(schema)
-    errors = sorted(validator.iter_errors(config), key=lambda e: list(e.absolute_path))
-    if errors:
-        lines = []
-        for error in errors:
-            field = ".".join(str(p) for p in error.absolute_path) or "(top level)"
-            lines.append(f"{source}: field '{field}' = {error.instance!r}: {error.message}")
-        raise ConfigError("\n".join(lines))
+    problems = schema_problems(config, schema, source=source)
+    if problems:
+        raise ConfigError("\n".join(problems))
     return config
 
 
@@ -68,3 +61,28 @@ def load_config(
     """Read and validate a YAML configuration file."""
     source = Path(path)
     return validate_config(_read_yaml(source), source=str(source), schema_path=schema_path)
+
+
+def bound_problem(
+    value: Any, key: str, *, schema_path: str | os.PathLike[str] | None = None
+) -> str | None:
+    """What is wrong with ``value`` as the config key ``key`` (dotted; ``conveying.seeds[]``
+    for an item of that list) by the schema's rule for that key, or None where nothing is: how
+    a command-line option that stands for a key checks the same bound. A number must also be
+    finite (JSON has no infinity or NaN)."""
+    import math
+
+    import jsonschema
+
+    node = _read_yaml(Path(schema_path) if schema_path else default_schema_path())
+    for part in key.split("."):
+        items = part.endswith("[]")
+        node = node["properties"][part.removesuffix("[]")]
+        if items:
+            node = node["items"]
+    if isinstance(value, float) and not math.isfinite(value):
+        return f"{value!r} is not a finite number"
+    error = jsonschema.exceptions.best_match(
+        jsonschema.Draft202012Validator(node).iter_errors(value)
+    )
+    return None if error is None else f"{error.message} (the bound of {key} in the schema)"
