@@ -63,3 +63,16 @@ def test_a_missing_column_and_a_lone_t_0_are_refused(tmp_path):
         read_size_distributions(_file(tmp_path, ["time,size,fraction", "0,100,0"]))
     with pytest.raises(SizeDistributionError, match="at least one later time"):
         read_size_distributions(_file(tmp_path, GOOD[:4]))
+
+
+def test_a_cumulative_undersize_that_falls_with_size_is_refused(tmp_path):
+    """Issue 24, item 14: 0.3 then 0.2 is refused, naming the file, the line and both values."""
+    lines = ["time,size,cumulative_undersize", "0,100,0", "0,200,0.3", "0,300,0.2", "0,400,1",
+             "60,100,0.05", "60,200,0.45", "60,300,0.5", "60,400,1"]  # fmt: skip
+    path = _file(tmp_path, lines)
+    with pytest.raises(SizeDistributionError) as error:
+        read_size_distributions(path)
+    message = str(error.value)
+    assert f"{path}, line 4:" in message
+    assert "0.2" in message and "0.3" in message and "(line 3)" in message
+    assert "cannot fall with size" in message

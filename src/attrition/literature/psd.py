@@ -28,7 +28,8 @@ strictly below ``d0`` (:mod:`attrition.model.initial_profile`).
 
 Every row is checked: a missing column, a non-number, a negative time, a time that decreases, a
 first time that is not 0, a size that is not > 0, does not increase within its time or exceeds
-``d0``, and a fraction outside [0, 1] each raise :class:`SizeDistributionError` (a ValueError)
+``d0``, a fraction outside [0, 1] and a fraction below that of the smaller size before it (a
+cumulative undersize cannot fall with size) each raise :class:`SizeDistributionError` (a ValueError)
 naming the file, the line and the value. A file with no distribution after t = 0 is refused.
 """
 
@@ -171,13 +172,21 @@ def read_size_distributions(
                 f"cumulative_undersize = {fraction!r} ({fraction_units}) lies outside [0, 1]",
             )
         if blocks and time == blocks[-1][0]:
-            previous_line, previous_size, _ = blocks[-1][1][-1]
+            previous_line, previous_size, previous_fraction = blocks[-1][1][-1]
             if not size > previous_size:
                 raise _error(
                     source,
                     line,
                     f"size = {size!r} {size_units} does not increase within time {time!r} "
                     f"{time_units} (line {previous_line}: {previous_size!r})",
+                )
+            if fraction < previous_fraction:
+                raise _error(
+                    source,
+                    line,
+                    f"cumulative_undersize = {fraction!r} at size {size!r} {size_units} is below "
+                    f"{previous_fraction!r} at the smaller size {previous_size!r} {size_units} "
+                    f"(line {previous_line}): a cumulative undersize cannot fall with size",
                 )
             blocks[-1][1].append((line, size, fraction))
         elif blocks and time < blocks[-1][0]:
