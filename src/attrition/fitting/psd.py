@@ -49,7 +49,7 @@ METHOD: Final = (
     "t > 0 at once; standard error scaled by the reduced chi-square"
 )
 
-WEIGHTINGS: Final = ("none", "relative")
+WEIGHTINGS: Final = ("none", "relative", "sigma")
 
 LN10: Final = math.log(10.0)
 _GRID_PER_DECADE: Final = 4  # log10 D values of the starting grid per decade
@@ -66,6 +66,7 @@ class PsdFit:
 
     converged: bool
     message: str
+    determined: bool
     D: float
     stderr: float
     ci_lower: float
@@ -94,6 +95,39 @@ def _log10_D_range(data: SizeDistributions, low_tau: float, high_tau: float) -> 
     return math.log10(low_tau / later.max()), math.log10(high_tau / later.min())
 
 
+def fit_points(
+    data: SizeDistributions, weighting: str
+) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.float64], int]:
+    """(mask (k, m) of the points fitted, their measured W, the scale each residual is divided
+    by, points left out) under ``weighting``: the points every size-distribution fit (Eq. 1,
+    the population balance) fits, weighted alike, so that their AIC and BIC compare.
+
+    ``none``: every measured point at t > 0, scale 1; ``relative``: those measured > 0, scale
+    W; ``sigma``: scale the standard uncertainty of each W (replicates, ``data.sigma``).
+    """
+    if weighting not in WEIGHTINGS:
+        raise ValueError(f"weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
+    measured = np.isfinite(data.fraction)
+    measured[0] = False
+    n_excluded = 0
+    if weighting == "relative":
+        n_excluded = int(np.count_nonzero(measured & (data.fraction == 0)))
+        measured &= data.fraction > 0
+    if weighting == "sigma":
+        if data.sigma is None:
+            raise ValueError(f"{data.source}: weighting sigma needs replicates; the file has none")
+        measured &= np.isfinite(data.sigma) & (data.sigma > 0)
+    observed = data.fraction[measured]
+    if observed.size < 2:
+        raise ValueError(f"{data.source}: {observed.size} point(s) after t = 0: too few to fit")
+    scale = np.ones_like(observed)
+    if weighting == "relative":
+        scale = observed
+    elif data.sigma is not None and weighting == "sigma":
+        scale = data.sigma[measured]
+    return measured, observed, scale, n_excluded
+
+
 def fit_size_distributions(
     data: SizeDistributions,
     *,
@@ -110,18 +144,7 @@ def fit_size_distributions(
     """
     if not 0 < confidence < 1:
         raise ValueError(f"confidence must lie in (0, 1), got {confidence!r}")
-    if weighting not in WEIGHTINGS:
-        raise ValueError(f"weighting must be one of {', '.join(WEIGHTINGS)}, got {weighting!r}")
-    measured = np.isfinite(data.fraction)
-    measured[0] = False
-    n_excluded = 0
-    if weighting == "relative":
-        n_excluded = int(np.count_nonzero(measured & (data.fraction == 0)))
-        measured &= data.fraction > 0
-    observed = data.fraction[measured]
-    if observed.size < 2:
-        raise ValueError(f"{data.source}: {observed.size} point(s) after t = 0: too few for D")
-    scale = observed if weighting == "relative" else np.ones_like(observed)
+    measured, observed, scale, n_excluded = fit_points(data, weighting)
     low, high = _log10_D_range(data, 1e-7, 1e4)
     low = max(low, math.log10(1e-10 / data.time[1]))  # the series needs D t_min >= 4e-12
 
@@ -150,7 +173,7 @@ def fit_size_distributions(
             "scales the times resolve (the data do not constrain D)"
         )
         return PsdFit(
-            converged=False, message=message, D=math.nan, stderr=math.nan, ci_lower=math.nan,
+            converged=False, message=message, determined=False, D=math.nan, stderr=math.nan, ci_lower=math.nan,
             ci_upper=math.nan, ci_method="none", confidence=confidence, chisqr=math.nan,
             redchi=math.nan, n_points=int(observed.size), n_excluded=n_excluded,
             weighting=weighting, nfev=int(result.nfev),
@@ -167,11 +190,20 @@ def fit_size_distributions(
         bounds=(low, high), best_chisqr=float(result.chisqr),
     )  # fmt: skip
     lower, upper = 10.0**lower, 10.0**upper
+    determined = "reaches bound" not in method
+    message = str(result.message)
+    if not determined:
+        message = (
+            f"D is not determined: its {100 * confidence:g} % interval reaches the bound "
+            f"D = {10.0 ** (low if lower <= 10.0**low * (1 + 1e-9) else high):.3g} 1/s of the "
+            "D t scales the times resolve"
+        )
     fitted = _model(data, D)
     residuals = np.where(measured, data.fraction - fitted, math.nan)  # unweighted, in W
     return PsdFit(
         converged=True,
-        message=str(result.message),
+        message=message,
+        determined=determined,
         D=D,
         stderr=LN10 * D * se,
         ci_lower=lower,

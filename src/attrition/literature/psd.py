@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Final
 
@@ -52,6 +52,7 @@ __all__ = [
     "SIZE_UNITS",
     "SizeDistributionError",
     "SizeDistributions",
+    "in_log_size",
     "read_size_distributions",
 ]
 
@@ -77,6 +78,11 @@ class SizeDistributions:
     line : (k, m) the CSV line of each point; 0 where none.
     d0 : the size at x = 1, m.
     source : the file read.   time_units, size_units, fraction_units : the file's units.
+    sigma : (k, m) standard uncertainty of each W (from replicates), or None where none.
+    scale : ``"linear"``, x = d / d0 (the paper's Eq. 1), or ``"log"``, x = ln(d / d_min) /
+        ln(d0 / d_min) (Eq. 1 in log size: not the paper's model, :func:`in_log_size`).
+    d_min : the size at x = 0 of the log scale, m (NaN on the linear one).
+    notes : how the file was read (the wide layout's form, classes, replicates), for the output.
     """
 
     time: NDArray[np.float64]
@@ -88,11 +94,27 @@ class SizeDistributions:
     time_units: str
     size_units: str
     fraction_units: str
+    sigma: NDArray[np.float64] | None = None
+    scale: str = "linear"
+    d_min: float = math.nan
+    notes: str = ""
 
     @property
     def x(self) -> NDArray[np.float64]:
-        """(m,) dimensionless sizes d / d0."""
-        return self.size / self.d0
+        """(m,) dimensionless sizes on the fit's scale (d / d0 on the linear one)."""
+        return self.x_of_size(self.size)
+
+    def x_of_size(self, size: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Dimensionless x of sizes ``size`` (m) on this scale."""
+        if self.scale == "log":
+            return np.log(size / self.d_min) / math.log(self.d0 / self.d_min)
+        return size / self.d0
+
+    def size_of_x(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Sizes (m) of dimensionless x on this scale."""
+        if self.scale == "log":
+            return self.d_min * (self.d0 / self.d_min) ** x
+        return x * self.d0
 
     def initial(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The t = 0 distribution: (x, W0) at its measured sizes."""
@@ -236,3 +258,24 @@ def read_size_distributions(
         size_units=size_units,
         fraction_units=fraction_units,
     )
+
+
+def in_log_size(data: SizeDistributions, d_min: float | None = None) -> SizeDistributions:
+    """The same distributions on the log-size scale x = ln(d / d_min) / ln(d0 / d_min).
+
+    Eq. 1 on this x is **not the paper's model** (the paper diffuses in d / d0); it is the
+    natural reading of a distribution that spreads over decades of size. ``d_min`` (m, below
+    every size) is the size at x = 0, where Eq. 1 holds W = 0; None takes one class below the
+    smallest size, d_1^2 / d_2 (the smallest size over the ratio of the two smallest). A D on
+    this scale is a diffusivity in ln d divided by ln(d0 / d_min)^2: D_ln = D ln(d0 / d_min)^2
+    (1/s), which near a size d acts as a diffusivity D_ln d^2 in d, i.e. as the linear
+    scale's D (in d / d0) of D_ln (d / d0)^2.
+    """
+    if d_min is None:
+        first, second = data.size[0], data.size[1] if data.size.size > 1 else 2 * data.size[0]
+        d_min = float(first * first / second)
+    if not (math.isfinite(d_min) and 0 < d_min < data.size[0]):
+        raise ValueError(
+            f"d_min must lie in (0, {data.size[0]!r}) m, below every size, got {d_min!r} m"
+        )
+    return replace(data, scale="log", d_min=float(d_min))
