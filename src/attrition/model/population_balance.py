@@ -22,10 +22,11 @@ where ``x_i`` is the **lower edge** of class ``i`` (so ``x_{i-1}`` is its upper 
 to 0 and the total mass is conserved exactly (to round-off in the solution: the tests measure
 below 1e-14).
 
-``A`` is lower triangular and constant, so the solution is exact: ``m(t) = expm(A t) m(0)``
-(:func:`scipy.linalg.expm`, Padé approximation with scaling and squaring, Al-Mohy & Higham 2009),
-which holds also when two classes have the same ``S`` (where an eigen-decomposition of the
-triangular matrix would be defective). On the data's classes (:func:`classes_of_sizes`): the
+``A`` is lower triangular and constant, so the solution is exact: ``m(t) = expm(A t) m(0)``,
+by the eigen-decomposition of ``A`` (its eigenvalues are ``-S_i``) where its eigenvectors are
+well conditioned, else by :func:`scipy.linalg.expm` (Padé approximation with scaling and
+squaring, Al-Mohy & Higham 2009), which holds also when two classes have the same ``S`` (where
+the eigen-decomposition is defective). On the data's classes (:func:`classes_of_sizes`): the
 measured sizes ``s_1 < ... < s_m`` of a cumulative undersize ``W`` bound the classes, and the top
 class holds what lies above ``s_m`` (the mass at ``d_o`` when ``s_m = d_o``); ``W(s_k, t)`` is the
 sum of the classes below ``s_k``.
@@ -56,6 +57,11 @@ __all__ = [
 
 PARAMETERS: Final = ("S1", "alpha", "phi", "gamma", "beta")
 """The parameters: S_1 (1/s), alpha, phi, gamma, beta (dimensionless)."""
+
+EIGEN_CONDITION: Final = 1e4
+"""Largest condition number of the eigenvectors for which :func:`solve` uses them: the
+error of that path is about the condition number times the machine epsilon (measured: 2.7e-14
+in mass at 3.9e3), expm's about 2e-16."""
 
 
 def classes_of_sizes(sizes: ArrayLike) -> NDArray[np.float64]:
@@ -126,9 +132,23 @@ def rate_matrix(
 
 
 def solve(A: NDArray[np.float64], m0: ArrayLike, times: ArrayLike) -> NDArray[np.float64]:
-    """(k, n) class masses m(t) = expm(A t) m0 at each of ``times`` (s, >= 0)."""
+    """(k, n) class masses m(t) = expm(A t) m0 at each of ``times`` (s, >= 0).
+
+    Where the eigenvectors of ``A`` are well conditioned (condition number below
+    :data:`EIGEN_CONDITION`: distinct selection rates) the eigen-decomposition
+    ``A = V diag(lambda) V^-1`` gives every time at once, ``m(t) = V (exp(lambda t) * V^-1 m0)``;
+    elsewhere (rates equal or nearly so, a defective matrix) ``scipy.linalg.expm`` at each time.
+    """
     start = np.asarray(m0, dtype=float)
-    return np.array([expm(A * float(t)) @ start for t in np.asarray(times, dtype=float)])
+    when = np.asarray(times, dtype=float)
+    eigenvalues, vectors = np.linalg.eig(A)
+    if not np.iscomplex(eigenvalues).any():  # a triangular A: its eigenvalues are its diagonal
+        eigenvalues, vectors = eigenvalues.real, vectors.real
+        condition = np.linalg.cond(vectors)
+        if np.isfinite(condition) and condition < EIGEN_CONDITION:
+            c = np.linalg.solve(vectors, start)
+            return (vectors @ (c[:, np.newaxis] * np.exp(np.outer(eigenvalues, when)))).T
+    return np.array([expm(A * float(t)) @ start for t in when])
 
 
 def cumulative_undersize(masses: NDArray[np.float64]) -> NDArray[np.float64]:
