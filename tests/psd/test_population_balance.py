@@ -4,20 +4,15 @@ the curves are the model's own, drawn here)."""
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from psd_data import as_data
 from scipy.linalg import expm
 
 from attrition.fitting.population_balance import fit_population_balance, pbm_model
 from attrition.model import population_balance as pbm
-
-sys.path.insert(0, str(Path(__file__).parent))
-from psd_data import as_data  # noqa: E402
 
 
 def test_three_classes_follow_the_solution_by_hand():

@@ -1,10 +1,15 @@
 """The verb that fits D to measured size distributions over time.
 
 ``attrition fit-psd distributions.csv --out results.nc [--figure fig.png] [--d0 400]
-[--size-units um] [--time-units min] [--fraction-units 1] [--weighting none|relative]``
-    reads a long-form CSV ``time,size,cumulative_undersize`` (:mod:`attrition.literature.psd`),
-    fits D to every size class at every t > 0 at once, Eq. 1 solved exactly from the t = 0
-    distribution (:mod:`attrition.fitting.psd`), prints D and writes the netCDF (and the figure).
+[--size-units um] [--time-units min] [--fraction-units 1] [--weighting none|relative|sigma]
+[--layout long|wide] [--form auto|Q3|q3|q3lg|class] [--classes upper|lower|centre]
+[--start-at-first] [--scale linear|log] [--d-min 1] [--no-population-balance]``
+    reads a long-form CSV ``time,size,cumulative_undersize`` (:mod:`attrition.literature.psd`)
+    or a wide export (:mod:`attrition.literature.psd_wide`), fits D to every size class at
+    every t > 0 at once, Eq. 1 solved exactly from the t = 0 distribution
+    (:mod:`attrition.fitting.psd`), and the population balance to the same points; prints D,
+    each model's lack-of-fit verdict and their AIC comparison
+    (:mod:`attrition.fitting.psd_comparison`), and writes the netCDF (and the figure).
 """
 
 from __future__ import annotations
@@ -23,47 +28,84 @@ EQUATIONS = (
 )
 
 
-def _fit_psd(args: argparse.Namespace) -> int:
-    from attrition.fitting.psd import fit_size_distributions, psd_dataset  # lmfit: here only
-    from attrition.literature.psd import read_size_distributions
+def _read(args: argparse.Namespace):
+    from attrition.literature import psd, psd_wide
 
-    data = read_size_distributions(
-        args.input,
-        time_units=args.time_units,
-        size_units=args.size_units,
-        fraction_units=args.fraction_units,
-        d0=args.d0,
-    )
-    fit = fit_size_distributions(
+    units = {"time_units": args.time_units, "size_units": args.size_units, "d0": args.d0}
+    if args.layout == "wide":
+        data = psd_wide.read_wide_distributions(
+            args.input, form=args.form, classes=args.classes,
+            start_at_first=args.start_at_first, fraction_units=args.fraction_units, **units,
+        )  # fmt: skip
+    else:
+        data = psd.read_size_distributions(args.input, fraction_units=args.fraction_units, **units)
+    if args.scale == "log":
+        d_min = None if args.d_min is None else args.d_min * psd.SIZE_UNITS[args.size_units]
+        data = psd.in_log_size(data, d_min)
+    return data
+
+
+def _fit_psd(args: argparse.Namespace) -> int:
+    from attrition.fitting.psd_comparison import compare_models, comparison_dataset, eq1_name
+
+    data = _read(args)
+    weighting = args.weighting or ("sigma" if data.sigma is not None else "none")
+    comparison = compare_models(
         data,
-        weighting=args.weighting,
+        weighting=weighting,
         confidence=args.confidence,
         profile_threshold=args.profile_threshold,
+        population_balance=not args.no_population_balance,
     )
-    ds = psd_dataset(data, fit)
-    if fit.converged:
+    fit = comparison.eq1
+    ds = comparison_dataset(data, comparison)
+    if data.notes:
+        print(f"{args.input}: {data.notes}")
+    name = eq1_name(data)
+    if fit.converged and fit.determined:
         print(
-            f"{args.input}: D = {fit.D:.6g} ± {fit.stderr:.2g} 1/s, "
+            f"{args.input}: {name}: D = {fit.D:.6g} ± {fit.stderr:.2g} 1/s, "
             f"{100 * fit.confidence:g} % interval [{fit.ci_lower:.6g}, {fit.ci_upper:.6g}] "
             f"({fit.ci_method}); {fit.n_points} points at {data.time.size - 1} times after "
             f"t = 0, d0 = {data.d0:.4g} m, weighting {fit.weighting}, reduced chi-square "
             f"{fit.redchi:.3g}"
         )
+        if data.scale == "log":
+            print(f"  in ln d: D_ln = D ln(d0/d_min)^2 = {float(ds.D_ln):.4g} 1/s "
+                  f"(d_min = {data.d_min:.4g} m)")  # fmt: skip
     else:
-        print(f"{args.input}: {fit.message}")
+        print(f"{args.input}: {name}: {fit.message}")
+    print(f"  {ds.attrs['eq1_verdict']}")
+    pbm = comparison.pbm
+    if pbm is not None:
+        if pbm.converged:
+            values = ", ".join(f"{k} = {v:.4g}" for k, v in pbm.values.items())
+            print(f"  population balance: {values} (S1 in 1/s); reduced chi-square "
+                  f"{pbm.redchi:.3g}")  # fmt: skip
+        print(f"  {ds.attrs['pbm_verdict']}")
+        if ds.attrs.get("comparison"):
+            print(f"  {ds.attrs['comparison']}.")
     write_dataset(
         ds,
         args.out,
-        title="Attrition diffusivity D fitted to measured size distributions (Eq. 1, exact)",
+        title="Attrition diffusivity D fitted to measured size distributions (Eq. 1, exact), "
+        "judged against the population balance",
         config={
             "input": str(args.input),
+            "layout": args.layout,
+            "form": args.form,
+            "classes": args.classes,
+            "start_at_first": args.start_at_first,
+            "scale": args.scale,
+            "d_min": args.d_min,
             "time_units": args.time_units,
             "size_units": args.size_units,
             "fraction_units": args.fraction_units,
             "d0": args.d0,
-            "weighting": args.weighting,
+            "weighting": weighting,
             "confidence": args.confidence,
             "profile_threshold": args.profile_threshold,
+            "population_balance": not args.no_population_balance,
         },
         equations=EQUATIONS,
     )
@@ -101,10 +143,56 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     fit.add_argument(
         "--weighting",
-        choices=["none", "relative"],
-        default="none",
-        help="residuals measured - model (none) or divided by measured (relative: errors "
-        "proportional to W); default none",
+        choices=["none", "relative", "sigma"],
+        default=None,
+        help="residuals measured - model (none), divided by measured (relative: errors "
+        "proportional to W) or by the replicates' spread (sigma); default sigma where the wide "
+        "file has enough replicates, else none",
+    )
+    fit.add_argument(
+        "--layout",
+        choices=["long", "wide"],
+        default="long",
+        help="long: time,size,cumulative_undersize rows; wide: a size column and one column "
+        "per time, as laser-diffraction and sieve exports come (default long)",
+    )
+    fit.add_argument(
+        "--form",
+        choices=["auto", "Q3", "q3", "q3lg", "class"],
+        default="auto",
+        help="wide layout: cumulative undersize (Q3), density per size (q3), per log10 size "
+        "(q3lg) or fraction per class (class); auto tells Q3 and class apart (default auto)",
+    )
+    fit.add_argument(
+        "--classes",
+        choices=["upper", "lower", "centre"],
+        default="upper",
+        help="wide layout: the size column gives each class's upper edge, lower edge or centre "
+        "(default upper)",
+    )
+    fit.add_argument(
+        "--start-at-first",
+        action="store_true",
+        help="the first measured time is the initial distribution; later times count from it",
+    )
+    fit.add_argument(
+        "--scale",
+        choices=["linear", "log"],
+        default="linear",
+        help="x = d / d0 (linear: the paper's Eq. 1) or x = ln(d/d_min) / ln(d0/d_min) (log: "
+        "Eq. 1 in log size, not the paper's model); default linear",
+    )
+    fit.add_argument(
+        "--d-min",
+        type=float,
+        default=None,
+        help="log scale: the size at x = 0, in --size-units (default one class below the "
+        "smallest size)",
+    )
+    fit.add_argument(
+        "--no-population-balance",
+        action="store_true",
+        help="fit Eq. 1 alone, without the population balance to compare it with",
     )
     fit.add_argument("--confidence", type=float, default=0.95, help="confidence level")
     fit.add_argument(

@@ -32,7 +32,7 @@ from attrition.literature.psd import SizeDistributions
 from attrition.model import initial_profile
 from attrition.model import population_balance as pbm
 
-__all__ = ["METHOD", "PbmFit", "information_criteria", "fit_population_balance", "pbm_model"]
+__all__ = ["METHOD", "PbmFit", "fit_population_balance", "information_criteria", "pbm_model"]
 
 METHOD: Final = (
     "linear population balance dm/dt = A m on the data's size classes (Austin's selection "

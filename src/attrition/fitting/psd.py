@@ -173,9 +173,9 @@ def fit_size_distributions(
             "scales the times resolve (the data do not constrain D)"
         )
         return PsdFit(
-            converged=False, message=message, determined=False, D=math.nan, stderr=math.nan, ci_lower=math.nan,
-            ci_upper=math.nan, ci_method="none", confidence=confidence, chisqr=math.nan,
-            redchi=math.nan, n_points=int(observed.size), n_excluded=n_excluded,
+            converged=False, message=message, determined=False, D=math.nan, stderr=math.nan,
+            ci_lower=math.nan, ci_upper=math.nan, ci_method="none", confidence=confidence,
+            chisqr=math.nan, redchi=math.nan, n_points=int(observed.size), n_excluded=n_excluded,
             weighting=weighting, nfev=int(result.nfev),
             seconds=_time.perf_counter() - start, fitted=nan_grid, residual=nan_grid,
         )  # fmt: skip
