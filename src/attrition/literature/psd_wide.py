@@ -196,10 +196,13 @@ def read_wide_distributions(
             falls = np.nonzero(np.diff(W[:, c]) < 0)[0]
             if falls.size:
                 r = int(falls[0]) + 1
-                raise _error(source, int(lines[r]), f"column {c + 2} ({header[c + 1]!r}): Q3 = "
-                             f"{values[r, c]!r} at size {sizes[r]!r} {size_units} is below "
-                             f"{values[r - 1, c]!r} at the smaller size {sizes[r - 1]!r} (line "
-                             f"{lines[r - 1]}): a cumulative undersize cannot fall with size")  # fmt: skip
+                message = (
+                    f"column {c + 2} ({header[c + 1]!r}): Q3 = {values[r, c]!r} at size "
+                    f"{sizes[r]!r} {size_units} is below {values[r - 1, c]!r} at the smaller "
+                    f"size {sizes[r - 1]!r} (line {lines[r - 1]}): a cumulative undersize "
+                    "cannot fall with size"
+                )
+                raise _error(source, int(lines[r]), message)
             if W[-1, c] > 1.0 + 1e-9:
                 raise _error(source, int(lines[-1]), f"column {c + 2}: Q3 = {values[-1, c]!r} "
                              f"exceeds {'100 %' if percent else '1'}")  # fmt: skip
