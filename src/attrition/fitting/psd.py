@@ -193,10 +193,17 @@ def fit_size_distributions(
     determined = "reaches bound" not in method
     message = str(result.message)
     if not determined:
+        at_low = lower <= 10.0**low * (1 + 1e-9)
+        at_high = upper >= 10.0**high * (1 - 1e-9)
+        only = (
+            "" if at_low and at_high
+            else f"; the data say only D > {lower:.3g} 1/s" if at_high
+            else f"; the data say only D < {upper:.3g} 1/s"
+        )  # fmt: skip
         message = (
             f"D is not determined: its {100 * confidence:g} % interval reaches the bound "
-            f"D = {10.0 ** (low if lower <= 10.0**low * (1 + 1e-9) else high):.3g} 1/s of the "
-            "D t scales the times resolve"
+            f"D = {10.0 ** (high if at_high else low):.3g} 1/s of the D t scales the times "
+            f"resolve{only} (best value {D:.3g} 1/s)"
         )
     fitted = _model(data, D)
     residuals = np.where(measured, data.fraction - fitted, math.nan)  # unweighted, in W
