@@ -35,3 +35,29 @@ def test_a_bad_file_stops_the_verb_with_the_line(tmp_path, capsys):
     error = capsys.readouterr().err
     assert "line 4" in error and "2.0" in error
     assert not (tmp_path / "x.nc").exists()
+
+
+def test_a_wide_export_runs_through_the_verb_with_verdicts_and_comparison(tmp_path, capsys):
+    from test_wide_exports import write
+
+    path = write(tmp_path / "synthetic_wide.csv", "q3lg", "centre", replicates=3, noise=0.01)
+    out, figure = tmp_path / "wide.nc", tmp_path / "wide.png"
+    wide = ["fit-psd", str(path), "--layout", "wide", "--form", "q3lg", "--classes", "centre"]
+    code = cli.main([*wide, "--out", str(out), "--figure", str(figure), "--dpi", "60"])
+    assert code == 0
+    printed = capsys.readouterr().out
+    assert "wide layout: form q3lg (--form)" in printed
+    assert "sizes read as class centre edges" in printed
+    assert "replicate spread used as weights" in printed
+    assert "Eq. 1 describes these data: chi-square" in printed  # weighted by the replicates
+    assert "AIC prefers Eq. 1 (AIC Eq. 1" in printed
+    ds = read_dataset(out)
+    assert ds.attrs["eq1_verdict"].startswith("Eq. 1 ")
+    assert ds.attrs["pbm_verdict"].startswith("The population balance ")
+    assert "weighting" in ds.attrs and ds.attrs["weighting"] == "sigma"
+    assert ds.pbm_fitted_W.dims == ("time", "size")
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    code = cli.main([*wide, "--scale", "log", "--out", str(tmp_path / "log.nc"),
+                     "--figure", str(tmp_path / "log.png"), "--dpi", "60"])  # fmt: skip
+    assert code == 0
+    assert "Eq. 1 in log size (not the paper's model)" in capsys.readouterr().out

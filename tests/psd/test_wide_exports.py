@@ -1,7 +1,7 @@
 """Wide exports (a size column, one column per time) in every form and class convention read to
 the same long-form points; the reader survives what real exports hold (a preamble, comments,
 empty trailing columns, repeated time headers, empty classes) and refuses what it cannot read.
-The distributions are synthetic (Eq. 2 from a single-size feed, sampled here)."""
+The distributions are synthetic (Eq. 1 from a feed in the top class, sampled here)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ import pytest
 
 from attrition.literature.psd import SizeDistributionError
 from attrition.literature.psd_wide import read_wide_distributions
-from attrition.model import diffusion
+from attrition.model import initial_profile
 
 RATIO = 10 ** (1 / 8)  # eight classes a decade
 UPPER = 40.0 * RATIO ** np.arange(20)  # um, the classes that hold mass
@@ -21,12 +21,10 @@ D = 3e-4
 
 
 def truth() -> np.ndarray:
-    """(k, 20) W at the upper edges: Eq. 2 in d / d0 from the single size d0 = UPPER[-1]."""
-    W = np.array([diffusion.weight_fraction(UPPER / UPPER[-1], t, D) for t in TIMES])
-    W[0] = 0.0
-    W[0, -1] = 1.0  # the feed is in the top class, (UPPER[-2], UPPER[-1]]
-    W[:, -1] = 1.0
-    return W
+    """(k, 20) W at the upper edges: Eq. 1 in d / d0 from a feed in the top class (d0 =
+    UPPER[-1]), the profile the reader's classes give."""
+    x = UPPER / UPPER[-1]
+    return initial_profile.weight_fraction(x, TIMES, D, x, np.where(x < 1, 0.0, 1.0))
 
 
 def write(path, form, classes, *, times=TIMES, replicates=1, preamble=True, noise=0.0, seed=0):

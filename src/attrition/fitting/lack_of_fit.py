@@ -4,7 +4,9 @@ size-distribution fit (Eq. 1, its log-size variant, the population balance).
 Per time (after t = 0):
 
 * the largest residual (measured - fitted W, signed, the one of largest magnitude);
-* the Wald-Wolfowitz runs test of the residual signs taken in order of size: a model that
+* the Wald-Wolfowitz runs test of the residual signs taken in order of size (of the residuals
+  of the class masses where W was summed from them, as their errors are the independent ones;
+  of W itself otherwise): a model that
   describes the data leaves signs in random order; one that does not leaves long stretches of
   one sign (too few runs). The p value is exact, P(R <= observed) from the distribution of the
   number of runs R given n+ positive and n- negative signs (Wald & Wolfowitz 1940; zeros are
@@ -16,10 +18,14 @@ Overall: the share of the variance of the change since t = 0 that the model expl
 size): 1 for a perfect fit, 0 for a model no better than "nothing changed".
 
 The verdict: the model describes the data unless the runs test rejects at some time at the
-family-wise level :data:`LEVEL` (Bonferroni: each time at LEVEL / number of times tested) or
-the share explained is below :data:`MIN_EXPLAINED`. Note that the runs test assumes errors
+family-wise level :data:`LEVEL` (Bonferroni: each time at LEVEL / number of times tested), the
+share explained is below :data:`MIN_EXPLAINED`, or, where the fit is weighted by the
+measurement's own uncertainties (replicates), the chi-square test of goodness of fit rejects
+at :data:`LEVEL`. Note that the runs test assumes errors
 independent from one size to the next: a cumulative undersize summed from noisy class
-densities has errors correlated along size, and can fail it with the right model.
+densities has errors correlated along size, and would fail it with the right model, hence the
+class-mass residuals for such data. A long-form or Q3 file is taken to hold errors in W
+itself.
 """
 
 from __future__ import annotations
@@ -30,6 +36,7 @@ from typing import Final
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import stats
 from scipy.special import comb
 
 from attrition.literature.records import TIME_UNITS
@@ -100,11 +107,17 @@ def verdict(
     *,
     time_text: str = "s",
     size_text: tuple[str, float] = ("um", 1e-6),
+    class_masses: bool = False,
+    chi_square: tuple[float, int] | None = None,
 ) -> Verdict:
     """The verdict on ``model`` (its name in the sentence) from (k, m) ``measured`` W and its
     ``residual`` (NaN where not fitted, and in the t = 0 row), ``initial`` W0 (m,) at every size
     (``time`` (k,) s, ``size`` (m,) m). ``time_text`` and ``size_text`` (name, metres) are the
-    units the sentence states times and sizes in."""
+    units the sentence states times and sizes in. With ``class_masses`` (W summed from class
+    masses, whose errors are the independent ones) the runs test takes the residuals of the
+    class masses, the differences of the residuals of W along size. ``chi_square`` (the fit's
+    chi-square and its degrees of freedom) where the weights are the measurement's own
+    uncertainties (replicates): the chi-square test of goodness of fit joins the verdict."""
     k = time.size
     largest = np.full(k, math.nan)
     largest_at = np.full(k, math.nan)
@@ -118,8 +131,9 @@ def verdict(
             continue
         j = int(np.nanargmax(np.abs(row)))
         largest[i], largest_at[i] = row[j], size[j]
-        if np.count_nonzero(fitted & (row != 0)) >= MIN_POINTS:
-            runs[i], expected[i], p[i] = runs_test(row[fitted])
+        signs = np.diff(row[fitted], prepend=0.0) if class_masses else row[fitted]
+        if np.count_nonzero(signs != 0) >= MIN_POINTS:
+            runs[i], expected[i], p[i] = runs_test(signs)
     fitted = np.isfinite(residual)
     change = (measured - initial[np.newaxis, :])[fitted]
     total = float(np.sum(change * change))
@@ -128,7 +142,11 @@ def verdict(
     per_time = LEVEL / max(1, int(np.count_nonzero(tested)))
     rejected = tested & (p < per_time)
     poor = not explained >= MIN_EXPLAINED
-    describes = not (rejected.any() or poor)
+    chi_p = math.nan
+    if chi_square is not None and chi_square[1] > 0:
+        chi_p = float(stats.chi2.sf(chi_square[0], chi_square[1]))
+    misfit = chi_p < LEVEL
+    describes = not (rejected.any() or poor or misfit)
     worst = int(np.nanargmax(np.abs(largest))) if np.isfinite(largest).any() else 0
     scale = TIME_UNITS.get(time_text, 1.0)
     size_name, size_scale = size_text
@@ -139,23 +157,33 @@ def verdict(
     share = f"it explains {100 * explained:.1f} % of the variance of the change since t = 0"
     if tested.any():
         smallest = int(np.nanargmin(p))
+        which = "class-mass residual" if class_masses else "residual"
         runs_text = (
-            f"runs test of the residual signs along size at {int(np.count_nonzero(tested))} "
+            f"runs test of the {which} signs along size at {int(np.count_nonzero(tested))} "
             f"times, smallest p = {p[smallest]:.2g} (t = {time[smallest] / scale:.4g} "
             f"{time_text}; level {per_time:.2g} per time)"
         )
     else:
         runs_text = f"no time has the {MIN_POINTS} residuals a runs test needs"
+    if np.isfinite(chi_p) and chi_square is not None:
+        chi_text = (
+            f"chi-square {chi_square[0]:.4g} on {chi_square[1]} degrees of freedom with the "
+            f"replicates' uncertainties (reduced {chi_square[0] / chi_square[1]:.3g}, "
+            f"p = {chi_p:.2g})"
+        )
+        runs_text = f"{chi_text}; {runs_text}"
     if describes:
         sentence = f"{model} describes these data: {runs_text}; {largest_text}; {share}."
     else:
         reasons = []
+        if misfit:
+            reasons.append(f"its residuals exceed the measurement's uncertainty ({chi_text})")
         if rejected.any():
             reasons.append(
                 f"the residuals run in stretches of one sign at {int(np.count_nonzero(rejected))}"
                 f" of {int(np.count_nonzero(tested))} times ({runs_text})"
             )
-        else:
+        elif not misfit:
             reasons.append(runs_text)
         if poor:
             reasons.append(share + f", below {100 * MIN_EXPLAINED:g} %")

@@ -9,7 +9,8 @@ its own sizes, as Eq. 1 starts from it). Five parameters are fitted by lmfit (``
 ``log10_S1`` (S_1 in 1/s), ``alpha`` in [-1, 6], ``phi`` in [0, 1], ``gamma`` in [0.05, 5]
 and ``beta = gamma + delta`` with ``delta`` in [0, 20] (so beta >= gamma: the two terms of
 B cannot swap). The start is the best of a small grid (S_1 over the time scales the data
-resolve, three (gamma, beta) pairs, alpha = 1, phi = 0.5).
+resolve, three (gamma, beta) pairs, alpha = 1, phi = 0.5): leastsq runs from its three best
+points and the run of least chi-square is kept.
 
 AIC and BIC are lmfit's, ``n ln(chi2 / n) + 2 p`` and ``n ln(chi2 / n) + p ln n``, with n the
 points fitted and p the parameters (1 for Eq. 1, 5 here); the model of smaller AIC is
@@ -42,6 +43,7 @@ METHOD: Final = (
 )
 
 _START_PAIRS: Final = ((0.5, 2.0), (1.0, 3.0), (0.3, 6.0))  # (gamma, beta) of the grid
+_STARTS: Final = 3  # leastsq runs, from the best points of the grid
 
 
 @dataclass(frozen=True)
@@ -130,12 +132,18 @@ def fit_population_balance(data: SizeDistributions, *, weighting: str = "none") 
         for gamma, beta in _START_PAIRS
     ]
     costs = [float(np.sum(residual(p) ** 2)) for p in grid]
-    best = grid[int(np.argmin(costs))]
-    minimizer = lmfit.Minimizer(residual, best, scale_covar=True)
-    result = minimizer.minimize(method="leastsq", xtol=1e-10, ftol=1e-10)
+    results = []
+    for index in np.argsort(costs)[:_STARTS]:
+        minimizer = lmfit.Minimizer(residual, grid[int(index)], scale_covar=True)
+        results.append(minimizer.minimize(method="leastsq", xtol=1e-10, ftol=1e-10))
+    finite = [r for r in results if np.isfinite(r.chisqr)]
+    result = min(finite or results, key=lambda r: r.chisqr if np.isfinite(r.chisqr) else math.inf)
     nan_grid = np.full(data.fraction.shape, math.nan)
     values = _values(result.params)
-    converged = bool(result.success) and all(np.isfinite(v) for v in values.values())
+    # leastsq's "tolerance too small" (no further reduction possible) ends at a minimum too
+    converged = (bool(result.success) or result.ier in (6, 7, 8)) and all(
+        np.isfinite(v) for v in values.values()
+    )
     if not converged:
         return PbmFit(
             converged=False, message=f"did not converge: {result.message}",

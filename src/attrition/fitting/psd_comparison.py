@@ -58,7 +58,7 @@ class Comparison:
         if not self.preferred or self.pbm is None:
             return ""
         return (
-            f"AIC prefers the {self.preferred} (AIC Eq. 1 {self.eq1_aic:.1f}, population "
+            f"AIC prefers {'the ' if self.preferred != 'Eq. 1' else ''}{self.preferred} (AIC Eq. 1 {self.eq1_aic:.1f}, population "
             f"balance {self.pbm.aic:.1f}; BIC {self.eq1_bic:.1f} and {self.pbm.bic:.1f})"
         )
 
@@ -68,12 +68,15 @@ def eq1_name(data: SizeDistributions) -> str:
     return "Eq. 1 in log size (not the paper's model)" if data.scale == "log" else "Eq. 1"
 
 
-def _verdict(name: str, data: SizeDistributions, residual: np.ndarray) -> Verdict:
+def _verdict(
+    name: str, data: SizeDistributions, residual: np.ndarray, chi_square: tuple[float, int] | None
+) -> Verdict:
     x0, w0 = data.initial()
     initial = initial_profile.weight_fraction(data.x, np.zeros(1), 0.0, x0, w0)[0]
     return verdict(
         name, data.time, data.size, data.fraction, residual, initial,
         time_text=data.time_units, size_text=(data.size_units, SIZE_UNITS[data.size_units]),
+        class_masses=data.errors_in == "class", chi_square=chi_square,
     )  # fmt: skip
 
 
@@ -89,13 +92,27 @@ def compare_models(
     eq1 = fit_size_distributions(
         data, weighting=weighting, confidence=confidence, profile_threshold=profile_threshold
     )
-    eq1_verdict = _verdict(eq1_name(data), data, eq1.residual) if eq1.converged else None
+    known = weighting == "sigma"  # the weights are the measurement's own uncertainties
+
+    def chi(chisqr: float, n: int, p: int) -> tuple[float, int] | None:
+        return (chisqr, n - p) if known else None
+
+    eq1_verdict = (
+        _verdict(eq1_name(data), data, eq1.residual, chi(eq1.chisqr, eq1.n_points, 1))
+        if eq1.converged
+        else None
+    )
     aic, bic = (
         information_criteria(eq1.chisqr, eq1.n_points, 1) if eq1.converged else (math.nan,) * 2
     )
     pbm = fit_population_balance(data, weighting=weighting) if population_balance else None
     pbm_verdict = (
-        _verdict("The population balance", data, pbm.residual)
+        _verdict(
+            "The population balance",
+            data,
+            pbm.residual,
+            chi(pbm.chisqr, pbm.n_points, len(pbm.values)),
+        )
         if pbm is not None and pbm.converged
         else None
     )

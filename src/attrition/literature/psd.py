@@ -83,6 +83,8 @@ class SizeDistributions:
         ln(d0 / d_min) (Eq. 1 in log size: not the paper's model, :func:`in_log_size`).
     d_min : the size at x = 0 of the log scale, m (NaN on the linear one).
     notes : how the file was read (the wide layout's form, classes, replicates), for the output.
+    errors_in : ``"cumulative"`` (W measured as such: errors independent from size to size) or
+        ``"class"`` (W summed from class masses or densities, whose errors are independent).
     """
 
     time: NDArray[np.float64]
@@ -98,6 +100,7 @@ class SizeDistributions:
     scale: str = "linear"
     d_min: float = math.nan
     notes: str = ""
+    errors_in: str = "cumulative"
 
     @property
     def x(self) -> NDArray[np.float64]:

@@ -30,10 +30,14 @@ tables write them: one size column, then one column per time (``fit-psd --layout
   diffraction export) are dropped and counted; d0 (x = 1) is then the upper edge of the
   coarsest class left (or ``d0``), where W = 1. Empty classes inside the range are kept.
 * **Replicates**: W is their mean; with at least :data:`MIN_REPLICATES` at every time after the
-  first, their standard deviation (per point, floored at a tenth of that time's rms spread so
-  that a point where the replicates agree exactly does not take all the weight) is each
-  point's uncertainty ``sigma``, which ``fit-psd`` then uses as the weights; with fewer, no
-  sigma, and the notes say why.
+  first, the standard error of that mean (their standard deviation over the square root of
+  their number, per point, floored at a tenth of that time's rms so that a point where the
+  replicates agree exactly does not take all the weight) is each point's uncertainty
+  ``sigma``, which ``fit-psd`` then uses as the weights; with fewer, no sigma, and the notes
+  say why.
+* The errors of a density or class form lie in the class masses, independent from class to
+  class; their cumulative sum W has errors correlated along size. ``errors_in`` says so
+  (``"class"``), and the verdict's runs test then takes the residuals of the class masses.
 * **Times**: the first must be 0 (the initial distribution), unless ``start_at_first``: then
   the first measured time is the initial distribution and later times count from it.
 
@@ -236,8 +240,8 @@ def read_wide_distributions(
     counts = [len(g) for g in groups]
     sigma = None
     if len(groups) >= 2 and min(counts[1:]) >= MIN_REPLICATES:
-        spread = np.array([W[:, g].std(axis=1, ddof=1) if len(g) > 1 else np.zeros(len(W))
-                           for g in groups])  # fmt: skip
+        spread = np.array([W[:, g].std(axis=1, ddof=1) / math.sqrt(len(g)) if len(g) > 1
+                           else np.zeros(len(W)) for g in groups])  # fmt: skip
         floor = 0.1 * np.sqrt(np.mean(spread**2, axis=1, keepdims=True))
         sigma = np.sqrt(spread**2 + floor**2)
         weights = f"replicate spread used as weights ({min(counts[1:])}+ at every time)"
@@ -283,6 +287,7 @@ def read_wide_distributions(
         fraction_units=fraction_units,
         sigma=sigma,
         notes=notes,
+        errors_in="cumulative" if form == "Q3" else "class",
     )
 
 
