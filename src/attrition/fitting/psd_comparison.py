@@ -57,8 +57,9 @@ class Comparison:
         """The comparison in one sentence (empty without the population balance)."""
         if not self.preferred or self.pbm is None:
             return ""
+        named = self.preferred if self.preferred == "Eq. 1" else f"the {self.preferred}"
         return (
-            f"AIC prefers {'the ' if self.preferred != 'Eq. 1' else ''}{self.preferred} (AIC Eq. 1 {self.eq1_aic:.1f}, population "
+            f"AIC prefers {named} (AIC Eq. 1 {self.eq1_aic:.1f}, population "
             f"balance {self.pbm.aic:.1f}; BIC {self.eq1_bic:.1f} and {self.pbm.bic:.1f})"
         )
 
