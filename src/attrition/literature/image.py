@@ -57,6 +57,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from attrition.literature.digitise import AxisCalibration
+from attrition.literature.marker_mask import MarkerMask, marker_mask
 from attrition.literature.records import Record
 
 __all__ = [
@@ -158,7 +159,8 @@ class Found:
     """The markers found in one image: pixel positions and data (in the record's axes units).
 
     ``blob`` is the blob each marker came from, ``counts`` the markers of each blob (index =
-    blob), ``single_area`` the area of one marker (pixels); ``specks`` blobs were dropped.
+    blob), ``single_area`` the area of one marker (pixels); ``specks`` blobs were dropped;
+    ``mask`` the marker pixels and ``parts`` how they were found (:class:`MarkerMask`).
     """
 
     x: NDArray[np.float64]
@@ -171,6 +173,7 @@ class Found:
     specks: int
     mask: NDArray[np.bool_]
     image: NDArray[np.uint8]
+    parts: MarkerMask
 
 
 def read_image(path: str | Path, *, record: Path | str = "<record>") -> NDArray[np.uint8]:
@@ -215,22 +218,20 @@ def find_markers(
     NDArray[np.int64],
     float,
     int,
-    NDArray[np.bool_],
+    MarkerMask,
 ]:
-    """(x, y, blob, counts, single_area, specks, mask) of the markers of ``colour`` in ``crop``.
+    """(x, y, blob, counts, single_area, specks, parts) of the markers of ``colour`` in ``crop``.
 
-    Positions are in image pixels; ``mask`` is the image-sized colour mask (False outside the
-    crop box). No blob gives empty arrays and ``single_area`` nan.
+    Positions are in image pixels; ``parts`` is the :class:`MarkerMask` (image-sized masks,
+    False outside the crop box: the colour, what was bridged, filled and taken for a line).
+    No blob gives empty arrays and ``single_area`` nan.
     """
-    x0, y0, x1, y1 = crop
-    mask = np.zeros(rgb.shape[:2], dtype=bool)
-    window = rgb[y0:y1, x0:x1].astype(float)
-    distance = np.sqrt(((window - np.asarray(colour)) ** 2).sum(axis=-1))
-    mask[y0:y1, x0:x1] = distance <= tolerance
+    parts = marker_mask(rgb, crop, colour, tolerance, size)
+    mask = parts.markers
     labels, n = ndimage.label(mask, structure=np.ones((3, 3), dtype=int))
     empty = np.zeros(0)
     if n == 0:
-        return empty, empty, empty.astype(np.int64), empty.astype(np.int64), math.nan, 0, mask
+        return empty, empty, empty.astype(np.int64), empty.astype(np.int64), math.nan, 0, parts
     slices = ndimage.find_objects(labels)
     blobs = []
     for label, box in enumerate(slices, start=1):
@@ -306,7 +307,7 @@ def find_markers(
         counts,
         single_area,
         specks,
-        mask,
+        parts,
     )
 
 
@@ -323,7 +324,7 @@ def digitise_image(spec: ImageSpec) -> Found:
             f"lies outside the image {spec.path.name} ({columns} x {rows} pixels: x in "
             f"[0, {columns}], y in [0, {rows}])",
         )
-    x, y, blob, counts, single_area, specks, mask = find_markers(
+    x, y, blob, counts, single_area, specks, parts = find_markers(
         rgb, spec.crop, spec.colour, spec.tolerance, spec.size
     )
     if x.size == 0:
@@ -350,8 +351,9 @@ def digitise_image(spec: ImageSpec) -> Found:
         counts=counts,
         single_area=single_area,
         specks=specks,
-        mask=mask,
+        mask=parts.markers,
         image=rgb,
+        parts=parts,
     )
 
 
@@ -367,8 +369,10 @@ def write_points(found: Found, path: str | Path, *, note: str = "") -> Path:
 
 
 def diagnostic_figure(found: Found, spec: ImageSpec, *, title: str = "") -> Figure:
-    """The image, its crop box, the colour mask (tinted) and a cross on every marker found;
-    merged blobs are labelled with the number of markers counted in them."""
+    """The image, its crop box, the marker mask (magenta), the pixels of a crossing line taken
+    as marker (cyan), those filled inside hollow markers (orange), those taken for a line of the
+    markers' own colour and left out (green), and a cross on every marker found; merged blobs
+    are labelled with the number of markers counted in them."""
     from matplotlib.patches import Rectangle
 
     rows, columns = found.image.shape[:2]
@@ -378,6 +382,9 @@ def diagnostic_figure(found: Found, spec: ImageSpec, *, title: str = "") -> Figu
     ax.imshow(found.image, interpolation="nearest")
     tint = np.zeros((rows, columns, 4))
     tint[found.mask] = (1.0, 0.0, 1.0, 0.35)
+    tint[found.parts.bridged] = (0.0, 0.8, 1.0, 0.6)  # another colour's line, taken as marker
+    tint[found.parts.filled] = (1.0, 0.6, 0.0, 0.5)  # inside hollow markers
+    tint[found.parts.line] = (0.0, 0.9, 0.0, 0.7)  # the markers' colour, taken for a line
     ax.imshow(tint, interpolation="nearest")
     x0, y0, x1, y1 = spec.crop
     ax.add_patch(
@@ -402,7 +409,11 @@ def diagnostic_figure(found: Found, spec: ImageSpec, *, title: str = "") -> Figu
         (f"{title}: " if title else "")
         + f"{found.x.size} markers of {spec.colour_text} (tolerance {spec.tolerance:g}) in "
         f"{int(np.count_nonzero(found.counts))} blobs, {merged} merged, {found.specks} specks "
-        f"dropped; one marker = {found.single_area:.0f} px",
+        f"dropped; one marker = {found.single_area:.0f} px\nmagenta: markers; cyan: "
+        f"{int(found.parts.bridged.sum())} px of a crossing line taken as marker; orange: "
+        f"{int(found.parts.filled.sum())} px filled inside hollow markers; green: "
+        f"{int(found.parts.line.sum())} px taken for a line of the markers' colour and left out"
+        + (f" (opening radius {found.parts.opening} px)" if found.parts.opening else ""),
         fontsize=9,
     )
     return figure
