@@ -91,9 +91,11 @@ def drawn(spec, t, y, style, marker):
     elif style == "mixed":
         hollow[1::2] = True
     axes = (spec.time, spec.fraction)
-    pixels = [a.p1 + (v - a.v1) / (a.v2 - a.v1) * (a.p2 - a.p1) for a, v in zip(axes, (t, y))]
+    pixels = [
+        a.p1 + (v - a.v1) / (a.v2 - a.v1) * (a.p2 - a.p1) for a, v in zip(axes, (t, y), strict=True)
+    ]
     shifted = [p + STROKE_OFFSET[marker] * hollow for p in pixels]
-    return tuple(np.asarray(a.to_value(p)) for a, p in zip(axes, shifted))
+    return tuple(np.asarray(a.to_value(p)) for a, p in zip(axes, shifted, strict=True))
 
 
 CASES = [

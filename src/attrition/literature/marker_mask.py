@@ -28,8 +28,9 @@ markers are hollow, and with a line of the markers' own colour taken out.
    used only where what it removes holds a strand at least one marker width long that runs
    from a marker: a line. Triangle tips and the corners of small markers, which the opening
    also trims, are left alone otherwise, and so are the blobs the line does not reach (a hollow
-   marker whose ring did not close, which the opening would remove whole). It cannot tell markers from a line at least about ``R`` wide (half the
-   markers' width), nor markers of under about 5 pixels from any line.
+   marker whose ring did not close, which the opening would remove whole). It cannot tell
+   markers from a line at least about ``R`` wide (half the markers' width), nor markers of
+   under about 5 pixels from any line.
 
 Every function is pure (arrays in, arrays out).
 """
@@ -152,7 +153,7 @@ def _without_line(
     depth = ndimage.distance_transform_edt(mask)
     deepest = ndimage.maximum(depth, labels, index=np.arange(1, n + 1))
     radius = 0.5 * float(size) if size is not None else float(np.median(deepest))
-    rho = int(math.floor(radius / 2.0))
+    rho = math.floor(radius / 2.0)
     if rho < 1:
         return mask, nothing, radius, 0
     opened = ndimage.binary_opening(mask, structure=disk(rho), border_value=0)
