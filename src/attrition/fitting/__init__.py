@@ -6,7 +6,10 @@
 the profile-likelihood interval, the sandwich standard error and the outlier test that the fits
 share, :mod:`~attrition.fitting.dataset`
 the one builder of the fit variables (:func:`fit_variables`) and the literature fit file
-(:func:`fits_dataset`).
+(:func:`fits_dataset`). Size distributions: :mod:`~attrition.fitting.psd` (Eq. 1),
+:mod:`~attrition.fitting.population_balance` (the comparison model),
+:mod:`~attrition.fitting.lack_of_fit` (the verdict) and :mod:`~attrition.fitting.psd_comparison`
+(both fits judged and compared, the fit-psd file).
 
 The names are imported with the package; the rest on first use (``fitting.fit_curve``), since
 lmfit takes most of a second to import and a verb that only offers the models as choices (the

@@ -18,15 +18,21 @@ the top, pixel ``(0, 0)`` at the top left, its centre at ``(0, 0)``. :func:`digi
 
 1. reads the image (``matplotlib.image.imread``; PNG natively, JPEG through Pillow, which
    matplotlib depends on) and composites any transparency over white;
-2. keeps the pixels within ``tolerance`` of ``colour`` inside the crop box (the mask), and labels
-   its 8-connected blobs (``scipy.ndimage.label``);
+2. keeps the pixels within ``tolerance`` of ``colour`` inside the crop box (the mask; a chromatic
+   colour's pixels must keep some of its chroma, so that a black or grey line's anti-aliased
+   edge does not count), closes the gaps a line of another colour cuts through a marker, fills
+   hollow markers, and takes out a line of the markers' own colour where there is one
+   (:mod:`attrition.literature.marker_mask`), then labels the 8-connected blobs
+   (``scipy.ndimage.label``);
 3. estimates the area of one marker, ``A1``: the median area of the blobs as wide as ``size``
    (within 25 %) when it is given, else the median area of all blobs (most markers of a curve
    stand apart); blobs under ``A1 / 4`` are specks (anti-aliasing, JPEG ringing) and dropped;
 4. counts ``k = round(area / A1)`` markers in each blob (at least one; a blob of one marker's
    area but more than 1.5 marker widths long counts as two: overlapping markers);
 5. places a lone marker at the centre of its bounding box (for every matplotlib marker, the
-   point it marks; the area centroid of a triangle is not), and ``k`` merged markers equally
+   point it marks; the area centroid of a triangle is not; where a line of another colour
+   crosses it, the box leaves out rows and columns of under :data:`FRINGE` of its widest, the
+   fringe the line leaves at its edge), and ``k`` merged markers equally
    spaced along the blob's principal axis, the first and last as far inside its ends as one
    lone marker reaches from its centre along that axis (the median over the lone markers), and
    across the axis where the same reach puts them;
@@ -38,9 +44,13 @@ units, which :func:`attrition.literature.digitise.read_points` then checks like 
 :func:`diagnostic_figure` draws what was found over the image. A bad record or image raises
 :class:`ImageError` naming the record, the field and the value.
 
-Not handled: markers cut by an axis line or a curve of another colour drawn over them (they
-fall apart into pieces), markers of several series in one colour, and a fitted line in the
-markers' own colour (it joins them into one blob): crop, or choose the colour, to avoid them.
+Handled (tests render each style, PNG and JPEG): markers with a curve of another colour drawn
+through them (the fitted curve in black), hollow markers, filled and hollow mixed, and a fitted
+line in the markers' own colour (told apart by width: a line under about half the markers'
+width). Not handled: a line of the markers' colour as wide as half a marker or more, markers
+under about 5 pixels, grey or black markers crossed by a grey or black line (no chroma to tell
+them apart), and markers of several series in one colour: crop, or choose the colour, to avoid
+them.
 """
 
 from __future__ import annotations
@@ -76,6 +86,9 @@ SPECK: Final = 0.25
 
 ELONGATED: Final = 1.5
 """A one-marker-area blob longer than this many marker widths counts as two markers."""
+
+FRINGE: Final = 0.3
+"""Rows or columns of a crossed marker with under this share of its widest are fringe."""
 
 
 class ImageError(ValueError):
@@ -205,6 +218,25 @@ def _extent(coords: NDArray[np.float64], direction: NDArray[np.float64]) -> floa
     return float(projection.max() - projection.min())
 
 
+def _extent_box(
+    coords: NDArray[np.float64], bridged: NDArray[np.bool_]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(low, high) corners of a lone marker's box. Where a line of another colour crosses it
+    (some of its pixels were bridged), the rows and columns holding under :data:`FRINGE` of its
+    widest row or column are left out: the fringe the line leaves at its edge (a JPEG's ringing
+    beside a black line), which would move the box's centre. (The tips of a crossed diamond
+    go too, both alike: measured, D moves by up to 0.67 % on the test figures.)"""
+    cols, rows = coords[:, 0].astype(int), coords[:, 1].astype(int)
+    if not bridged[rows, cols].any():
+        return coords.min(axis=0), coords.max(axis=0)
+    low, high = np.empty(2), np.empty(2)
+    for axis, index in enumerate((cols, rows)):
+        values, counts = np.unique(index, return_counts=True)
+        kept = values[counts >= FRINGE * counts.max()]
+        low[axis], high[axis] = kept.min(), kept.max()
+    return low, high
+
+
 def find_markers(
     rgb: NDArray[np.uint8],
     crop: tuple[int, int, int, int],
@@ -283,7 +315,7 @@ def find_markers(
                 k = 2
                 counts[index] = 2
         if k == 1:
-            lo, hi = coords.min(axis=0), coords.max(axis=0)
+            lo, hi = _extent_box(coords, parts.bridged)
             xs.append(0.5 * (lo[0] + hi[0]))
             ys.append(0.5 * (lo[1] + hi[1]))
             owner.append(index)

@@ -4,6 +4,8 @@
 the Gwyn and first-order comparison models), :mod:`.kernels` (the Numba series behind it),
 :mod:`.pde` (a finite-difference solver of Eq. 1 that verifies Eqs. 2-3),
 :mod:`.initial_profile` (Eq. 1 solved exactly from a measured initial distribution),
+:mod:`.population_balance` (the linear breakage population balance Eq. 1 is judged against;
+not the paper's model),
 :mod:`.reference` (40-digit mpmath values of Eq. 3), :mod:`.studies` (the stage's benchmark and
 verification datasets).
 """
