@@ -94,6 +94,7 @@ def pbm_model(data: SizeDistributions, values: dict[str, float]) -> NDArray[np.f
     masses = pbm.solve(A, pbm.masses_of_cumulative(start), data.time)
     out = np.ones((data.time.size, data.size.size))
     out[:, below] = pbm.cumulative_undersize(masses)
+    out[data.time == 0, :] = np.where(below, np.interp(data.x, x_nodes, w_nodes), 1.0)
     return out
 
 
