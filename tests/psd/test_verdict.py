@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 from psd_data import as_data
 
+from attrition.figures.psd import psd_figure
 from attrition.fitting.lack_of_fit import runs_test
 from attrition.fitting.population_balance import pbm_model
 from attrition.fitting.psd import fit_size_distributions
@@ -95,6 +96,10 @@ def test_a_fit_whose_interval_reaches_the_bound_says_D_is_not_determined():
     assert fit.converged and not fit.determined
     assert fit.message.startswith("D is not determined: its 95 % interval reaches the bound")
     assert "the data say only D >" in fit.message
+    data = as_data(x, measured, t)
+    ds = comparison_dataset(data, compare_models(data, population_balance=False))
+    assert ds.attrs["D_determined"] == 0
+    assert "D is not determined" in psd_figure(ds).axes[0].get_title()
 
 
 def test_the_log_size_variant_is_labelled_and_relates_its_D():

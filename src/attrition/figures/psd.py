@@ -74,6 +74,8 @@ def psd_figure(fit: xr.Dataset) -> Figure:
         if np.isfinite(D)
         else f"fit failed: {fit.attrs.get('message')}"
     )
+    if np.isfinite(D) and not int(fit.attrs.get("D_determined", 1)):
+        title = textwrap.fill(str(fit.attrs.get("message")), 90)
     name = fit.attrs.get("eq1_name", "Eq. 1")
     lines_text = f"{name} from t = 0 (lines)" + (
         ", population balance (dashed)" if pbm is not None else ""
