@@ -61,3 +61,26 @@ def test_a_wide_export_runs_through_the_verb_with_verdicts_and_comparison(tmp_pa
                      "--figure", str(tmp_path / "log.png"), "--dpi", "60"])  # fmt: skip
     assert code == 0
     assert "Eq. 1 in log size (not the paper's model)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("source", "verdict", "preferred"),
+    [
+        ("eq2_data", "Eq. 1 describes these data: ", "AIC prefers Eq. 1 (AIC"),
+        ("pbm_data", "Eq. 1 does not describe these data: ", "AIC prefers the population balance"),
+    ],
+)
+def test_the_verb_says_whether_eq_1_describes_the_data(tmp_path, capsys, source, verdict,
+                                                       preferred):  # fmt: skip
+    """Synthetic data drawn from Eq. 2 and from the population balance, as a long-form CSV."""
+    import test_verdict
+
+    data = getattr(test_verdict, source)()
+    path = write_csv(tmp_path / f"synthetic_{source}.csv", data.x, data.fraction, data.time)
+    out = tmp_path / "fit.nc"
+    assert cli.main(["fit-psd", str(path), "--out", str(out)]) == 0
+    printed = capsys.readouterr().out
+    assert verdict in printed and preferred in printed
+    ds = read_dataset(out)
+    assert ds.attrs["eq1_verdict"].startswith(verdict)
+    assert ds.attrs["comparison"].startswith(preferred)

@@ -21,7 +21,7 @@ from attrition.model import diffusion
 
 X = np.append(np.geomspace(0.05, 0.95, 30), 1.0)
 TIMES = np.array([0.0, 30.0, 60.0, 120.0, 240.0, 480.0, 960.0])
-NOISE = 0.005
+NOISE = 0.05  # relative, of each class mass
 
 
 @pytest.mark.parametrize(("n1", "n2"), [(4, 5), (6, 3), (5, 5)])
@@ -39,9 +39,16 @@ def test_the_runs_p_value_is_exact(n1, n2):
 
 
 def noisy(W, seed):
-    out = W + NOISE * np.random.default_rng(seed).standard_normal(W.shape)
-    out[0], out[:, -1] = W[0], 1.0
-    return np.clip(out, 0.0, 1.0)
+    """W with its class masses (the differences along size) measured with NOISE relative
+    error, as sieve weights or an instrument's densities are: monotonic, 1 at d0, and errors
+    correlated along size in W, independent in the class masses."""
+    masses = np.diff(W, axis=1, prepend=0.0)
+    rng = np.random.default_rng(seed)
+    masses = np.clip(masses * (1.0 + NOISE * rng.standard_normal(W.shape)), 0.0, None)
+    out = np.cumsum(masses, axis=1)
+    out[1:] /= out[1:, -1:]
+    out[0] = W[0]
+    return out
 
 
 def eq2_data(seed=1):

@@ -3,7 +3,8 @@
 ``attrition fit-psd distributions.csv --out results.nc [--figure fig.png] [--d0 400]
 [--size-units um] [--time-units min] [--fraction-units 1] [--weighting none|relative|sigma]
 [--layout long|wide] [--form auto|Q3|q3|q3lg|class] [--classes upper|lower|centre]
-[--start-at-first] [--scale linear|log] [--d-min 1] [--no-population-balance]``
+[--start-at-first] [--scale linear|log] [--d-min 1] [--errors-in class|cumulative]
+[--no-population-balance]``
     reads a long-form CSV ``time,size,cumulative_undersize`` (:mod:`attrition.literature.psd`)
     or a wide export (:mod:`attrition.literature.psd_wide`), fits D to every size class at
     every t > 0 at once, Eq. 1 solved exactly from the t = 0 distribution
@@ -15,6 +16,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -39,6 +41,7 @@ def _read(args: argparse.Namespace):
         )  # fmt: skip
     else:
         data = psd.read_size_distributions(args.input, fraction_units=args.fraction_units, **units)
+    data = dataclasses.replace(data, errors_in=args.errors_in)
     if args.scale == "log":
         d_min = None if args.d_min is None else args.d_min * psd.SIZE_UNITS[args.size_units]
         data = psd.in_log_size(data, d_min)
@@ -97,6 +100,7 @@ def _fit_psd(args: argparse.Namespace) -> int:
             "classes": args.classes,
             "start_at_first": args.start_at_first,
             "scale": args.scale,
+            "errors_in": args.errors_in,
             "d_min": args.d_min,
             "time_units": args.time_units,
             "size_units": args.size_units,
@@ -188,6 +192,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=None,
         help="log scale: the size at x = 0, in --size-units (default one class below the "
         "smallest size)",
+    )
+    fit.add_argument(
+        "--errors-in",
+        choices=["class", "cumulative"],
+        default="class",
+        help="where the measurement's independent errors lie, for the runs test of the verdict: "
+        "the class masses, which W sums (class: sieve weights, instrument densities; the "
+        "default), or W itself (cumulative: a digitised cumulative curve)",
     )
     fit.add_argument(
         "--no-population-balance",

@@ -22,10 +22,12 @@ family-wise level :data:`LEVEL` (Bonferroni: each time at LEVEL / number of time
 share explained is below :data:`MIN_EXPLAINED`, or, where the fit is weighted by the
 measurement's own uncertainties (replicates), the chi-square test of goodness of fit rejects
 at :data:`LEVEL`. Note that the runs test assumes errors
-independent from one size to the next: a cumulative undersize summed from noisy class
-densities has errors correlated along size, and would fail it with the right model, hence the
-class-mass residuals for such data. A long-form or Q3 file is taken to hold errors in W
-itself.
+independent from one size to the next: a cumulative undersize summed from noisy class masses
+(sieve weights, an instrument's densities) has errors correlated along size, and would fail it
+with the right model, hence the class-mass residuals by default
+(:attr:`attrition.literature.psd.SizeDistributions.errors_in`). Where the errors are in W itself
+(a digitised cumulative curve), the class-mass residuals alternate in sign more than random
+ones: the test of too few runs then loses power but keeps its level.
 """
 
 from __future__ import annotations

@@ -83,8 +83,10 @@ class SizeDistributions:
         ln(d0 / d_min) (Eq. 1 in log size: not the paper's model, :func:`in_log_size`).
     d_min : the size at x = 0 of the log scale, m (NaN on the linear one).
     notes : how the file was read (the wide layout's form, classes, replicates), for the output.
-    errors_in : ``"cumulative"`` (W measured as such: errors independent from size to size) or
-        ``"class"`` (W summed from class masses or densities, whose errors are independent).
+    errors_in : where the measurement's independent errors lie: ``"class"`` (the default: W is
+        the sum of class masses, sieve weights or an instrument's densities, whose errors are
+        independent from class to class) or ``"cumulative"`` (errors independent in W itself,
+        as in a digitised cumulative curve). The verdict's runs test takes its residuals there.
     """
 
     time: NDArray[np.float64]
@@ -100,7 +102,7 @@ class SizeDistributions:
     scale: str = "linear"
     d_min: float = math.nan
     notes: str = ""
-    errors_in: str = "cumulative"
+    errors_in: str = "class"
 
     @property
     def x(self) -> NDArray[np.float64]:

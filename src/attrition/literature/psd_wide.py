@@ -35,9 +35,9 @@ tables write them: one size column, then one column per time (``fit-psd --layout
   replicates agree exactly does not take all the weight) is each point's uncertainty
   ``sigma``, which ``fit-psd`` then uses as the weights; with fewer, no sigma, and the notes
   say why.
-* The errors of a density or class form lie in the class masses, independent from class to
-  class; their cumulative sum W has errors correlated along size. ``errors_in`` says so
-  (``"class"``), and the verdict's runs test then takes the residuals of the class masses.
+* The errors of an instrument's export lie in the class masses (a Q3 column is their sum),
+  independent from class to class; W has errors correlated along size. ``errors_in`` is left
+  at ``"class"``, and the verdict's runs test takes the residuals of the class masses.
 * **Times**: the first must be 0 (the initial distribution), unless ``start_at_first``: then
   the first measured time is the initial distribution and later times count from it.
 
@@ -287,7 +287,6 @@ def read_wide_distributions(
         fraction_units=fraction_units,
         sigma=sigma,
         notes=notes,
-        errors_in="cumulative" if form == "Q3" else "class",
     )
 
 
