@@ -111,3 +111,13 @@ def test_a_falling_cumulative_and_a_bad_cell_are_refused_with_the_line(tmp_path)
     path.write_text("\n".join(lines) + "\n")
     with pytest.raises(SizeDistributionError, match=rf"line {row}: column 4 .* is not a number"):
         read_wide_distributions(path)
+
+
+def test_a_sieve_table_coarsest_first_reads_the_same(tmp_path):
+    path = write(tmp_path / "sieve.csv", "class", "upper", preamble=False)
+    lines = path.read_text().splitlines()
+    header_at = next(i for i, line in enumerate(lines) if line.startswith("Size"))
+    path.write_text("\n".join([*lines[: header_at + 1], *lines[:header_at:-1]]) + "\n")
+    data = read_wide_distributions(path)
+    np.testing.assert_allclose(data.size, UPPER * 1e-6, rtol=1e-12)
+    np.testing.assert_allclose(data.fraction, truth(), atol=1e-12)
