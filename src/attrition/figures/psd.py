@@ -11,6 +11,7 @@ import textwrap
 import numpy as np
 import xarray as xr
 from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 from attrition.model import initial_profile
 
@@ -106,4 +107,6 @@ def psd_figure(fit: xr.Dataset) -> Figure:
         rx.legend(fontsize=7.5)
     for panel in (ax, rx):
         panel.title.set_fontsize(9)
+        if logarithmic:  # under two decades the minor labels run into each other
+            panel.xaxis.set_minor_formatter(NullFormatter())
     return fig
