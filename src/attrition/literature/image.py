@@ -18,15 +18,21 @@ the top, pixel ``(0, 0)`` at the top left, its centre at ``(0, 0)``. :func:`digi
 
 1. reads the image (``matplotlib.image.imread``; PNG natively, JPEG through Pillow, which
    matplotlib depends on) and composites any transparency over white;
-2. keeps the pixels within ``tolerance`` of ``colour`` inside the crop box (the mask), and labels
-   its 8-connected blobs (``scipy.ndimage.label``);
+2. keeps the pixels within ``tolerance`` of ``colour`` inside the crop box (the mask; a chromatic
+   colour's pixels must keep some of its chroma, so that a black or grey line's anti-aliased
+   edge does not count), closes the gaps a line of another colour cuts through a marker, fills
+   hollow markers, and takes out a line of the markers' own colour where there is one
+   (:mod:`attrition.literature.marker_mask`), then labels the 8-connected blobs
+   (``scipy.ndimage.label``);
 3. estimates the area of one marker, ``A1``: the median area of the blobs as wide as ``size``
    (within 25 %) when it is given, else the median area of all blobs (most markers of a curve
    stand apart); blobs under ``A1 / 4`` are specks (anti-aliasing, JPEG ringing) and dropped;
 4. counts ``k = round(area / A1)`` markers in each blob (at least one; a blob of one marker's
    area but more than 1.5 marker widths long counts as two: overlapping markers);
 5. places a lone marker at the centre of its bounding box (for every matplotlib marker, the
-   point it marks; the area centroid of a triangle is not), and ``k`` merged markers equally
+   point it marks; the area centroid of a triangle is not; where a line of another colour
+   crosses it, the box leaves out rows and columns of under :data:`FRINGE` of its widest, the
+   fringe the line leaves at its edge), and ``k`` merged markers equally
    spaced along the blob's principal axis, the first and last as far inside its ends as one
    lone marker reaches from its centre along that axis (the median over the lone markers), and
    across the axis where the same reach puts them;
@@ -38,9 +44,13 @@ units, which :func:`attrition.literature.digitise.read_points` then checks like 
 :func:`diagnostic_figure` draws what was found over the image. A bad record or image raises
 :class:`ImageError` naming the record, the field and the value.
 
-Not handled: markers cut by an axis line or a curve of another colour drawn over them (they
-fall apart into pieces), markers of several series in one colour, and a fitted line in the
-markers' own colour (it joins them into one blob): crop, or choose the colour, to avoid them.
+Handled (tests render each style, PNG and JPEG): markers with a curve of another colour drawn
+through them (the fitted curve in black), hollow markers, filled and hollow mixed, and a fitted
+line in the markers' own colour (told apart by width: a line under about half the markers'
+width). Not handled: a line of the markers' colour as wide as half a marker or more, markers
+under about 5 pixels, grey or black markers crossed by a grey or black line (no chroma to tell
+them apart), and markers of several series in one colour: crop, or choose the colour, to avoid
+them.
 """
 
 from __future__ import annotations
@@ -57,6 +67,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from attrition.literature.digitise import AxisCalibration
+from attrition.literature.marker_mask import MarkerMask, marker_mask
 from attrition.literature.records import Record
 
 __all__ = [
@@ -75,6 +86,9 @@ SPECK: Final = 0.25
 
 ELONGATED: Final = 1.5
 """A one-marker-area blob longer than this many marker widths counts as two markers."""
+
+FRINGE: Final = 0.3
+"""Rows or columns of a crossed marker with under this share of its widest are fringe."""
 
 
 class ImageError(ValueError):
@@ -158,7 +172,8 @@ class Found:
     """The markers found in one image: pixel positions and data (in the record's axes units).
 
     ``blob`` is the blob each marker came from, ``counts`` the markers of each blob (index =
-    blob), ``single_area`` the area of one marker (pixels); ``specks`` blobs were dropped.
+    blob), ``single_area`` the area of one marker (pixels); ``specks`` blobs were dropped;
+    ``mask`` the marker pixels and ``parts`` how they were found (:class:`MarkerMask`).
     """
 
     x: NDArray[np.float64]
@@ -171,6 +186,7 @@ class Found:
     specks: int
     mask: NDArray[np.bool_]
     image: NDArray[np.uint8]
+    parts: MarkerMask
 
 
 def read_image(path: str | Path, *, record: Path | str = "<record>") -> NDArray[np.uint8]:
@@ -202,6 +218,25 @@ def _extent(coords: NDArray[np.float64], direction: NDArray[np.float64]) -> floa
     return float(projection.max() - projection.min())
 
 
+def _extent_box(
+    coords: NDArray[np.float64], bridged: NDArray[np.bool_]
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """(low, high) corners of a lone marker's box. Where a line of another colour crosses it
+    (some of its pixels were bridged), the rows and columns holding under :data:`FRINGE` of its
+    widest row or column are left out: the fringe the line leaves at its edge (a JPEG's ringing
+    beside a black line), which would move the box's centre. (The tips of a crossed diamond
+    go too, both alike: measured, D moves by up to 0.67 % on the test figures.)"""
+    cols, rows = coords[:, 0].astype(int), coords[:, 1].astype(int)
+    if not bridged[rows, cols].any():
+        return coords.min(axis=0), coords.max(axis=0)
+    low, high = np.empty(2), np.empty(2)
+    for axis, index in enumerate((cols, rows)):
+        values, counts = np.unique(index, return_counts=True)
+        kept = values[counts >= FRINGE * counts.max()]
+        low[axis], high[axis] = kept.min(), kept.max()
+    return low, high
+
+
 def find_markers(
     rgb: NDArray[np.uint8],
     crop: tuple[int, int, int, int],
@@ -215,22 +250,20 @@ def find_markers(
     NDArray[np.int64],
     float,
     int,
-    NDArray[np.bool_],
+    MarkerMask,
 ]:
-    """(x, y, blob, counts, single_area, specks, mask) of the markers of ``colour`` in ``crop``.
+    """(x, y, blob, counts, single_area, specks, parts) of the markers of ``colour`` in ``crop``.
 
-    Positions are in image pixels; ``mask`` is the image-sized colour mask (False outside the
-    crop box). No blob gives empty arrays and ``single_area`` nan.
+    Positions are in image pixels; ``parts`` is the :class:`MarkerMask` (image-sized masks,
+    False outside the crop box: the colour, what was bridged, filled and taken for a line).
+    No blob gives empty arrays and ``single_area`` nan.
     """
-    x0, y0, x1, y1 = crop
-    mask = np.zeros(rgb.shape[:2], dtype=bool)
-    window = rgb[y0:y1, x0:x1].astype(float)
-    distance = np.sqrt(((window - np.asarray(colour)) ** 2).sum(axis=-1))
-    mask[y0:y1, x0:x1] = distance <= tolerance
+    parts = marker_mask(rgb, crop, colour, tolerance, size)
+    mask = parts.markers
     labels, n = ndimage.label(mask, structure=np.ones((3, 3), dtype=int))
     empty = np.zeros(0)
     if n == 0:
-        return empty, empty, empty.astype(np.int64), empty.astype(np.int64), math.nan, 0, mask
+        return empty, empty, empty.astype(np.int64), empty.astype(np.int64), math.nan, 0, parts
     slices = ndimage.find_objects(labels)
     blobs = []
     for label, box in enumerate(slices, start=1):
@@ -282,7 +315,7 @@ def find_markers(
                 k = 2
                 counts[index] = 2
         if k == 1:
-            lo, hi = coords.min(axis=0), coords.max(axis=0)
+            lo, hi = _extent_box(coords, parts.bridged)
             xs.append(0.5 * (lo[0] + hi[0]))
             ys.append(0.5 * (lo[1] + hi[1]))
             owner.append(index)
@@ -306,7 +339,7 @@ def find_markers(
         counts,
         single_area,
         specks,
-        mask,
+        parts,
     )
 
 
@@ -323,7 +356,7 @@ def digitise_image(spec: ImageSpec) -> Found:
             f"lies outside the image {spec.path.name} ({columns} x {rows} pixels: x in "
             f"[0, {columns}], y in [0, {rows}])",
         )
-    x, y, blob, counts, single_area, specks, mask = find_markers(
+    x, y, blob, counts, single_area, specks, parts = find_markers(
         rgb, spec.crop, spec.colour, spec.tolerance, spec.size
     )
     if x.size == 0:
@@ -350,8 +383,9 @@ def digitise_image(spec: ImageSpec) -> Found:
         counts=counts,
         single_area=single_area,
         specks=specks,
-        mask=mask,
+        mask=parts.markers,
         image=rgb,
+        parts=parts,
     )
 
 
@@ -367,8 +401,10 @@ def write_points(found: Found, path: str | Path, *, note: str = "") -> Path:
 
 
 def diagnostic_figure(found: Found, spec: ImageSpec, *, title: str = "") -> Figure:
-    """The image, its crop box, the colour mask (tinted) and a cross on every marker found;
-    merged blobs are labelled with the number of markers counted in them."""
+    """The image, its crop box, the marker mask (magenta), the pixels of a crossing line taken
+    as marker (cyan), those filled inside hollow markers (orange), those taken for a line of the
+    markers' own colour and left out (green), and a cross on every marker found; merged blobs
+    are labelled with the number of markers counted in them."""
     from matplotlib.patches import Rectangle
 
     rows, columns = found.image.shape[:2]
@@ -378,6 +414,9 @@ def diagnostic_figure(found: Found, spec: ImageSpec, *, title: str = "") -> Figu
     ax.imshow(found.image, interpolation="nearest")
     tint = np.zeros((rows, columns, 4))
     tint[found.mask] = (1.0, 0.0, 1.0, 0.35)
+    tint[found.parts.bridged] = (0.0, 0.8, 1.0, 0.6)  # another colour's line, taken as marker
+    tint[found.parts.filled] = (1.0, 0.6, 0.0, 0.5)  # inside hollow markers
+    tint[found.parts.line] = (0.0, 0.9, 0.0, 0.7)  # the markers' colour, taken for a line
     ax.imshow(tint, interpolation="nearest")
     x0, y0, x1, y1 = spec.crop
     ax.add_patch(
@@ -402,7 +441,11 @@ def diagnostic_figure(found: Found, spec: ImageSpec, *, title: str = "") -> Figu
         (f"{title}: " if title else "")
         + f"{found.x.size} markers of {spec.colour_text} (tolerance {spec.tolerance:g}) in "
         f"{int(np.count_nonzero(found.counts))} blobs, {merged} merged, {found.specks} specks "
-        f"dropped; one marker = {found.single_area:.0f} px",
+        f"dropped; one marker = {found.single_area:.0f} px\nmagenta: markers; cyan: "
+        f"{int(found.parts.bridged.sum())} px of a crossing line taken as marker; orange: "
+        f"{int(found.parts.filled.sum())} px filled inside hollow markers; green: "
+        f"{int(found.parts.line.sum())} px taken for a line of the markers' colour and left out"
+        + (f" (opening radius {found.parts.opening} px)" if found.parts.opening else ""),
         fontsize=9,
     )
     return figure
