@@ -23,10 +23,16 @@ set-resources:
   bend:  # measured: 66 job(s), at most 28 s, 272 MB
     runtime: 5
     mem_mb: 600
+  bend_contact:  # measured: 45 job(s), at most 431 s, 302 MB (the realism stage, 2026-12-22)
+    runtime: 22
+    mem_mb: 700
   coupled_benchmark:  # measured: 1 job(s), at most 19 s, 231 MB
     runtime: 5
     mem_mb: 500
   crosscheck_liggghts:  # measured: 1 job(s), at most 33 s, 210 MB
+    runtime: 5
+    mem_mb: 500
+  crosscheck_liggghts_hertz:  # measured: 1 job(s), at most 72 s, 211 MB
     runtime: 5
     mem_mb: 500
   dem_benchmark:  # measured: 1 job(s), at most 58 s, 447 MB
@@ -37,6 +43,9 @@ set-resources:
     mem_mb: 600
   develop:  # measured: 60 job(s), at most 70 s, 243 MB
     runtime: 5
+    mem_mb: 500
+  develop_contact:  # measured: 9 job(s), at most 596 s, 245 MB (U = 20 m/s, k_n = 1e5 N/m)
+    runtime: 30
     mem_mb: 500
   fit_bend:  # measured: 1 job(s), at most 10 s, 294 MB
     runtime: 5
@@ -50,12 +59,18 @@ set-resources:
   pde_verification:  # measured: 1 job(s), at most 10 s, 227 MB
     runtime: 5
     mem_mb: 500
+  realism_summary:  # measured: 1 job(s), at most 16 s, 484 MB
+    runtime: 5
+    mem_mb: 1000
   series_benchmark:  # measured: 1 job(s), at most 16 s, 251 MB
     runtime: 5
     mem_mb: 600
   stability_atlas:  # measured: 6 job(s), at most 144 s, 285 MB
     runtime: 8
     mem_mb: 600
+  stiff_sweep_summary:  # not measured: sweep_summary's (the same verb on fewer runs)
+    runtime: 5
+    mem_mb: 700
   sweep_summary:  # measured: 1 job(s), at most 44 s, 344 MB
     runtime: 5
     mem_mb: 700

@@ -11,6 +11,7 @@ Two copies:
   stage added to the config runs here too, at a size CI can afford).
 """
 
+import copy
 import importlib
 import json
 import shutil
@@ -238,7 +239,7 @@ def test_each_verb_gets_exactly_its_part_of_the_config(calls, verb):
                 continue  # their contact: test_the_realism_rules_set_the_contact_of_each_run
         given = json.loads(arguments[arguments.index("--settings") + 1])
         if verb == "crosscheck-liggghts" and "hertz" in arguments[arguments.index("--out") + 1]:
-            hertz = expected_settings(config, [*paths, "dem.materials"], without)
+            hertz = copy.deepcopy(expected_settings(config, [*paths, "dem.materials"], without))
             hertz["dem"]["contact"]["law"] = "hertz"
             assert given == hertz
             continue

@@ -1,11 +1,11 @@
 """A developed state carried over to other springs at the bend's start (the realism stage's
 shortcut: a bend with stiff or Hertz contacts of a state developed with the paper's soft ones).
 
-A state developed with soft springs holds contacts at soft-spring overlaps: at the 2026-12-22
-check, the developed states of the study (k_n = 1000 N/m, U = 20 m/s) hold 132-396 particles on
-the pipe wall and 0-8 touching pairs, the deepest at 0.018-0.034 radii. Under k_n = 1e6 N/m
-such an overlap would store a thousand times its energy and fire the particle off at about
-10 m/s. So each contact is moved to the overlap that stores the same elastic energy under the
+A state developed with soft springs holds contacts at soft-spring overlaps: the developed
+states of the study (k_n = 1000 N/m, U = 20 m/s) hold 132-396 particles on the pipe wall
+(first seed) and a few touching pairs, the deepest at 0.023-0.050 radii (the realism stage's
+``carried_over_largest_overlap_before``, 2026-12-22). Under k_n = 1e6 N/m such an overlap
+would store a thousand times its energy and fire the particle off at about 10 m/s. So each contact is moved to the overlap that stores the same elastic energy under the
 new springs, ``E_new(delta_new) = E_old(delta_old)`` (linear: ``k delta^2 / 2``; Hertz:
 ``8/15 E* sqrt(R*) delta^{5/2}``, :func:`attrition.dem.hertz.elastic_energy`): a particle on the
 pipe wall moves along its radius, the two particles of a pair each half the change along their

@@ -13,7 +13,7 @@ def contact_figure(ds: xr.Dataset) -> Figure:
     """D_rise (left) and W' at the end of the bend (right) against the linear stiffness k_n,
     per restitution: seed mean with the seed standard deviation, the paper's D as a dashed line;
     the Hertz law at the right edge (its own marker), the whole run at one stiffness open."""
-    figure = Figure(figsize=(11, 4.5), layout="constrained")
+    figure = Figure(figsize=(13, 4.5), layout="constrained")
     axes = figure.subplots(1, 2)
     linear = (ds.law.values == "linear") & (ds.own_development.values == 0)
     own = ds.own_development.values == 1
@@ -45,7 +45,7 @@ def contact_figure(ds: xr.Dataset) -> Figure:
         ax.grid(True, which="both", alpha=0.3)
     axes[0].set_title("D_rise (dashed: the paper's D)")
     axes[1].set_title("W' per bend")
-    axes[1].legend(fontsize=7, ncol=1, loc="best")
+    axes[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.02, 0.5))
     figure.suptitle(
         f"Does D survive a physical contact? (bends at U = {float(ds.velocity):g} m/s, "
         f"{ds.sizes['seed']} seeds)"
