@@ -6,12 +6,13 @@ states of the study (k_n = 1000 N/m, U = 20 m/s) hold 132-396 particles on the p
 (first seed) and a few touching pairs, the deepest at 0.023-0.050 radii (the realism stage's
 ``carried_over_largest_overlap_before``, 2026-12-22). Under k_n = 1e6 N/m such an overlap
 would store a thousand times its energy and fire the particle off at about 10 m/s. So each
-contact is moved to the overlap that stores the same elastic energy under the new springs, ``E_new(delta_new) = E_old(delta_old)`` (linear: ``k delta^2 / 2``; Hertz:
-``8/15 E* sqrt(R*) delta^{5/2}``, :func:`attrition.dem.hertz.elastic_energy`): a particle on the
-pipe wall moves along its radius, the two particles of a pair each half the change along their
-normal (three passes, each towards the targets set by the first overlaps, for a particle that
-touches several). The tangential springs are scaled to keep their energy,
-``xi_new = xi sqrt(k_t,old / k_t,new)``. Velocities are kept, so the kinetic energy is too.
+contact is moved to the overlap that stores the same elastic energy under the new springs,
+``E_new(delta_new) = E_old(delta_old)`` (linear: ``k delta^2 / 2``; Hertz: ``8/15 E* sqrt(R*)
+delta^{5/2}``, :func:`attrition.dem.hertz.elastic_energy`): a particle on the pipe wall moves
+along its radius, the two particles of a pair each half the change along their normal (three
+passes, each towards the targets set by the first overlaps, for a particle that touches
+several). The tangential springs are scaled to keep their energy, ``xi_new = xi sqrt(k_t,old /
+k_t,new)``. Velocities are kept, so the kinetic energy is too.
 The realism stage judges the shortcut by developing and bending at one stiffness as well.
 """
 
