@@ -23,35 +23,42 @@ properties:
         properties:
           tau_min:
             description: Smallest dimensionless time D*t of the range over which errors are measured.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           tau_max:
             description: Largest dimensionless time D*t of the error range.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           n_error_points:
             description: >-
               Log-spaced D*t values at which each method is compared with the 40-digit mpmath
               reference.
+            units: "1"
             type: integer
             minimum: 2
           timing_array_size:
             description: Elements of the log-spaced D*t array on which each method is timed.
+            units: "1"
             type: integer
             minimum: 1
           naive_terms:
             description: Numbers of terms (n = 1..N of Eq. 3) of the truncated sums benchmarked.
+            units: "1"
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
           repeats:
             description: Timings per method; the fastest is reported (the least disturbed run).
+            units: "1"
             type: integer
             minimum: 1
           max_timing_seconds:
             description: >-
               Budget per timing of a truncated sum; a sum too slow for the full array is timed
               on a leading slice of it and reported per element (the slice size is recorded).
+            units: "s"
             type: number
             exclusiveMinimum: 0
       pde_verification:
@@ -64,10 +71,12 @@ properties:
         properties:
           tau_end:
             description: Dimensionless time D*t at which the errors are measured.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           space_points:
             description: Grid sizes (nodes including both boundaries) of the refinement study.
+            units: "1"
             type: array
             minItems: 3
             items: {type: integer, minimum: 3}
@@ -75,12 +84,14 @@ properties:
             description: >-
               Crank-Nicolson time step as a multiple of the grid spacing, D*dt = c*dx, so that
               time and space errors shrink together at second order.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           lambda_ftcs:
             description: >-
               FTCS diffusion number D*dt/dx^2 (must not exceed its stability limit 1/2); fixed
               while refining, so its first-order time error falls as dx^2.
+            units: "1"
             type: number
             exclusiveMinimum: 0
             maximum: 0.5
@@ -88,6 +99,7 @@ properties:
             description: >-
               Backward-Euler half steps that start Crank-Nicolson (Rannacher 1984), damping the
               oscillations that the discontinuous start W(x, 0) = 0, W(1, 0) = 1 excites.
+            units: "1"
             type: integer
             minimum: 0
       model_limits:
@@ -98,10 +110,12 @@ properties:
         properties:
           tau_min:
             description: Smallest D*t drawn.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           tau_max:
             description: Largest D*t drawn.
+            units: "1"
             type: number
             exclusiveMinimum: 0
   literature:
@@ -128,6 +142,7 @@ properties:
         description: >-
           Equally spaced times (window ends included) at which a series without digitised
           points samples the paper's reported curve, Eq. 3 at the reported D.
+        units: "1"
         type: integer
         minimum: 3
       fit:
@@ -144,6 +159,7 @@ properties:
             items: {enum: [diffusion, gwyn, first-order]}
           confidence:
             description: Confidence level of the parameter intervals.
+            units: "1"
             type: number
             exclusiveMinimum: 0
             exclusiveMaximum: 1
@@ -152,6 +168,7 @@ properties:
               Relative half-width of the covariance interval above which the curvature counts
               as poor and the profile likelihood gives the interval instead (one-parameter fits:
               attrition.fitting.intervals.profile_interval; others: lmfit's conf_interval).
+            units: "1"
             type: number
             exclusiveMinimum: 0
           robust:
@@ -173,6 +190,7 @@ properties:
         properties:
           dpi:
             description: Resolution of the PNG figures.
+            units: "inch-1"
             type: integer
             minimum: 50
   gas:
@@ -186,16 +204,19 @@ properties:
     properties:
       fluid_density:
         description: Gas density rho_f (kg/m^3); air at 20 C and 1 atm, 1.205.
+        units: "kg m-3"
         type: number
         exclusiveMinimum: 0
       viscosity:
         description: >-
           Gas dynamic viscosity mu_f (Pa s); air at 20 C, 1.81e-5. It is the mu_f of Eq. 14
           (printed there as u_c, a misprint).
+        units: "Pa s"
         type: number
         exclusiveMinimum: 0
       gravity:
         description: Gravitational acceleration (m/s^2), acting along -z, the pipe axis.
+        units: "m s-2"
         type: number
         minimum: 0
       superficial_velocity:
@@ -208,6 +229,7 @@ properties:
           the 13 m/s onset of fragmentation (Eq. 20), so that the spread of impact speeds at the
           bend covers both mechanisms; it is also in the usual 15-30 m/s range of dilute-phase
           conveying of millimetre particles.
+        units: "m s-1"
         type: number
         exclusiveMinimum: 0
       grid:
@@ -222,6 +244,7 @@ properties:
             description: >-
               Cells over the pipe diameter; 8 gives 5 mm cells across the 40 mm pipe, 1.8
               particle diameters, so that a cell's porosity averages over several particles.
+            units: "1"
             type: integer
             minimum: 3
           axial_cells:
@@ -232,22 +255,26 @@ properties:
               1000 moving particles, 8 x 50 cells cost 6.7 s of gas and coupling per simulated
               second at dt = 5e-4 s, 8 x 100 cells 20.6 s at 2.5e-4 s (attrition gas-benchmark
               times the configured grid). 50 keeps the 5 s development run near 35 s of gas.
+            units: "1"
             type: integer
             minimum: 1
       cfl:
         description: >-
           Fraction of the explicit step's stability limit (advection CFL plus viscous) that a
           gas time step may use; a larger step is refused with a message naming the limit.
+        units: "1"
         type: number
         exclusiveMinimum: 0
         maximum: 1
       pressure_rtol:
         description: Relative residual at which the conjugate-gradient pressure solve stops.
+        units: "1"
         type: number
         exclusiveMinimum: 0
         exclusiveMaximum: 1
       pressure_maxiter:
         description: Iterations after which an unconverged pressure solve stops the run.
+        units: "1"
         type: integer
         minimum: 1
       coupling:
@@ -263,6 +290,7 @@ properties:
               cells, 6.3e-4 s at cfl = 0.8; use 25 with 10 mm cells); a particle moves a third
               of an axial cell per gas step, and its drag response time (m / beta, about 0.5 s)
               spans a thousand gas steps.
+            units: "1"
             type: integer
             minimum: 1
           hold:
@@ -286,22 +314,26 @@ properties:
             properties:
               pipe_diameter:
                 description: Pipe diameter (m), of both benchmarks; the paper's 0.04.
+                units: "m"
                 type: number
                 exclusiveMinimum: 0
               cells_across:
                 description: Grids of the refinement (cells over the diameter).
+                units: "1"
                 type: array
                 minItems: 2
                 items: {type: integer, minimum: 3}
               superficial_velocity:
                 description: >-
                   Mean gas velocity (m/s); 0.01 m/s in the 40 mm pipe is Re_D = 27, laminar.
+                units: "m s-1"
                 type: number
                 exclusiveMinimum: 0
               steady_tolerance:
                 description: >-
                   Estimated remaining distance to the steady state, relative to U_s, at which
                   a run stops.
+                units: "1"
                 type: number
                 exclusiveMinimum: 0
           coupled:
@@ -315,27 +347,33 @@ properties:
             properties:
               pipe_length:
                 description: Pipe length (m); the paper's 1.0.
+                units: "m"
                 type: number
                 exclusiveMinimum: 0
               particles:
                 description: Number of particles; the paper's 1000.
+                units: "1"
                 type: integer
                 minimum: 1
               particle_diameter:
                 description: Particle diameter (m); the paper's 2.8 mm.
+                units: "m"
                 type: number
                 exclusiveMinimum: 0
               particle_density:
                 description: >-
                   Particle density (kg/m^3), 1000 (the paper gives none; the value used in the
                   superficial_velocity choice), for the terminal velocity reported.
+                units: "kg m-3"
                 type: number
                 exclusiveMinimum: 0
               particle_speed:
                 description: Axial speed of the moved particles (m/s), about U_s - v_t.
+                units: "m s-1"
                 type: number
               steps:
                 description: Gas steps timed.
+                units: "1"
                 type: integer
                 minimum: 1
   dem:
@@ -360,24 +398,29 @@ properties:
         properties:
           n_particles:
             description: Spheres in the 1.0 m pipe (the paper's 1000); longer pipes keep N/L.
+            units: "1"
             type: integer
             minimum: 1
           diameter:
             description: Sphere diameter (m), the paper's 2.8 mm.
+            units: "m"
             type: number
             exclusiveMinimum: 0
           density:
             description: >-
               Solid density (kg/m^3). The paper gives none; 1000 is that of a polymer or porous
               catalyst bead of this size, and the value the gas stage uses too.
+            units: "kg m-3"
             type: number
             exclusiveMinimum: 0
           pipe_diameter:
             description: Pipe diameter (m), the paper's 0.04.
+            units: "m"
             type: number
             exclusiveMinimum: 0
           pipe_length:
             description: Pipe length (m) for n_particles, the paper's 1.0 (periodic along z).
+            units: "m"
             type: number
             exclusiveMinimum: 0
           stiffness_normal:
@@ -386,37 +429,44 @@ properties:
               value of CFD-DEM of pneumatic conveying of mm beads (Tsuji et al. 1992 used about
               800 N/m): overlaps stay below 10 % of the radius at the ~1 m/s relative speeds of
               this flow, and the contact time (0.24 ms) spans 24 steps of 1e-5 s.
+            units: "N m-1"
             type: number
             exclusiveMinimum: 0
           stiffness_tangential:
             description: >-
               Tangential spring k_t (N/m, Eq. 7): 2/7 k_n, which makes the tangential and normal
               oscillations of a solid sphere's contact equally fast (Schaefer et al. 1996).
+            units: "N m-1"
             type: number
             exclusiveMinimum: 0
           friction:
             description: >-
               tan(phi) of the Coulomb rule under Eq. 9. The paper gives none; 0.3 is the
               usual value for glass or polymer beads against each other and steel.
+            units: "1"
             type: number
             minimum: 0
           cohesion:
             description: Cohesion c (N) of the same rule; 0 for dry, free-flowing beads.
+            units: "N"
             type: number
             minimum: 0
           restitution_pp:
             description: >-
               Particle-particle coefficient of restitution (one of the paper's 0.06, 0.3, 0.4).
+            units: "1"
             type: number
             exclusiveMinimum: 0
             maximum: 1
           restitution_pw:
             description: Particle-wall coefficient of restitution (same meaning, own dashpot).
+            units: "1"
             type: number
             exclusiveMinimum: 0
             maximum: 1
           tangential_damping_ratio:
             description: eta_t / eta_n (Eq. 9); one half, as the benchmark scene prescribes.
+            units: "1"
             type: number
             minimum: 0
           time_step:
@@ -426,10 +476,12 @@ properties:
               (stable, and the restitution within 1 %); a pipe run whose restitution needs a
               shorter step (e below 0.14 for the study's particles) takes the largest
               10 time_step / k the guard accepts (7.69e-6 s at e = 0.06), recorded in its file.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           gravity:
             description: Gravity vector (m/s^2), -9.81 along the pipe axis z.
+            units: "m s-2"
             type: array
             minItems: 3
             maxItems: 3
@@ -439,6 +491,7 @@ properties:
               Verlet skin (m); one diameter: the list is rebuilt about every 80 steps in this
               flow (the displacement is measured against the bulk velocity) and holds ~0.3 pairs
               per particle.
+            units: "m"
             type: number
             exclusiveMinimum: 0
           overlap_limit:
@@ -447,20 +500,24 @@ properties:
               soft k_n of 1000 N/m, the rare head-on collisions at the scene's largest relative
               speed (2 sqrt(3) m/s) reach 0.13 radii; a quarter radius means the time step or
               stiffness is wrong, not the flow.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           seed:
             description: Seed of the random insertion and initial velocities.
+            units: "1"
             type: integer
             minimum: 0
           velocity_mean:
             description: Mean initial velocity (m/s), 10 m/s up the pipe.
+            units: "m s-1"
             type: array
             minItems: 3
             maxItems: 3
             items: {type: number}
           velocity_spread:
             description: Initial velocities are velocity_mean + U(-s, s) per component (m/s).
+            units: "m s-1"
             type: array
             minItems: 3
             maxItems: 3
@@ -476,6 +533,7 @@ properties:
         properties:
           particles:
             description: Particle counts; the pipe is lengthened to keep the solid fraction.
+            units: "1"
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
@@ -486,6 +544,7 @@ properties:
               of sort_every steps on the largest or on one, whichever was timed faster (on a
               machine shared with other jobs a threaded step can take several times a serial
               one; the state is the same bit for bit either way).
+            units: "1"
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
@@ -497,6 +556,7 @@ properties:
               halves over the first 15,000 steps as the fraction in wall contact rises from
               0.02 to 0.23, and settles by 15,000-20,000). 20000 steps (0.2 s) covers it. The
               development's own rate is reported too (development_rate).
+            units: "1"
             type: integer
             minimum: 1
           timed_steps:
@@ -505,6 +565,7 @@ properties:
               each thread count, and again on the serial kernels with cycle counters for the
               split. 1000 steps span about 15 neighbour-list builds and two sorts, so that
               their amortised cost is sampled.
+            units: "1"
             type: integer
             minimum: 1
           timed_particle_steps:
@@ -516,6 +577,7 @@ properties:
               builds; at 1e4 and 1e5, timed_steps). Bounded because the threaded window takes
               as many steps, and on a busy machine a threaded step of few particles can cost a
               millisecond.
+            units: "1"
             type: integer
             minimum: 1
           sort_every:
@@ -524,6 +586,7 @@ properties:
               (attrition.dem.ordering; near-wall particles first, then by cell along z), their
               cost counted in the loop time. Matters from 10^4 particles, whose arrays leave the
               cache.
+            units: "1"
             type: integer
             minimum: 1
           accuracy:
@@ -534,20 +597,24 @@ properties:
             properties:
               restitutions:
                 description: Coefficients of restitution of the head-on particle-wall impacts.
+                units: "1"
                 type: array
                 minItems: 1
                 items: {type: number, exclusiveMinimum: 0, maximum: 1}
               dt_fractions:
                 description: Time steps as fractions of the contact time t_c.
+                units: "1"
                 type: array
                 minItems: 1
                 items: {type: number, exclusiveMinimum: 0, maximum: 0.1}
               box_particles:
                 description: Spheres in the elastic, frictionless periodic box (energy drift).
+                units: "1"
                 type: integer
                 minimum: 2
               box_contact_times:
                 description: Simulated time of each box run, in contact times.
+                units: "1"
                 type: number
                 exclusiveMinimum: 0
       contact:
@@ -588,12 +655,14 @@ properties:
                   The factor Young's modulus is lowered by (DEM codes' reduced-modulus practice;
                   1 is the material's real modulus). The contact time grows as its 2/5 power,
                   the number of steps a contact needs falls with it.
+                units: "1"
                 type: number
                 minimum: 1
               design_impact_speed:
                 description: >-
                   The fastest impact (m/s) the time step must resolve; faster impacts are
                   shorter than the guard assumes. The sweep reaches 30 m/s gas velocity.
+                units: "m s-1"
                 type: number
                 exclusiveMinimum: 0
           coulomb_normal:
@@ -641,10 +710,12 @@ properties:
               type: string
             young_modulus:
               description: Young's modulus E (Pa) of the material.
+              units: "Pa"
               type: number
               exclusiveMinimum: 0
             poisson_ratio:
               description: Poisson's ratio nu, in (-1, 0.5).
+              units: "1"
               type: number
               exclusiveMinimum: -1
               exclusiveMaximum: 0.5
@@ -667,10 +738,12 @@ properties:
         properties:
           duration:
             description: Simulated time of each run (s); the issue's 0.2 s.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           record_interval:
             description: Time between recorded states (s), a whole number of time steps.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           replicas:
@@ -678,6 +751,7 @@ properties:
               Runs of each case: the first from the exact initial state, the others from it
               with the velocities perturbed (perturbation); their spread is the run-to-run
               spread a difference between the engines is judged against.
+            units: "1"
             type: integer
             minimum: 1
           perturbation:
@@ -685,6 +759,7 @@ properties:
               Standard deviation (m/s) of the normal perturbation added to every velocity
               component of a replica after the first; 1e-6 m/s changes no statistic of the
               initial state, and the chaotic flow turns it into a different run.
+            units: "m s-1"
             type: number
             exclusiveMinimum: 0
   conveying:
@@ -700,6 +775,7 @@ properties:
         description: >-
           Coefficients of restitution of the paper's Fig. 3 (0.06, 0.3, 0.4), each used for both
           particle-particle and particle-wall contacts (the paper gives one value per case).
+        units: "1"
         type: array
         minItems: 1
         items: {type: number, exclusiveMinimum: 0, maximum: 1}
@@ -707,6 +783,7 @@ properties:
         description: >-
           Seeds of the random insertion (positions and velocities); each gives one member of the
           ensemble whose spread is the uncertainty from initial conditions (at least 3).
+        units: "1"
         type: array
         minItems: 1
         items: {type: integer, minimum: 0}
@@ -725,30 +802,36 @@ properties:
         properties:
           duration:
             description: Simulated time of the development run, s (the paper runs 5 s).
+            units: "s"
             type: number
             exclusiveMinimum: 0
           record_interval:
             description: Simulated time between diagnostic records, s.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           checkpoint_interval:
             description: >-
               Simulated time between checkpoints, s; a killed run resumes from the last one.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           developed_window:
             description: >-
               Length of each of the last two windows compared by the developed-flow criterion, s.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           developed_tolerance:
             description: >-
               Largest relative change of the mean solids velocity and pressure gradient between
               the two windows for the flow to count as developed.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           radial_bins:
             description: Equal-area annuli of the radial profiles recorded at the end.
+            units: "1"
             type: integer
             minimum: 1
       benchmark:
@@ -761,25 +844,30 @@ properties:
         properties:
           seed:
             description: Seed of the insertion every benchmark run starts from.
+            units: "1"
             type: integer
             minimum: 0
           cost_duration:
             description: Simulated time of each timed run, s.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           threads:
             description: Numba thread counts at which the cost is measured.
+            units: "1"
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
           error_duration:
             description: Simulated window over which slip and pressure gradient are averaged, s.
+            units: "s"
             type: number
             exclusiveMinimum: 0
           grids:
             description: >-
               Gas grids [cells across, cells along] compared; the first (finest) is the
               reference for the errors.
+            units: "1"
             type: array
             minItems: 1
             items:
@@ -791,6 +879,7 @@ properties:
             description: >-
               Coupling intervals (DEM steps per gas step) compared on the configured grid; the
               first is the reference's. Each must keep the gas step within its CFL limit.
+            units: "1"
             type: array
             minItems: 1
             items: {type: integer, minimum: 1}
@@ -818,6 +907,7 @@ properties:
           longer run adds plateau only and changes no window-free estimate (it lowers the
           whole-run fit's D); each run records when its last piece formed (last_piece_time in
           the fits) to show it levelled off.
+        units: "s"
         type: number
         exclusiveMinimum: 0
       transits:
@@ -828,16 +918,19 @@ properties:
           about 3 m/s and the last piece forms after 0.33 s). 1.5 transits is shorter than
           duration at the study's U = 20 m/s (0.10-0.12 s per transit), so the study's bends
           keep their 0.2 s.
+        units: "1"
         type: number
         exclusiveMinimum: 0
       max_duration:
         description: >-
           The longest a bend lasts, s, whatever its transits (also where the particles do not
           convey).
+        units: "s"
         type: number
         exclusiveMinimum: 0
       record_interval:
         description: Simulated time between records of W'(t) and the near-wall diagnostics, s.
+        units: "s"
         type: number
         exclusiveMinimum: 0
       snapshot_interval:
@@ -845,18 +938,21 @@ properties:
           Simulated time between snapshots of every particle in the flow (id, position,
           velocity, diameter, whether it has chipped or is a piece), s; rounded to whole
           records, t = 0 and the end always included (attrition export-vtk, attrition animate).
+        units: "s"
         type: number
         exclusiveMinimum: 0
       chunk_interval:
         description: >-
           Simulated time between applications of the logged impacts (chipping shrinks, fragments
           are removed), s; rounded to a whole number of gas steps, at most record_interval.
+        units: "s"
         type: number
         exclusiveMinimum: 0
       gas_time_step:
         description: >-
           Gas step of the bend, s (rounded to whole DEM steps): shorter than in development
           because the gas speeds up through the pile of particles at the wall (CFL limit).
+        units: "s"
         type: number
         exclusiveMinimum: 0
       overlap_limit:
@@ -864,6 +960,7 @@ properties:
           Largest particle overlap, in radii, before the run stops. Head-on wall impacts at
           10 m/s overlap about 0.5 radii with the paper's soft springs (k_n = 1000 N/m), far more
           than the contacts of developed flow (dem.scene.overlap_limit).
+        units: "1"
         type: number
         exclusiveMinimum: 0
         maximum: 1
@@ -905,12 +1002,14 @@ properties:
             description: >-
               Smallest piece inserted as a DEM particle, m; smaller pieces stay fines (a sieve
               cut). It sets the smallest mass and so the DEM time step (t_c ~ sqrt(m)).
+            units: "m"
             type: number
             exclusiveMinimum: 0
           growth_time:
             description: >-
               Time over which an inserted piece grows from the room it found to its size, s
               (radius expansion; its mass is final from the start).
+            units: "s"
             type: number
             exclusiveMinimum: 0
       ghadiri:
@@ -921,22 +1020,26 @@ properties:
         properties:
           chipping_speed:
             description: Normal impact speed at and above which a particle chips, m/s (paper 4).
+            units: "m s-1"
             type: number
             exclusiveMinimum: 0
           fragmentation_speed:
             description: Normal impact speed at and above which it fragments, m/s (paper 13).
+            units: "m s-1"
             type: number
             exclusiveMinimum: 0
           coefficient:
             description: >-
               The constant of Eqs. 19-20 (2e-4 in the paper, its "arbitrary but reasonable"
               choice), s^2/kg.
+            units: "s2 kg-1"
             type: number
             exclusiveMinimum: 0
       near_wall_distance:
         description: >-
           Particles whose centre lies within this distance of the imposed wall make the near-wall
           granular temperature, m.
+        units: "m"
         type: number
         exclusiveMinimum: 0
       histogram:
@@ -951,6 +1054,7 @@ properties:
               pair impacts strike at their relative approach speed, up to about twice the
               solids velocity, and the sweep's fastest gas (30 m/s) must stay inside the
               regular bins for the 90th percentiles of the impact speeds.
+            units: "m s-1"
             type: number
             exclusiveMinimum: 0
           bins:
@@ -958,6 +1062,7 @@ properties:
               Equal-width bins from 0 to speed_max (0.5 m/s wide by default, so that the
               chipping and fragmentation speeds fall on bin edges and the fractions of impacts
               above them are exact).
+            units: "1"
             type: integer
             minimum: 1
       fit:
@@ -984,6 +1089,7 @@ properties:
               rises within 0.02-0.15 s and is then flat far below Eq. 3's plateau of 1/2, so a fit
               over the whole run gives a D that depends on the run's length (e = 0.3, wall
               impacts: D falls 15-fold as the window grows from 0.02 to 0.5 s).
+            units: "1"
             type: number
             exclusiveMinimum: 0
             maximum: 1
@@ -992,6 +1098,7 @@ properties:
               D_short_time is W' = 2 sqrt(D t / pi), Eq. 3's exact short-time limit, fitted up to
               the time W' first reaches this fraction of its final value (the initial t^1/2
               regime).
+            units: "1"
             type: number
             exclusiveMinimum: 0
             maximum: 1
@@ -1001,6 +1108,7 @@ properties:
               shear-cell experiment weighs). 0.5: every chip of Eq. 19 in these runs is smaller
               (x = 0.18-0.45) and every chipped mother larger (x >= 0.87), so the sieve reading
               equals the fines reading; a sieve above 0.87 would start to count mothers.
+            units: "1"
             type: number
             exclusiveMinimum: 0
             maximum: 1
@@ -1008,11 +1116,13 @@ properties:
             description: >-
               Times since the wall (s) at which each run's simulated size distribution W(x, t)
               is compared with Eq. 2 (NaN past a run's end).
+            units: "s"
             type: array
             minItems: 1
             items: {type: number, minimum: 0}
           confidence:
             description: Confidence level of the intervals.
+            units: "1"
             type: number
             exclusiveMinimum: 0
             exclusiveMaximum: 1
@@ -1020,6 +1130,7 @@ properties:
             description: >-
               Relative half-width of the covariance interval above which the profile-likelihood
               interval is used instead.
+            units: "1"
             type: number
             exclusiveMinimum: 0
           robust:
@@ -1041,6 +1152,7 @@ properties:
         properties:
           dpi:
             description: Resolution of the PNG files.
+            units: "inch-1"
             type: integer
             minimum: 10
   sweep:
@@ -1063,6 +1175,7 @@ properties:
           (conveys = 0 in the summary). Above the study's U the gas steps shorten in
           proportion (the coupling interval and bend.gas_time_step), keeping its Courant
           number.
+        units: "m s-1"
         type: array
         minItems: 1
         uniqueItems: true
@@ -1070,12 +1183,14 @@ properties:
       restitutions:
         description: >-
           Coefficients of restitution (both contacts): the paper's three and two more elastic.
+        units: "1"
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 1}
       seeds:
         description: Seeds of the insertion, an ensemble per grid point (the spread of D).
+        units: "1"
         type: array
         minItems: 1
         uniqueItems: true
@@ -1088,6 +1203,7 @@ properties:
         properties:
           dpi:
             description: Resolution of the PNG files.
+            units: "inch-1"
             type: integer
             minimum: 10
   stability:
@@ -1113,6 +1229,7 @@ properties:
         properties:
           dpi:
             description: Resolution of the PNG files.
+            units: "inch-1"
             type: integer
             minimum: 50
   realism:
@@ -1131,16 +1248,19 @@ properties:
     properties:
       velocity:
         description: Superficial gas velocity (m/s) of the bends; the study's is 20 m/s.
+        units: "m s-1"
         type: number
         exclusiveMinimum: 0
       restitutions:
         description: Coefficients of restitution (both contacts); the paper's three.
+        units: "1"
         type: array
         minItems: 1
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0, maximum: 1}
       seeds:
         description: Seeds of the developed states bent (the study's seeds).
+        units: "1"
         type: array
         minItems: 1
         uniqueItems: true
@@ -1151,6 +1271,7 @@ properties:
           paper's 2/7). The entry equal to dem.scene.stiffness_normal is the study's own bend.
           Contacts of the soft developed state are carried over to the stiffer springs with
           each contact's elastic energy kept (attrition.bend.carry_over).
+        units: "N m-1"
         type: array
         minItems: 1
         uniqueItems: true
@@ -1162,6 +1283,7 @@ properties:
         description: >-
           Stiffnesses of the ladder at which the whole run is made (development and bend), to
           judge the shortcut of bending the soft-spring developed state.
+        units: "N m-1"
         type: array
         uniqueItems: true
         items: {type: number, exclusiveMinimum: 0}
@@ -1176,22 +1298,26 @@ properties:
         properties:
           stiffness:
             description: Linear normal stiffness k_n (N/m) of the sweep's runs.
+            units: "N m-1"
             type: number
             exclusiveMinimum: 0
           velocities:
             description: Superficial gas velocities (m/s).
+            units: "m s-1"
             type: array
             minItems: 1
             uniqueItems: true
             items: {type: number, exclusiveMinimum: 0}
           restitutions:
             description: Coefficients of restitution (both contacts).
+            units: "1"
             type: array
             minItems: 1
             uniqueItems: true
             items: {type: number, exclusiveMinimum: 0, maximum: 1}
           seeds:
             description: Seeds of the insertion.
+            units: "1"
             type: array
             minItems: 1
             uniqueItems: true
@@ -1204,5 +1330,6 @@ properties:
         properties:
           dpi:
             description: Resolution of the PNG files.
+            units: "inch-1"
             type: integer
             minimum: 10

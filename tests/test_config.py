@@ -5,9 +5,11 @@ import ast
 import copy
 import dataclasses
 import functools
+import re
 import typing
 from pathlib import Path
 
+import jsonschema
 import pytest
 import yaml
 
@@ -22,20 +24,146 @@ def test_shipped_config_is_valid():
     assert "model" in config
 
 
+def _schema():
+    return yaml.safe_load((ROOT / "config" / "schema.yaml").read_text())
+
+
+def test_the_schema_is_a_valid_draft_2020_12_schema():
+    schema = _schema()
+    assert schema["$schema"] == "https://json-schema.org/draft/2020-12/schema"
+    jsonschema.Draft202012Validator.check_schema(schema)
+
+
+def _is_object(node):
+    return node.get("type") == "object" or "properties" in node
+
+
+def _schema_keys(node, where="config"):
+    """(dotted path, schema node) of every key the schema describes: the properties of every
+    object, those of the items of an array of objects (``path[]``) and of ``$defs``."""
+    keys = []
+    for name, child in node.get("properties", {}).items():
+        keys.append((f"{where}.{name}", child))
+        keys += _schema_keys(child, f"{where}.{name}")
+    items = node.get("items")
+    if isinstance(items, dict) and _is_object(items):
+        keys += _schema_keys(items, f"{where}[]")
+    for name, child in node.get("$defs", {}).items():
+        keys += _schema_keys(child, f"{where}.$defs.{name}")
+    return keys
+
+
+def _leaves(schema):
+    """The keys that hold a value: neither an object nor an array of objects."""
+    return [
+        (where, node)
+        for where, node in _schema_keys(schema)
+        if not _is_object(node)
+        and not (isinstance(node.get("items"), dict) and _is_object(node["items"]))
+    ]
+
+
+def _is_numeric(node):
+    """A number or an integer, or an array (of arrays) of them."""
+    kind = node.get("type")
+    if kind in ("number", "integer"):
+        return True
+    return kind == "array" and isinstance(node.get("items"), dict) and _is_numeric(node["items"])
+
+
 def test_every_schema_property_has_a_description():
-    schema = yaml.safe_load((ROOT / "config" / "schema.yaml").read_text())
-    missing = []
-
-    def walk(node, where):
-        for name, child in node.get("properties", {}).items():
-            if "description" not in child:
-                missing.append(f"{where}.{name}")
-            walk(child, f"{where}.{name}")
-        if isinstance(node.get("items"), dict):
-            walk(node["items"], f"{where}[]")
-
-    walk(schema, "config")
+    missing = [
+        where
+        for where, node in _schema_keys(_schema())
+        if not (isinstance(node.get("description"), str) and node["description"].strip())
+    ]
     assert not missing, missing
+
+
+def test_the_walk_reaches_every_kind_of_leaf():
+    """The unit tests below see the leaves inside arrays of objects and nested arrays."""
+    leaves = dict(_leaves(_schema()))
+    assert "config.dem.materials[].young_modulus" in leaves
+    assert "config.conveying.benchmark.grids" in leaves
+    assert _is_numeric(leaves["config.conveying.benchmark.grids"])
+    assert not _is_numeric(leaves["config.bend.impacts"])  # an enum
+    assert len(leaves) > 100
+
+
+def test_every_numeric_key_states_its_units():
+    missing = [
+        where
+        for where, node in _leaves(_schema())
+        if _is_numeric(node) and not (isinstance(node.get("units"), str) and node["units"].strip())
+    ]
+    assert not missing, "numeric keys without units: " + ", ".join(missing)
+
+
+def test_only_numeric_keys_state_units():
+    """Strings, booleans, enums and sections have no units."""
+    schema = _schema()
+    numeric = {where for where, node in _leaves(schema) if _is_numeric(node)}
+    stray = [where for where, node in _schema_keys(schema) if "units" in node]
+    stray = [where for where in stray if where not in numeric]
+    assert not stray, stray
+
+
+# UDUNITS symbols the configuration may use (add one here when a key needs it).
+_UNIT_SYMBOLS = {
+    "m", "s", "kg", "g", "N", "Pa", "J", "W", "K", "rad", "sr", "mol", "A", "V", "Hz",
+    "inch", "min", "h", "d",
+}  # fmt: skip
+_UNIT_TOKEN = re.compile(r"(?P<symbol>[A-Za-z]+)(?P<exponent>[+-]?[1-9][0-9]*)?")
+
+
+def _unit_problem(units):
+    """Why ``units`` is not a UDUNITS product of powers (``"m s-1"``, ``"s2 kg-1"``, ``"1"``):
+    space-separated symbols of :data:`_UNIT_SYMBOLS`, each at most once, each with an optional
+    signed integer exponent other than 0; or None where it is one."""
+    if not isinstance(units, str):
+        return f"{units!r} is not a string"
+    if units == "1":
+        return None
+    tokens = units.split(" ")
+    seen = set()
+    for token in tokens:
+        match = _UNIT_TOKEN.fullmatch(token)
+        if not match:
+            return f"{token!r} of {units!r} is not a symbol with an integer exponent"
+        symbol = match["symbol"]
+        if symbol not in _UNIT_SYMBOLS:
+            return f"{symbol!r} of {units!r} is not one of the allowed unit symbols"
+        if symbol in seen:
+            return f"{symbol!r} appears twice in {units!r}"
+        seen.add(symbol)
+    return None
+
+
+@pytest.mark.parametrize(
+    "units", ["1", "m", "s", "m s-1", "m s-2", "kg m-3", "N m-1", "Pa s", "Pa", "s2 kg-1", "inch-1"]
+)
+def test_the_unit_grammar_accepts_udunits_products(units):
+    assert _unit_problem(units) is None
+
+
+@pytest.mark.parametrize(
+    "units",
+    [
+        "", " ", "m/s", "meter", "count", "m s^-1", "m*s-1", "m  s", " m", "m s-1 ", "ms-1",
+        "m s-0", "m s-1.5", "1 m", "m m", "kg/m^3", "dimensionless", "-", "%", "N/m",
+    ],
+)  # fmt: skip
+def test_the_unit_grammar_refuses_typos(units):
+    assert _unit_problem(units) is not None
+
+
+def test_every_units_string_is_a_udunits_expression():
+    problems = [
+        f"{where}: {problem}"
+        for where, node in _schema_keys(_schema())
+        if "units" in node and (problem := _unit_problem(node["units"]))
+    ]
+    assert not problems, problems
 
 
 def test_bad_value_names_file_field_and_value(tmp_path):
