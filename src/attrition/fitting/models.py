@@ -2,18 +2,20 @@
 
 Thin :class:`lmfit.Model` wrappers around the pure functions of :mod:`attrition.model`:
 
-``diffusion``    W' = Eq. 3 at D, fitted as ``log10_D`` (so D > 0 without a bound) with the
-                 analytic Jacobian ``dW'/dlog10_D = ln(10) D dW'/dD``
-                 (:func:`attrition.model.d_attrited_fraction_d_D`). Its plateau is 1/2: data
-                 above 1/2 cannot be reached.
-``gwyn``         W' = K t^m (Gwyn 1969), K >= 0, 0 < m <= 10.
-``first-order``  W' = w_inf (1 - exp(-k t)) (Paramanathan & Bridgwater 1983), k >= 0,
-                 0 <= w_inf <= 1.
-``short-time``   W' = 2 sqrt(D t / pi): Eq. 3's exact limit while W' << 1/2 (a Gwyn law with
-                 m = 1/2 and K = 2 sqrt(D / pi), so D = pi K^2 / 4), fitted as ``log10_D``.
-``free-plateau`` W' = 2 plateau W'_Eq3(D_free t): the shape of Eq. 3 with its extent left free
-                 (it levels off at ``plateau``, 0 < plateau <= 1, as first order's ``w_inf``),
-                 fitted as ``log10_D_free``.
+``diffusion``
+    W' = Eq. 3 at D, fitted as ``log10_D`` (so D > 0 without a bound) with the analytic
+    Jacobian ``dW'/dlog10_D = ln(10) D dW'/dD`` (:func:`attrition.model.d_attrited_fraction_d_D`).
+    Its plateau is 1/2: data above 1/2 cannot be reached.
+``gwyn``
+    W' = K t^m (Gwyn 1969), K >= 0, 0 < m <= 10.
+``first-order``
+    W' = w_inf (1 - exp(-k t)) (Paramanathan & Bridgwater 1983), k >= 0, 0 <= w_inf <= 1.
+``short-time``
+    W' = 2 sqrt(D t / pi): Eq. 3's exact limit while W' << 1/2 (a Gwyn law with m = 1/2 and
+    K = 2 sqrt(D / pi), so D = pi K^2 / 4), fitted as ``log10_D``.
+``free-plateau``
+    W' = 2 plateau W'_Eq3(D_free t): the shape of Eq. 3 with its extent left free (it levels off
+    at ``plateau``, 0 < plateau <= 1, as first order's ``w_inf``), fitted as ``log10_D_free``.
 
 Times are in seconds, so D, D_free and k are in 1/s and K in s^-m. Each model has a ``guess()``
 that starts the fit; :func:`make_model` makes one by name (:mod:`.names` lists them). A

@@ -1,6 +1,6 @@
 """Volume-averaged incompressible gas in a periodic pipe: Eqs. 15-16 of Lim & Wang (2005).
 
-Solved, for a gas of constant density rho_f and viscosity mu_f with the local porosity eps:
+Solved, for a gas of constant density rho_f and viscosity mu_f with the local porosity eps::
 
     d(eps)/dt + div(eps u) = 0                                                       (Eq. 15)
     d(rho_f eps u)/dt + div(rho_f eps u u)
