@@ -12,57 +12,9 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 
-TINY = {
-    "model": {
-        "series_benchmark": {
-            "n_error_points": 30,
-            "timing_array_size": 5000,
-            "naive_terms": [10, 100],
-            "repeats": 1,
-            "max_timing_seconds": 0.05,
-        },
-        "pde_verification": {"space_points": [21, 41, 81]},
-    },
-    "gas": {
-        "grid": {"axial_cells": 10},
-        "benchmark": {
-            "poiseuille": {"cells_across": [6, 8, 10], "steady_tolerance": 1.0e-6},
-            "coupled": {"pipe_length": 0.2, "particles": 100, "steps": 5},
-        },
-    },
-    "dem": {
-        "scene": {"n_particles": 100, "pipe_length": 0.2},
-        "benchmark": {
-            "particles": [100],
-            "threads": [1],
-            "steps": 200,
-            "timed_steps": 50,
-            "timed_particle_steps": 5000,
-            "accuracy": {
-                "restitutions": [0.3],
-                "dt_fractions": [0.05, 0.02],
-                "box_particles": 60,
-                "box_contact_times": 20,
-            },
-        },
-    },
-    "conveying": {
-        "restitutions": [0.3],
-        "seeds": [1],
-        "half_time_step": False,
-        "development": {"duration": 0.02, "checkpoint_interval": 0.01},
-        "benchmark": {
-            "cost_duration": 0.005,
-            "threads": [1],
-            "error_duration": 0.005,
-            "grids": [[8, 10], [6, 5]],
-            "intervals": [25, 50],
-        },
-    },
-    "bend": {"duration": 0.01, "record_interval": 0.002},
-    # a 2 x 2 sweep, one seed; (20 m/s, 0.3, seed 1) is the study's run
-    "sweep": {"velocities": [20.0, 25.0], "restitutions": [0.3, 0.6], "seeds": [1]},
-}
+TINY = yaml.safe_load((ROOT / "config" / "tiny.yaml").read_text())
+"""The shipped configuration's overlay to the tiny study (``config/tiny.yaml``, which a user
+can also run: ``snakemake --cores 2 --configfile config/tiny.yaml``)."""
 
 
 def merged(base: dict, override: dict) -> dict:
