@@ -3,7 +3,8 @@
 # `snakemake --cores 2 stability` the stability atlas (workflow/rules/stability.smk),
 # `snakemake --cores 2 crosscheck` this DEM engine against LIGGGHTS
 # (workflow/rules/crosscheck.smk), `snakemake --cores 2 realism` and `sweep_stiff` whether D
-# survives a physical contact (workflow/rules/realism.smk).
+# survives a physical contact (workflow/rules/realism.smk), `snakemake --cores 2 docs` the
+# documentation site (workflow/rules/docs.smk).
 # Threads and resources come from the workflow profile profiles/default/ (beside this file;
 # Snakemake reads it by itself); the study itself is config/config.yaml.
 from snakemake.utils import min_version
@@ -30,6 +31,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/crosscheck.smk"
 include: "workflow/rules/realism.smk"
+include: "workflow/rules/docs.smk"
 
 
 rule all:

@@ -82,5 +82,6 @@ html_show_sourcelink = False
 # machines that build the docs have no network), internal ones and every cross-reference are.
 linkcheck_ignore = [r"https?://.*"]
 # autodoc documents dataclass fields of the same name in several modules (`time`, `x`): a
-# type named in a docstring can then resolve to more than one; the first is linked.
-suppress_warnings = ["ref.python"]
+# type named in a docstring can then resolve to more than one; the first is linked. MyST asks
+# every domain to resolve a link, and sphinx-argparse's cannot (it warns for each link).
+suppress_warnings = ["ref.python", "myst.domains"]

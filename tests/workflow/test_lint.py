@@ -13,7 +13,7 @@ def run(*command: str) -> subprocess.CompletedProcess:
 
 
 def test_ruff_clean():
-    result = run(str(BIN / "ruff"), "check", "src", "tests")
+    result = run(str(BIN / "ruff"), "check", "src", "tests", "docs")
     assert result.returncode == 0, result.stdout[-3000:]
 
 

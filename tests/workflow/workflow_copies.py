@@ -43,10 +43,14 @@ def snakemake(
     )
 
 
+BUILT = shutil.ignore_patterns("_generated", "_build", "__pycache__", ".ipynb_checkpoints")
+"""What a copy of the project leaves out: what the docs build and Python made in it."""
+
+
 def copy_project(workdir: Path, config: dict) -> Path:
-    for folder in ("workflow", "profiles", "config", "data"):
+    for folder in ("workflow", "profiles", "config", "data", "docs"):
         if (ROOT / folder).exists():
-            shutil.copytree(ROOT / folder, workdir / folder)
+            shutil.copytree(ROOT / folder, workdir / folder, ignore=BUILT)
     shutil.copy(ROOT / "Snakefile", workdir / "Snakefile")
     (workdir / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     return workdir

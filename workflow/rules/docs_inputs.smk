@@ -1,0 +1,19 @@
+# Named input functions of the documentation site (functions only; the rule in docs.smk).
+import glob
+
+
+def docs_sources(wildcards):
+    """What the site is made of: its pages, and the code, schema and rules it documents."""
+    return sorted(
+        {
+            *glob.glob("docs/**/*.md", recursive=True),
+            *glob.glob("docs/**/*.rst", recursive=True),
+            *glob.glob("docs/**/*.py", recursive=True),
+            *glob.glob("src/attrition/**/*.py", recursive=True),
+            *glob.glob("workflow/rules/*.smk", recursive=True),
+            "config/schema.yaml",
+            "config/config.yaml",
+            "data/literature/README.md",
+        }
+        - set(glob.glob("docs/_generated/**", recursive=True))
+    )
