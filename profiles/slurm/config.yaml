@@ -9,7 +9,7 @@ executor: slurm
 jobs: 100
 # a cluster's shared file system may show a job's outputs to the submitting node late
 latency-wait: 60
-# keep every job's SLURM log (.snakemake/slurm_logs/<rule>/<wildcards>/<jobid>.log): the record
+# keep every job's SLURM log (.snakemake/slurm_logs/rule_<rule>/<wildcards>/<jobid>.log): the record
 # of which SLURM job built which file
 slurm-keep-successful-logs: true
 # a job that failed on a bad node is tried once more
