@@ -1,6 +1,7 @@
 # The tiny study: config/config.yaml shrunk to a size that runs in minutes on two cores, with
 # every stage still exercised. Snakemake merges it over the shipped config:
-#   snakemake --cores 2 --configfile config/tiny.yaml all sweep docs
+#   snakemake --cores 2 all sweep docs --configfile config/tiny.yaml   (targets first: the option
+#   takes several files)
 # The tests run the pipeline at this size (tests/workflow/workflow_copies.py), and the docs'
 # figures in CI come from it. Its numbers are not the study's: 100 particles, 0.02 s.
 model:
