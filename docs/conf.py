@@ -6,7 +6,8 @@ them first) or by hand, from the project root, with the ``docs`` extra installed
     ATTRITION_RESULTS=results sphinx-build -W --keep-going -b html docs results/docs/html
 
 ``ATTRITION_RESULTS`` names the results tree whose figures and netCDF files the pages show
-(default: ``results/`` of this checkout). The tutorials are executed at every build.
+(default: ``results/`` of this checkout; a relative path is taken from the project root, since
+Sphinx reads this file from ``docs/``). The tutorials are executed at every build.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ DOCS = Path(__file__).resolve().parent
 ROOT = DOCS.parent
 sys.path.insert(0, str(DOCS / "_ext"))
 
-RESULTS = Path(os.environ.get("ATTRITION_RESULTS", ROOT / "results")).resolve()
+RESULTS = (ROOT / os.environ.get("ATTRITION_RESULTS", "results")).resolve()  # relative: to ROOT
 os.environ["ATTRITION_RESULTS"] = str(RESULTS)  # the executed tutorials read it too
 os.environ["ATTRITION_ROOT"] = str(ROOT)
 
