@@ -398,23 +398,29 @@ def _equations(text: str, width: int, full: bool) -> list[str]:
         shown = "; ".join(parts[:k]) + (f"; ... ({left} more; --all shows them)" if left else "")
         if len(lead) + len(shown) <= width:
             return [lead + shown]
-    more = f" ({len(parts) - 1} more; --all shows them)" if len(parts) > 1 else ""
-    first = shorten(parts[0], width - len(lead) - len(more))
-    return [lead + (first or _ELLIPSIS) + more]
+    lines = [lead + (shorten(parts[0], width - len(lead)) or _ELLIPSIS)]
+    if len(parts) > 1:
+        more = f"({len(parts) - 1} more; --all shows them)".split()
+        lines += _pack(more, width, lead=" " * len(lead), indent=" " * len(lead))
+    return lines
 
 
-def _capped(
-    rows: list[list[str]], room: int, what: str, *, indent: str = "  "
-) -> tuple[list[str], int]:
+def _more(left: int, what: str, width: int) -> list[str]:
+    """The line(s) saying ``left`` ``what`` were left out, and that ``--all`` shows them."""
+    return _pack(f"... {left} more {what} (--all shows them)".split(), width, lead="  ")
+
+
+def _capped(rows: list[list[str]], room: int, what: str, width: int) -> tuple[list[str], int]:
     """Whole ``rows`` (each a list of lines) within ``room`` lines, the last saying how many
     rows were left out (``what``); and how many were."""
     if sum(map(len, rows)) <= room:
         return [line for row in rows for line in row], 0
+    reserve = len(_more(len(rows), what, width))  # the longest such message
     kept: list[str] = []
     for k, row in enumerate(rows):
-        if len(kept) + len(row) > room - 1:
+        if len(kept) + len(row) > room - reserve:
             left = len(rows) - k
-            return [*kept, f"{indent}... {left} more {what} (--all shows them)"], left
+            return [*kept, *_more(left, what, width)], left
         kept += row
     return kept, 0  # pragma: no cover (the rows did not fit, so one was left out)
 
@@ -445,14 +451,17 @@ def summary(ds: xr.Dataset, *, name: str = "", width: int = WIDTH, full: bool = 
     dimensions = _pack(_entries(sizes, ","), width, lead="dimensions: ", indent="  ")
     variables = {**ds.coords, **ds.data_vars}
     listing = [[_variable_line(str(key), var, width)] for key, var in variables.items()]
-    header = f"variables ({len(ds.coords)} coordinates, {len(ds.data_vars)} data):"
+    counts = f"{len(ds.coords)} coordinates, {len(ds.data_vars)} data"
+    header = _pack(f"variables ({counts}):".split(), width, indent="  ")
     if full:
         body = [line for row in rows for line in row]
         listed = [line[0] for line in listing]
     else:
-        room = LINES - len(top) - len(provenance) - len(dimensions) - 1
-        body, _ = _capped(rows, room - min(len(listing), _MIN_LISTED), "headline rows")
-        listed, left = _capped(listing, room - len(body), "variables not listed")
+        worst = _pack(f"variables ({counts}; {len(listing)} listed):".split(), width, indent="  ")
+        room = LINES - len(top) - len(provenance) - len(dimensions) - len(worst)
+        body, _ = _capped(rows, room - min(len(listing), _MIN_LISTED), "headline rows", width)
+        listed, left = _capped(listing, room - len(body), "variables not listed", width)
         if left:
-            header = header[:-2] + f"; {len(listing) - left} listed):"
-    return "\n".join([*top, *body, *provenance, *dimensions, header, *listed])
+            text = f"variables ({counts}; {len(listing) - left} listed):"
+            header = _pack(text.split(), width, indent="  ")
+    return "\n".join([*top, *body, *provenance, *dimensions, *header, *listed])
