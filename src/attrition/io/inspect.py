@@ -136,7 +136,11 @@ def shorten(text: str, room: int) -> str:
     kept = text[:cut].rstrip()
     if not kept:
         return _ELLIPSIS
-    return kept + " " + _ELLIPSIS if len(kept) + 1 + len(_ELLIPSIS) <= room else kept + _ELLIPSIS
+    if len(kept) + 1 + len(_ELLIPSIS) <= room:
+        return f"{kept} {_ELLIPSIS}"
+    if not any(c.isdigit() for c in kept.rsplit(" ", 1)[-1]):
+        return kept + _ELLIPSIS  # no number to be read as cut
+    return shorten(text, room - 1)  # no room for the space: drop that word too
 
 
 def _pack(pieces: Sequence[str], width: int, *, lead: str = "", indent: str = "    ") -> list[str]:
@@ -146,14 +150,12 @@ def _pack(pieces: Sequence[str], width: int, *, lead: str = "", indent: str = " 
     lines: list[str] = []
     line, empty = lead, True
     for piece in pieces:
-        if not empty and len(line) + 1 + len(piece) <= width:
-            line += " " + piece
+        if len(line) + (0 if empty else 1) + len(piece) <= width:
+            line, empty = (line + piece if empty else f"{line} {piece}"), False
             continue
-        if not empty and len(indent) + len(piece) <= width:
-            lines.append(line)
-            line, empty = indent, True
-        if empty and len(line) + len(piece) <= width:
-            line, empty = line + piece, False
+        if len(indent) + len(piece) <= width and (not empty or line.strip()):
+            lines.append(line.rstrip())  # on the next line (after the lead, if need be)
+            line, empty = indent + piece, False
             continue
         for word in piece.split():  # too long for a line by itself: word by word
             if empty:
@@ -459,7 +461,10 @@ def summary(ds: xr.Dataset, *, name: str = "", width: int = WIDTH, full: bool = 
     else:
         worst = _pack(f"variables ({counts}; {len(listing)} listed):".split(), width, indent="  ")
         room = LINES - len(top) - len(provenance) - len(dimensions) - len(worst)
-        body, _ = _capped(rows, room - min(len(listing), _MIN_LISTED), "headline rows", width)
+        least = min(len(listing), _MIN_LISTED)  # listed however long the headline
+        if least < len(listing):
+            least += len(_more(len(listing), "variables not listed", width))
+        body, _ = _capped(rows, room - least, "headline rows", width)
         listed, left = _capped(listing, room - len(body), "variables not listed", width)
         if left:
             text = f"variables ({counts}; {len(listing) - left} listed):"
