@@ -19,13 +19,14 @@ in this order:
   units and ``long_name``.
 
 By default the summary fits one screen, :data:`LINES` lines: the variable listing (and, where
-even that is not enough, the headline and the equations) is capped, with a line saying how many
-were left out and that ``full=True`` (the verb's ``--all``) shows them; ``full=True`` shows every
-variable, every headline row and every equation.
+even that is not enough, the headline; the equations keep to one line) is capped, with a line
+saying how many were left out and that ``full=True`` (the verb's ``--all``) shows them;
+``full=True`` shows every variable, every headline row and every equation. (At a very small
+width the wrapped title and dimensions alone can take more than the screen.)
 
-Lines are kept within ``width`` without cutting a value: a headline row or list that is too long
-is broken between its entries (or, failing that, between words) onto indented continuation
-lines, and only descriptive text (a variable's ``long_name``, the title's words, the list of
+Lines are kept within ``width`` without cutting a value: the title, a headline row or a list
+that is too long is broken between its entries (or, failing that, between words) onto indented
+continuation lines, and only descriptive text (a variable's ``long_name``, the list of
 equations) is ever shortened, never inside a word that holds a digit. A value wider than the
 width by itself (a git commit at a width of 30) runs past it rather than being cut.
 
@@ -48,8 +49,10 @@ __all__ = [
     "NOT_DATA",
     "REPORTED_CURVE",
     "WIDTH",
+    "Row",
     "headline",
     "headline_name",
+    "headline_rows",
     "kind",
     "shorten",
     "summary",
@@ -118,8 +121,9 @@ def shorten(text: str, room: int) -> str:
     """Descriptive ``text`` in at most ``room`` characters, ending in "..." where shortened.
 
     A word is cut only if it holds no digit (``"Eq. 3's"``, ``"0.95"`` and ``"x1000"`` are
-    dropped whole rather than cut); a cut between words leaves a space before the "...", so a
-    number that ends the kept text reads as whole. Empty if not even "..." fits.
+    dropped whole rather than cut); a cut between words leaves a space before the "..." (where
+    there is no room for it, a last word holding a digit is dropped too), so a number that ends
+    the kept text reads as whole. Empty if not even "..." fits.
     """
     if len(text) <= room:
         return text
