@@ -2,7 +2,8 @@
 
 ``attrition export-vtk results/bend/bend_U20_e0.3_s20051030.nc --out DIR``
     the particle snapshots of a bend file (or the final state of a developed file) as a VTK
-    time series for ParaView, with the pipe as a surface (:func:`attrition.io.vtk.export_vtk`).
+    time series for ParaView, with the pipe as a surface (:func:`attrition.io.vtk.export_vtk`);
+    the times in the ``.pvd`` on the file's record interval (:func:`attrition.io.vtk.written_time`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,11 @@ from pathlib import Path
 from attrition.io.netcdf import read_dataset
 
 
+def counted(n: int, noun: str) -> str:
+    """``n`` and ``noun``, plural unless ``n`` is 1: "1 snapshot", "2 snapshots"."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def _export_vtk(args: argparse.Namespace) -> int:
     from attrition.io.vtk import export_vtk
 
@@ -22,7 +28,7 @@ def _export_vtk(args: argparse.Namespace) -> int:
     written = export_vtk(ds, args.out, stem=stem)
     size = sum(p.stat().st_size for p in written)
     print(
-        f"export-vtk: {len(written) - 2} snapshots, the pipe and {written[-1]} "
+        f"export-vtk: {counted(len(written) - 2, 'snapshot')}, the pipe and {written[-1]} "
         f"({size / 1e6:.2f} MB in {args.out})",
         file=sys.stderr,
     )

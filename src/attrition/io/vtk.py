@@ -19,6 +19,12 @@ that wrote them. It has no PolyData (``.vtp``) writer: the points go to VTK XML 
 grids (``.vtu``) of vertex cells, which ParaView treats exactly as point clouds. pyevtk writes
 the same ``.vtu`` for points but cannot read anything back. meshio writes no ``.pvd`` either;
 that small XML collection is written here.
+
+The times written are those of the file on a grid of a millionth of its record interval
+(:func:`record_interval`), as the shortest decimal (:func:`written_time`): the float noise of
+summed time steps goes (``0.0050000000000105516`` is written ``0.005``), a snapshot on a record
+is written at its multiple of the interval, and one between records (a run's end) keeps six
+digits below the interval.
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ import math
 import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
+from decimal import Decimal
 from pathlib import Path
 
 import numpy as np
@@ -41,11 +48,19 @@ __all__ = [
     "pipe_dimensions",
     "pipe_surface",
     "read_pvd",
+    "record_interval",
     "snapshots",
+    "written_time",
 ]
 
 PIPE_SEGMENTS = 64
 """Quadrilaterals around the pipe's circumference."""
+
+TIME_RESOLUTION = Decimal("1e-6")
+"""The grid of the times written, as a fraction of the record interval (:func:`written_time`)."""
+
+TIME_DIGITS = 10
+"""Significant digits of the times written when the file names no record interval."""
 
 
 @dataclass(frozen=True)
@@ -96,6 +111,41 @@ def snapshots(ds: xr.Dataset) -> list[Snapshot]:
         "`attrition bend`) nor the final state of a development (state_*, from "
         "`attrition develop`)"
     )
+
+
+def record_interval(ds: xr.Dataset) -> float | None:
+    """The interval (s) at which the run of ``ds`` recorded, from its ``config`` attribute: a
+    bend's ``bend.record_interval`` (its snapshots are whole records; else the ``snapshot_interval``
+    attribute), a development's ``conveying.development.record_interval``. None if it names none.
+    """
+    recorded = parameters(ds)
+    candidates = (
+        recorded.get("bend", {}).get("record_interval"),
+        ds.attrs.get("snapshot_interval"),
+        recorded.get("conveying", {}).get("development", {}).get("record_interval"),
+    )
+    for value in candidates:
+        try:
+            interval = float(value)
+        except (TypeError, ValueError):
+            continue
+        if math.isfinite(interval) and interval > 0:
+            return interval
+    return None
+
+
+def written_time(time: float, interval: float | None) -> float:
+    """``time`` (s) as written: on the grid of :data:`TIME_RESOLUTION` times ``interval`` (s),
+    as the shortest decimal on it, so that the noise of summed time steps goes and a time on a
+    record is its multiple of the interval (``0.0050000000000105516`` at 1 ms records is
+    ``0.005``). Without an interval, ``time`` to :data:`TIME_DIGITS` significant digits."""
+    time = float(time)
+    if not math.isfinite(time):
+        return time
+    if interval is None or not (math.isfinite(interval) and interval > 0):
+        return float(f"{time:.{TIME_DIGITS}g}")
+    step = Decimal(repr(float(interval))) * TIME_RESOLUTION
+    return float(round(Decimal(repr(time)) / step) * step)
 
 
 def pipe_dimensions(ds: xr.Dataset) -> tuple[float, float]:
@@ -165,7 +215,9 @@ def export_vtk(ds: xr.Dataset, out: str | os.PathLike[str], stem: str = "particl
     pipe = folder / f"{stem}_pipe.vtu"
     meshio.write(pipe, meshio.Mesh(points, [("quad", quads)]), file_format="vtu")
     pvd = folder / f"{stem}.pvd"
-    _write_pvd(pvd, [(s.time, p.name) for s, p in zip(shots, written, strict=True)])
+    interval = record_interval(ds)
+    times = [written_time(s.time, interval) for s in shots]
+    _write_pvd(pvd, [(t, p.name) for t, p in zip(times, written, strict=True)])
     return [*written, pipe, pvd]
 
 
