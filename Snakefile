@@ -14,8 +14,10 @@ min_version("8.0")
 configfile: "config/config.yaml"
 
 
-# `snakemake --report results/report.html` (add `all sweep` for the sweep): every figure and D
-# table marked report() in the rules, with its caption from workflow/report/.
+# `snakemake --report results/report.html` (add `all sweep` for the sweep): every figure, film and
+# D table marked report() in the rules, with its caption from workflow/report/, in categories
+# numbered in the study's order (the report sorts them by name: "1 study figures" first). It opens
+# on workflow/report/workflow.rst, which shows Figs. 1-3 and the Gwyn comparison (report.smk).
 report: "workflow/report/workflow.rst"
 
 
@@ -30,6 +32,7 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/crosscheck.smk"
 include: "workflow/rules/realism.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:

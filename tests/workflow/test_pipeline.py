@@ -11,12 +11,15 @@ Two copies:
   stage added to the config runs here too, at a size CI can afford).
 """
 
+import base64
 import copy
 import importlib
+import io
 import json
 import shutil
 import subprocess
 import sys
+from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
@@ -504,6 +507,19 @@ def test_second_run_does_nothing(project):
 
 REPORT_TABLES = ("literature", "bend", "sweep")
 
+# The report's menu sorts its categories by name: numbered in the study's order, the study's
+# figures first; the landing text (workflow/report/workflow.rst) shows these four.
+STUDY_CATEGORY = "1 study figures"
+FILMS_CATEGORY = "2 bend films"
+STUDY_FIGURES = (
+    "fig1.png",
+    "fig2.png",
+    "fig3.png",
+    "gwyn_comparison.png",
+    "gwyn_comparison_all.png",
+)
+LANDING_FIGURES = ("fig1.png", "fig2.png", "fig3.png", "gwyn_comparison_all.png")
+
 
 @pytest.fixture(scope="module")
 def study_report(project, tmp_path_factory) -> Path:
@@ -514,12 +530,28 @@ def study_report(project, tmp_path_factory) -> Path:
     return report
 
 
-def test_the_report_holds_every_figure_and_D_table(project, study_report):
+def report_variable(text: str, name: str):
+    """The JSON of `var <name> = ...;` in the report's page (its categories, results, text)."""
+    start = text.index(f"var {name} = ") + len(f"var {name} = ")
+    value, _ = json.JSONDecoder().raw_decode(text, start)
+    return value
+
+
+def test_the_report_holds_every_figure_film_and_D_table(project, study_report):
     text = study_report.read_text()
     figures = sorted(p.name for p in (project / "results/figures").glob("*.png"))
     assert len(figures) == 11, figures  # 3 model, 3 literature, 3 bend, 2 sweep
     for name in figures:
         assert f'"results/figures/{name}"' in text, name
+    # a film per restitution of the study (the tiny config's one; the shipped config's three)
+    films = sorted(p.name for p in (project / "results/figures").glob("*.gif"))
+    config = yaml.safe_load((project / "config/config.yaml").read_text())
+    assert len(films) == len(config["conveying"]["restitutions"]) >= 1, films
+    results = report_variable(text, "results")
+    for name in films:
+        entry = results[f"results/figures/{name}"]
+        assert entry["mime_type"] == "image/gif" and entry["data_uri"].startswith("data:image/gif")
+        assert "Film of the bend at e = " in entry["caption"], entry["caption"]
     for stage in REPORT_TABLES:
         table = project / f"results/tables/{stage}_D.html"
         assert table.is_file(), table
@@ -531,29 +563,95 @@ def test_the_report_holds_every_figure_and_D_table(project, study_report):
         assert caption in text, caption
 
 
+def test_the_report_lists_the_study_figures_first_then_the_films(project, study_report):
+    categories = report_variable(study_report.read_text(), "categories")
+    names = sorted(categories)  # as the report's menu orders them
+    assert names[:2] == [STUDY_CATEGORY, FILMS_CATEGORY], names
+    assert all(name[0].isdigit() for name in names), names  # numbered, so the order is the study's
+    (study,) = categories[STUDY_CATEGORY].values()  # one subcategory: the list opens at once
+    assert [Path(p).name for p in study] == list(STUDY_FIGURES)
+    (films,) = categories[FILMS_CATEGORY].values()
+    assert films == [
+        f"results/figures/{p.name}" for p in sorted((project / "results/figures").glob("*.gif"))
+    ]
+
+
 def chromium() -> str | None:
     return shutil.which("chromium") or shutil.which("chromium-browser")
 
 
-def test_the_opened_report_is_not_blank(study_report, tmp_path):
+def open_in_chromium(report: Path, tmp_path: Path, *options: str) -> subprocess.CompletedProcess:
+    """The report opened by headless Chromium at 1280 x 900, its scripts run to the end."""
     browser = chromium()
     if browser is None:
         pytest.skip("chromium is not installed (scripts/install_test_tools.sh installs it as root)")
-    from PIL import Image
-
-    png = tmp_path / "report.png"
-    subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", f"--screenshot={png}",
-         "--window-size=1280,900", study_report.as_uri()],
-        capture_output=True, timeout=180, check=True,
+    return subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+         "--window-size=1280,900", "--virtual-time-budget=20000", *options, report.as_uri()],
+        capture_output=True, timeout=180, check=True, text=True,
         env={"HOME": str(tmp_path), "PATH": "/usr/bin:/bin"},
     )  # fmt: skip
+
+
+def screenshot(report: Path, tmp_path: Path) -> np.ndarray:
+    """The first screen of the opened report, grey levels."""
+    from PIL import Image
+
+    png = tmp_path / f"{report.stem}.png"
+    open_in_chromium(report, tmp_path, f"--screenshot={png}")
     with Image.open(png) as image:
         assert image.size == (1280, 900)
-        pixels = np.asarray(image.convert("L"), dtype=float)
+        return np.asarray(image.convert("L"), dtype=float)
+
+
+def test_the_opened_report_is_not_blank(study_report, tmp_path):
+    pixels = screenshot(study_report, tmp_path)
     assert pixels.std() > 10.0  # text, a menu, a graph: not one flat colour
     _, counts = np.unique(pixels, return_counts=True)
     assert counts.max() < 0.9 * pixels.size
+
+
+class _Images(HTMLParser):
+    """The <img> elements of a page (not the text of its scripts)."""
+
+    def __init__(self):
+        super().__init__()
+        self.images: list[dict[str, str]] = []
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "img":
+            self.images.append(dict(attrs))
+
+
+def test_the_report_opens_on_the_study_figures(project, study_report, tmp_path):
+    # the page as Chromium built it: the landing text's figures, each the figure file itself
+    page = _Images()
+    page.feed(open_in_chromium(study_report, tmp_path, "--dump-dom").stdout)
+    shown = [
+        base64.b64decode(image["src"].split(",", 1)[1])
+        for image in page.images
+        if image.get("src", "").startswith("data:image/png;base64,")
+    ]
+    expected = [(project / "results/figures" / name).read_bytes() for name in LANDING_FIGURES]
+    assert shown == expected, [len(b) for b in shown]
+    # and on the first screen: the same report with those figures blank (white, of the same size,
+    # so nothing moves) looks different there, over at least a fortieth of the screen
+    from PIL import Image
+
+    blank = study_report.read_text()
+    for name in LANDING_FIGURES:
+        path = project / "results/figures" / name
+        with Image.open(path) as figure:
+            white = io.BytesIO()
+            Image.new("RGB", figure.size, "white").save(white, format="PNG")
+        blank = blank.replace(
+            base64.b64encode(path.read_bytes()).decode(),
+            base64.b64encode(white.getvalue()).decode(),
+        )
+    blanked = tmp_path / "blanked.html"
+    blanked.write_text(blank)
+    differs = np.abs(screenshot(study_report, tmp_path) - screenshot(blanked, tmp_path)) > 30
+    assert differs.mean() > 1 / 40, differs.mean()
 
 
 def test_invalid_config_is_refused_before_anything_runs(rules_project, tmp_path):

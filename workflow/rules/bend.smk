@@ -66,8 +66,7 @@ rule bend_fig3:
         png=report(
             "results/figures/fig3.png",
             caption="../report/bend_fig3.rst",
-            category="bend",
-            subcategory="figures",
+            category="1 study figures",
         ),
     log:
         "results/logs/bend/fig3.log",
@@ -87,7 +86,7 @@ rule bend_size_distribution:
         png=report(
             "results/figures/bend_size_distribution.png",
             caption="../report/bend_size_distribution.rst",
-            category="bend",
+            category="5 bend",
             subcategory="figures",
         ),
     log:
@@ -109,8 +108,7 @@ rule bend_gwyn_comparison_all:
         png=report(
             "results/figures/gwyn_comparison_all.png",
             caption="../report/bend_gwyn_comparison_all.rst",
-            category="bend",
-            subcategory="figures",
+            category="1 study figures",
         ),
     log:
         "results/logs/bend/gwyn_comparison_all.log",
@@ -129,7 +127,11 @@ rule bend_animation:
     input:
         bend=bend_film_input,
     output:
-        gif="results/figures/bend_U{U}_e{e}.gif",
+        gif=report(
+            "results/figures/bend_U{U}_e{e}.gif",
+            caption="../report/bend_animation.rst",
+            category="2 bend films",
+        ),
     log:
         "results/logs/bend/animation_U{U}_e{e}.log",
     conda:
@@ -148,7 +150,7 @@ rule bend_table:
         html=report(
             "results/tables/bend_D.html",
             caption="../report/bend_table.rst",
-            category="bend",
+            category="5 bend",
             subcategory="tables",
         ),
     log:

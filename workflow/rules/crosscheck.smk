@@ -54,7 +54,7 @@ rule crosscheck_liggghts_figure:
         png=report(
             "results/figures/crosscheck_liggghts{law}.png",
             caption="../report/crosscheck_liggghts.rst",
-            category="crosscheck",
+            category="8 crosscheck",
         ),
     log:
         "results/logs/crosscheck/liggghts{law}_figure.log",

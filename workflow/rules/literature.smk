@@ -14,7 +14,7 @@ rule literature_digitise_image:
         png=report(
             "results/figures/digitised_{series}.png",
             caption="../report/literature_digitised.rst",
-            category="literature",
+            category="4 literature",
             subcategory="figures",
         ),
     log:
@@ -68,8 +68,7 @@ rule literature_fig1:
         png=report(
             "results/figures/fig1.png",
             caption="../report/literature_fig1.rst",
-            category="literature",
-            subcategory="figures",
+            category="1 study figures",
         ),
     log:
         "results/logs/literature/fig1.log",
@@ -89,8 +88,7 @@ rule literature_fig2:
         png=report(
             "results/figures/fig2.png",
             caption="../report/literature_fig2.rst",
-            category="literature",
-            subcategory="figures",
+            category="1 study figures",
         ),
     log:
         "results/logs/literature/fig2.log",
@@ -110,8 +108,7 @@ rule literature_gwyn_comparison:
         png=report(
             "results/figures/gwyn_comparison.png",
             caption="../report/literature_gwyn_comparison.rst",
-            category="literature",
-            subcategory="figures",
+            category="1 study figures",
         ),
     log:
         "results/logs/literature/gwyn_comparison.log",
@@ -131,7 +128,7 @@ rule literature_table:
         html=report(
             "results/tables/literature_D.html",
             caption="../report/literature_table.rst",
-            category="literature",
+            category="4 literature",
             subcategory="tables",
         ),
     log:

@@ -56,7 +56,7 @@ rule plot_model:
         png=report(
             "results/figures/{study}.png",
             caption="../report/model.rst",
-            category="model",
+            category="3 model",
             subcategory="figures",
         ),
     log:

@@ -103,7 +103,7 @@ rule realism_figure:
         png=report(
             "results/figures/realism_contact.png",
             caption="../report/realism.rst",
-            category="realism",
+            category="9 realism",
         ),
     log:
         "results/logs/realism/figure.log",

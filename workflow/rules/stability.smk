@@ -32,7 +32,7 @@ rule stability_figure:
         png=report(
             "results/figures/stability_{solver}.png",
             caption="../report/stability.rst",
-            category="stability",
+            category="7 stability",
         ),
     log:
         "results/logs/stability/figure_{solver}.log",

@@ -55,7 +55,7 @@ rule sweep_figure:
         png=report(
             "results/figures/sweep_{figure}.png",
             caption="../report/sweep.rst",
-            category="sweep",
+            category="6 sweep",
             subcategory="figures",
         ),
     log:
@@ -78,7 +78,7 @@ rule sweep_table:
         html=report(
             "results/tables/sweep_D.html",
             caption="../report/sweep_table.rst",
-            category="sweep",
+            category="6 sweep",
             subcategory="tables",
         ),
     log:
