@@ -531,8 +531,10 @@ def study_report(project, tmp_path_factory) -> Path:
 
 
 def report_variable(text: str, name: str):
-    """The JSON of `var <name> = ...;` in the report's page (its categories, results, text)."""
-    start = text.index(f"var {name} = ") + len(f"var {name} = ")
+    """The JSON of `var <name> = ...;` in the report page's own script of that name
+    (``categories``, ``results``, ``workflow_desc``)."""
+    script = text.index(f'<script id="{name.replace("_", "-")}">')
+    start = text.index(f"var {name} = ", script) + len(f"var {name} = ")
     value, _ = json.JSONDecoder().raw_decode(text, start)
     return value
 
@@ -634,24 +636,23 @@ def test_the_report_opens_on_the_study_figures(project, study_report, tmp_path):
     ]
     expected = [(project / "results/figures" / name).read_bytes() for name in LANDING_FIGURES]
     assert shown == expected, [len(b) for b in shown]
-    # and on the first screen: the same report with those figures blank (white, of the same size,
-    # so nothing moves) looks different there, over at least a fortieth of the screen
+    # and on the first screen: the same report with those figures black (of the same size, so
+    # nothing moves) differs from it there, over at least a twentieth of the screen
     from PIL import Image
 
-    blank = study_report.read_text()
+    blacked = study_report.read_text()
     for name in LANDING_FIGURES:
         path = project / "results/figures" / name
         with Image.open(path) as figure:
-            white = io.BytesIO()
-            Image.new("RGB", figure.size, "white").save(white, format="PNG")
-        blank = blank.replace(
-            base64.b64encode(path.read_bytes()).decode(),
-            base64.b64encode(white.getvalue()).decode(),
-        )
-    blanked = tmp_path / "blanked.html"
-    blanked.write_text(blank)
-    differs = np.abs(screenshot(study_report, tmp_path) - screenshot(blanked, tmp_path)) > 30
-    assert differs.mean() > 1 / 40, differs.mean()
+            black = io.BytesIO()
+            Image.new("RGB", figure.size, "black").save(black, format="PNG")
+        encoded = base64.b64encode(path.read_bytes()).decode()
+        assert encoded in blacked, name
+        blacked = blacked.replace(encoded, base64.b64encode(black.getvalue()).decode())
+    black_report = tmp_path / "blacked.html"
+    black_report.write_text(blacked)
+    differs = np.abs(screenshot(study_report, tmp_path) - screenshot(black_report, tmp_path)) > 30
+    assert differs.mean() > 1 / 20, differs.mean()
 
 
 def test_invalid_config_is_refused_before_anything_runs(rules_project, tmp_path):
