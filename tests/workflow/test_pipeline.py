@@ -636,8 +636,10 @@ def test_the_report_opens_on_the_study_figures(project, study_report, tmp_path):
     ]
     expected = [(project / "results/figures" / name).read_bytes() for name in LANDING_FIGURES]
     assert shown == expected, [len(b) for b in shown]
-    # and on the first screen: the same report with those figures black (of the same size, so
-    # nothing moves) differs from it there, over at least a twentieth of the screen
+    # and on the first screen: where the same report with those figures black (of the same size,
+    # so nothing moves) is black, the report is white (the figures' ground), over at least a
+    # twentieth of the screen (the four cover a twelfth at 1280 x 900; the translucent menu's
+    # shade follows the page behind it, so only black against white counts)
     from PIL import Image
 
     blacked = study_report.read_text()
@@ -651,8 +653,9 @@ def test_the_report_opens_on_the_study_figures(project, study_report, tmp_path):
         blacked = blacked.replace(encoded, base64.b64encode(black.getvalue()).decode())
     black_report = tmp_path / "blacked.html"
     black_report.write_text(blacked)
-    differs = np.abs(screenshot(study_report, tmp_path) - screenshot(black_report, tmp_path)) > 30
-    assert differs.mean() > 1 / 20, differs.mean()
+    first_screen = screenshot(study_report, tmp_path)
+    figures = (screenshot(black_report, tmp_path) < 16) & (first_screen > 200)
+    assert figures.mean() > 1 / 20, figures.mean()
 
 
 def test_invalid_config_is_refused_before_anything_runs(rules_project, tmp_path):
