@@ -21,6 +21,7 @@ configfile: "config/config.yaml"
 report: "workflow/report/workflow.rst"
 
 
+include: "workflow/rules/report.smk"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/literature.smk"
@@ -32,7 +33,6 @@ include: "workflow/rules/sweep.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/crosscheck.smk"
 include: "workflow/rules/realism.smk"
-include: "workflow/rules/report.smk"
 
 
 rule all:
