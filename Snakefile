@@ -15,11 +15,14 @@ min_version("8.0")
 configfile: "config/config.yaml"
 
 
-# `snakemake --report results/report.html` (add `all sweep` for the sweep): every figure and D
-# table marked report() in the rules, with its caption from workflow/report/.
+# `snakemake --report results/report.html` (add `all sweep` for the sweep): every figure, film and
+# D table marked report() in the rules, with its caption from workflow/report/, in categories
+# numbered in the study's order (the report sorts them by name: "1 study figures" first). It opens
+# on workflow/report/workflow.rst, which shows Figs. 1-3 and the Gwyn comparison (report.smk).
 report: "workflow/report/workflow.rst"
 
 
+include: "workflow/rules/report.smk"
 include: "workflow/rules/common.smk"
 include: "workflow/rules/model.smk"
 include: "workflow/rules/literature.smk"
