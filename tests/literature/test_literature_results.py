@@ -226,3 +226,17 @@ def test_user_dataset_kind(tmp_path):
     csv.write_text("time,attrited_fraction\n0,0\n1,0.1\n2,0.2\n")
     ds = user_dataset(read_points(csv), "u")
     assert ds.attrs["kind"] == "user_data" and ds.attrs["series_id"] == "u"
+
+
+def test_gwyn_comparison_draws_a_users_own_series(reported_series, tmp_path):
+    """A user's CSV has no paper marker ("not given" in the fits file): drawn as circles."""
+    t = np.linspace(60.0, 3600.0, 12)
+    csv = tmp_path / "mine.csv"
+    rows = "\n".join(f"{ti},{w:.6f}" for ti, w in zip(t, attrited_fraction(t, 1e-4), strict=True))
+    csv.write_text("time,attrited_fraction\n" + rows + "\n")
+    mine = user_dataset(read_points(csv), "mine")
+    fits = fit_all([*reported_series, mine])
+    assert str(fits.paper_marker.sel(dataset="mine").values) == "not given"
+    fig = figures.gwyn_comparison_figure(fits)
+    markers = {ln.get_marker() for ln in _lines(fig) if ln.get_linestyle() == "None"}
+    assert "o" in markers

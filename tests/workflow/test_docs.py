@@ -47,7 +47,9 @@ def page_text(path: Path) -> str:
 
 def test_the_site_builds_without_a_warning(site, project):
     log = page_text(project / "results/logs/docs/docs.log")
-    assert "WARNING" not in log and "ERROR" not in log, log[-3000:]
+    # Sphinx's own warnings (a kernel's log lines, "[IPKernelApp] WARNING | ...", are not)
+    warnings = re.findall(r"^(?:\S*: )?(?:WARNING|ERROR): .*$", log, re.M)
+    assert not warnings, warnings[:20]
     for part in ("tutorials", "howto", "reference", "explanation"):
         assert (site / part / "index.html").is_file(), part
 

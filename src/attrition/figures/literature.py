@@ -46,6 +46,13 @@ _TITLES = {
 }
 
 
+def _marker(row) -> str:
+    """The paper's marker of a series, or a circle for a series the paper does not have (a
+    user's own CSV, whose ``paper_marker`` is "not given")."""
+    marker = str(row.paper_marker.values)
+    return "o" if marker == "not given" else marker
+
+
 def _time_unit(seconds: float) -> tuple[str, float]:
     """A readable unit for a time axis ending at ``seconds``."""
     if seconds > 3 * 3600:
@@ -111,7 +118,7 @@ def _draw_panel(ax, fits: xr.Dataset, panel: str, title: str) -> tuple[int, int]
             t / scale,
             y,
             ls="none",
-            marker=str(row.paper_marker.values),
+            marker=_marker(row),
             mfc="none",
             color=colour,
             label=f"{label}: digitised ({row.points_file.values})",
@@ -218,7 +225,7 @@ def gwyn_comparison_figure(fits: xr.Dataset) -> Figure:
                 tau,
                 y[keep],
                 ls="none",
-                marker=str(row.paper_marker.values),
+                marker=_marker(row),
                 mfc="none",
                 color=colour,
             )
