@@ -44,9 +44,12 @@ set-resources:
   develop:  # measured: 60 job(s), at most 70 s, 243 MB
     runtime: 5
     mem_mb: 500
-  develop_contact:  # measured: 9 job(s), at most 596 s, 245 MB (U = 20 m/s, k_n = 1e5 N/m)
+  develop_contact:  # measured: 9 job(s), at most 596 s, 245 MB (U = 20 m/s, k_n = 1e5 N/m); sweep_stiff's 18 at U = 25-30 m/s: at most 375 s, 351 MB
     runtime: 30
-    mem_mb: 500
+    mem_mb: 710
+  docs:  # measured: 1 job(s), 105 s, 690 MB (the tiny study's site, tutorials executed, 2026-12-22)
+    runtime: 6
+    mem_mb: 1380
   fit_bend:  # measured: 1 job(s), at most 10 s, 294 MB
     runtime: 5
     mem_mb: 600
