@@ -119,3 +119,20 @@ def test_the_log_size_variant_is_labelled_and_relates_its_D():
     assert ds.attrs["eq1_name"] == "Eq. 1 in log size (not the paper's model)"
     assert comparison.eq1_verdict.sentence.startswith("Eq. 1 in log size (not the paper's model)")
     assert float(ds.D_ln) == pytest.approx(comparison.eq1.D * math.log(data.d0 / data.d_min) ** 2)
+
+
+def test_a_verdict_that_rejects_by_chi_square_and_runs_names_each_test_once():
+    """Residuals in long stretches of one sign and far above the replicates' uncertainty: the
+    sentence gives the chi-square once, as its own reason, and the runs test once."""
+    from attrition.fitting.lack_of_fit import verdict
+
+    size = np.linspace(1e-5, 1e-4, 20)
+    time = np.array([0.0, 60.0, 120.0])
+    initial = np.linspace(0.0, 1.0, 20)
+    measured = np.vstack([initial, initial * 0.9, initial * 0.8])
+    residual = np.vstack([np.full(20, np.nan), np.r_[np.full(10, 0.05), np.full(10, -0.05)],
+                          np.r_[np.full(10, 0.04), np.full(10, -0.04)]])  # fmt: skip
+    result = verdict("Eq. 1", time, size, measured, residual, initial, chi_square=(500.0, 38))
+    assert not result.describes
+    assert result.sentence.count("chi-square") == 1, result.sentence
+    assert result.sentence.count("runs test") == 1, result.sentence

@@ -167,15 +167,16 @@ def verdict(
         )
     else:
         runs_text = f"no time has the {MIN_POINTS} residuals a runs test needs"
+    tests_text = runs_text
     if np.isfinite(chi_p) and chi_square is not None:
         chi_text = (
             f"chi-square {chi_square[0]:.4g} on {chi_square[1]} degrees of freedom with the "
             f"replicates' uncertainties (reduced {chi_square[0] / chi_square[1]:.3g}, "
             f"p = {chi_p:.2g})"
         )
-        runs_text = f"{chi_text}; {runs_text}"
+        tests_text = f"{chi_text}; {runs_text}"
     if describes:
-        sentence = f"{model} describes these data: {runs_text}; {largest_text}; {share}."
+        sentence = f"{model} describes these data: {tests_text}; {largest_text}; {share}."
     else:
         reasons = []
         if misfit:
@@ -186,7 +187,7 @@ def verdict(
                 f" of {int(np.count_nonzero(tested))} times ({runs_text})"
             )
         elif not misfit:
-            reasons.append(runs_text)
+            reasons.append(tests_text)
         if poor:
             reasons.append(share + f", below {100 * MIN_EXPLAINED:g} %")
         else:
