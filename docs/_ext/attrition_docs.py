@@ -132,7 +132,9 @@ class ResultFigure(Directive):
         for paragraph in parsed.findall(nodes.paragraph):
             caption += paragraph.children
             caption += nodes.Text(" ")
-        caption += nodes.emphasis(text=f"Built by the pipeline as results/{relative}.")
+        scene = os.environ.get("ATTRITION_SCENE")
+        built = f"Built by the pipeline as results/{relative}"
+        caption += nodes.emphasis(text=f"{built} (this build: {scene})." if scene else built + ".")
         figure += caption
         return [figure]
 

@@ -23,6 +23,8 @@ rule docs:
         "results/benchmarks/rules/docs/docs.tsv"
     conda:
         "../envs/docs.yaml"
+    params:
+        scene=docs_scene,
     shell:
         "rm -rf docs/_generated results/docs/html && ATTRITION_RESULTS=results "
-        "sphinx-build -W --keep-going -b html docs results/docs/html > {log} 2>&1"
+        "ATTRITION_SCENE='{params.scene}' sphinx-build -W --keep-going -b html docs results/docs/html > {log} 2>&1"

@@ -17,3 +17,12 @@ def docs_sources(wildcards):
         }
         - set(glob.glob("docs/_generated/**", recursive=True))
     )
+
+
+def docs_scene(wildcards):
+    """The size of the study whose figures the site shows, for their captions."""
+    scene, development = config["dem"]["scene"], config["conveying"]["development"]
+    return (
+        f"{scene['n_particles']} particles in {scene['pipe_length']:g} m of pipe, developed "
+        f"for {development['duration']:g} s"
+    )
