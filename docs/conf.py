@@ -37,7 +37,6 @@ extensions = [
     "myst_nb",
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
-    "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
     "sphinxarg.ext",
     "attrition_docs",
@@ -61,10 +60,8 @@ nb_merge_streams = True
 autodoc_default_options = {"members": True, "show-inheritance": False}
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
-autodoc_mock_imports: list[str] = []
 napoleon_google_docstring = True
 napoleon_numpy_docstring = True
-autosummary_generate = False
 
 html_theme = "pydata_sphinx_theme"
 html_title = f"attrition {release}"

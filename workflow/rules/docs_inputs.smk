@@ -15,7 +15,6 @@ def docs_sources(wildcards):
             "config/config.yaml",
             "data/literature/README.md",
         }
-        - set(glob.glob("docs/_generated/**", recursive=True))
     )
 
 
