@@ -27,3 +27,51 @@ def _check_drawn(path: Path, *, width_in: float, height_in: float, dpi: float) -
 def drawn_png() -> Callable[..., np.ndarray]:
     """The check that a figure file was drawn: size in pixels and ink (see :func:`_check_drawn`)."""
     return _check_drawn
+
+
+def pytest_collection_modifyitems(config, items):
+    """Group the tests for pytest-xdist's ``--dist loadgroup`` (the suite's default, two
+    workers): each module's tests run in one worker, so that its module fixtures are built once,
+    except the tests that use the tiny project (the session fixture ``project`` of
+    ``tests/workflow/conftest.py``: the pipeline run once, the docs built from it), which run
+    together in one worker, first, since they are the suite's longest chain. Without xdist the
+    marks do nothing, and only the order changes: those tests first."""
+    for item in items:
+        shared = "project" in item.fixturenames
+        item.add_marker(pytest.mark.xdist_group("tiny-project" if shared else item.module.__name__))
+    items.sort(key=lambda item: "project" not in item.fixturenames)
+
+
+def compiled_signatures() -> dict[str, dict[str, int]]:
+    """Each loaded Numba kernel of the package: its signatures in this process, how many were
+    compiled here (cache misses) and how many loaded from the on-disk cache (hits)."""
+    import sys
+
+    from numba.core.registry import CPUDispatcher
+
+    report: dict[str, dict[str, int]] = {}
+    for name, module in list(sys.modules.items()):
+        if not name.startswith("attrition") or module is None:
+            continue
+        for attribute, value in vars(module).items():
+            if isinstance(value, CPUDispatcher) and value.__module__ == name:
+                report[f"{name}.{attribute}"] = {
+                    "signatures": len(value.signatures),
+                    "compiled": sum(value._cache_misses.values()),
+                    "from_cache": sum(value._cache_hits.values()),
+                }
+    return report
+
+
+def pytest_sessionfinish(session, exitstatus):
+    """With ``ATTRITION_NUMBA_REPORT=file.json``: write :func:`compiled_signatures` there (the
+    test process's kernels, one file per xdist worker, ``file.json.gw0`` and so on; subprocesses,
+    such as the workflow tests' Snakemake jobs, not)."""
+    import json
+    import os
+
+    target = os.environ.get("ATTRITION_NUMBA_REPORT")
+    if target:
+        worker = os.environ.get("PYTEST_XDIST_WORKER")
+        report = json.dumps(compiled_signatures(), indent=1, sort_keys=True)
+        Path(f"{target}.{worker}" if worker else target).write_text(report)
