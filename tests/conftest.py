@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 from matplotlib.image import imread
 
+from numba_signatures import compiled_signatures
+
 
 def _check_drawn(path: Path, *, width_in: float, height_in: float, dpi: float) -> np.ndarray:
     """Assert that ``path`` is a PNG of ``width_in`` x ``height_in`` inches at ``dpi``, with
@@ -40,27 +42,6 @@ def pytest_collection_modifyitems(config, items):
         shared = "project" in item.fixturenames
         item.add_marker(pytest.mark.xdist_group("tiny-project" if shared else item.module.__name__))
     items.sort(key=lambda item: "project" not in item.fixturenames)
-
-
-def compiled_signatures() -> dict[str, dict[str, int]]:
-    """Each loaded Numba kernel of the package: its signatures in this process, how many were
-    compiled here (cache misses) and how many loaded from the on-disk cache (hits)."""
-    import sys
-
-    from numba.core.registry import CPUDispatcher
-
-    report: dict[str, dict[str, int]] = {}
-    for name, module in list(sys.modules.items()):
-        if not name.startswith("attrition") or module is None:
-            continue
-        for attribute, value in vars(module).items():
-            if isinstance(value, CPUDispatcher) and value.__module__ == name:
-                report[f"{name}.{attribute}"] = {
-                    "signatures": len(value.signatures),
-                    "compiled": sum(value._cache_misses.values()),
-                    "from_cache": sum(value._cache_hits.values()),
-                }
-    return report
 
 
 def pytest_sessionfinish(session, exitstatus):
