@@ -22,6 +22,7 @@ import numpy as np
 from attrition.gas import pressure_kernels, step_kernels
 from attrition.gas.grid import PipeGrid
 from attrition.gas.state import GasParameters, GasState, PressureSolveError
+from attrition.gas.work import StepWork
 
 __all__ = [
     "GasModel",
@@ -132,11 +133,18 @@ def _add_edges(matrix: np.ndarray, a: np.ndarray, b: np.ndarray, weight: float) 
 
 @dataclass(frozen=True)
 class GasModel:
-    """The grid, the parameters and the exact eps = 1 pressure solver (built once)."""
+    """The grid, the parameters and the exact eps = 1 pressure solver (built once), with the
+    step's work arrays (:class:`attrition.gas.work.StepWork`, made here: one step at a time)."""
 
     grid: PipeGrid
     params: GasParameters
     poisson: SpectralPoisson = field(repr=False)
+    work: StepWork = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        poisson = self.poisson
+        work = StepWork(self.grid.shape, poisson.n2, len(poisson.xpairs), len(poisson.ypairs))
+        object.__setattr__(self, "work", work)
 
 
 def make_gas_model(grid: PipeGrid, params: GasParameters) -> GasModel:
@@ -173,15 +181,15 @@ def project(model: GasModel, state: GasState, ux, uy, uz, eps_faces, source_cell
     faces (in place); returns ``(phi_cells, iterations)``, phi in m^2/s (the pressure times
     dt / rho_f). Raises :class:`PressureSolveError` (carrying ``state``) when it fails.
     """
-    grid, params, poisson = model.grid, model.params, model.poisson
+    grid, params, poisson, work = model.grid, model.params, model.poisson, model.work
     ex, ey, ez = eps_faces
-    none = np.empty((0, 0, 0))  # no source
-    change = none if source_cells is None else np.asarray(source_cells, dtype=np.float64)
-    weights = pressure_kernels.face_weights(ex, ey, ez, *poisson.pattern, grid.h * grid.hz / grid.h,
-                                            grid.h * grid.h / grid.hz)  # fmt: skip
+    change = work.no_change if source_cells is None else np.asarray(source_cells, dtype=np.float64)
+    uniform = pressure_kernels.face_weights(ex, ey, ez, *poisson.pattern, grid.h * grid.hz / grid.h,
+                                            grid.h * grid.h / grid.hz, *work.weights)  # fmt: skip
     phi, iterations, ok = pressure_kernels.project_fields(
-        ux, uy, uz, ex, ey, ez, weights, change, poisson.pattern, poisson.spectral,
-        grid.h, grid.hz, params.pressure_rtol, params.pressure_maxiter,
+        ux, uy, uz, ex, ey, ez, (*work.weights, uniform), change, poisson.pattern,
+        poisson.spectral, grid.h, grid.hz, params.pressure_rtol, params.pressure_maxiter,
+        work.phi, work.cell[0], work.solve,
     )  # fmt: skip
     if not ok:
         raise unconverged(params, iterations, state)

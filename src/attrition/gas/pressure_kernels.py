@@ -100,15 +100,11 @@ def spectral_solve(rhs, spectral, out, work_a, work_b) -> None:
 
 
 @numba.njit(cache=True)
-def face_weights(ex, ey, ez, cells, xpairs, ypairs, transverse, axial):
-    """Face weights ``eps_f A_f / h_d`` (m) of the fluid faces: ``(wx, wy, wz, uniform)``,
-    ``wx[len(xpairs), nz]``, ``wy``, ``wz[n2, nz]``; ``uniform`` when every fluid face has
-    the same porosity (then ``A = eps_f K1``). ``transverse`` = ``h hz / h``, ``axial`` =
-    ``h^2 / hz``."""
+def face_weights(ex, ey, ez, cells, xpairs, ypairs, transverse, axial, wx, wy, wz):
+    """Face weights ``eps_f A_f / h_d`` (m) of the fluid faces into ``wx[len(xpairs), nz]``,
+    ``wy``, ``wz[n2, nz]``; returns ``uniform``: whether every fluid face has the same
+    porosity (then ``A = eps_f K1``). ``transverse`` = ``h hz / h``, ``axial`` = ``h^2 / hz``."""
     nz = ez.shape[2]
-    wx = np.empty((xpairs.shape[0], nz))
-    wy = np.empty((ypairs.shape[0], nz))
-    wz = np.empty((cells.shape[0], nz))
     first = ez[cells[0, 0], cells[0, 1], 0]
     uniform = True
     for f in range(xpairs.shape[0]):
@@ -129,7 +125,7 @@ def face_weights(ex, ey, ez, cells, xpairs, ypairs, transverse, axial):
             e = ez[i, j, k]
             uniform = uniform and e == first
             wz[c, k] = e * axial
-    return wx, wy, wz, uniform
+    return uniform
 
 
 @numba.njit(cache=True)
@@ -157,26 +153,21 @@ def _dot(a, b) -> float:
 
 
 @numba.njit(cache=True)
-def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter):
-    """Solve ``A phi = rhs`` (``[n2, nz]``, rhs of zero sum) by CG preconditioned with
-    ``K1^+``, from ``phi = K1^+ rhs``: ``(phi, iterations, converged)``.
+def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter, x, work):
+    """Solve ``A phi = rhs`` (``[n2, nz]``, rhs of zero sum) into ``x`` by CG preconditioned
+    with ``K1^+``, from ``phi = K1^+ rhs``: ``(iterations, converged)``.
 
-    ``spectral``: the factors of :func:`spectral_solve`. Stops when ``|r| < rtol |rhs|``
-    (checked before each iteration, as ``scipy.sparse.linalg.cg``); not converged after
-    ``maxiter`` iterations.
+    ``spectral``: the factors of :func:`spectral_solve`; ``work``: six arrays of the shape of
+    ``rhs`` (scratch). Stops when ``|r| < rtol |rhs|`` (checked before each iteration, as
+    ``scipy.sparse.linalg.cg``); not converged after ``maxiter`` iterations.
     """
-    work_a, work_b = np.empty_like(rhs), np.empty_like(rhs)
-    x = np.empty_like(rhs)
-    r = np.empty_like(rhs)
-    z = np.empty_like(rhs)
-    p = np.empty_like(rhs)
-    q = np.empty_like(rhs)
+    r, z, p, q, work_a, work_b = work
     xf, rf, zf, pf, qf = x.ravel(), r.ravel(), z.ravel(), p.ravel(), q.ravel()
     tolerance = rtol * np.sqrt(_dot(rhs, rhs))
     if tolerance == 0.0:  # rhs = 0: phi = 0
         for n in range(xf.size):
             xf[n] = 0.0
-        return x, 0, True
+        return 0, True
     spectral_solve(rhs, spectral, x, work_a, work_b)
     apply_operator(x, wx, wy, wz, xpairs, ypairs, q)
     bf = rhs.ravel()
@@ -185,7 +176,7 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
     rho_prev = 1.0
     for iteration in range(maxiter):
         if np.sqrt(_dot(r, r)) < tolerance:
-            return x, iteration, True
+            return iteration, True
         spectral_solve(r, spectral, z, work_a, work_b)
         rho = _dot(r, z)
         if iteration > 0:
@@ -201,26 +192,27 @@ def conjugate_gradients(rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
             xf[n] += step * pf[n]
             rf[n] -= step * qf[n]
         rho_prev = rho
-    return x, maxiter, False
+    return maxiter, False
 
 
 @numba.njit(cache=True)
 def project_fields(ux, uy, uz, ex, ey, ez, weights, change, pattern, spectral, h, hz, rtol,
-                   maxiter):  # fmt: skip
+                   maxiter, phi, div, solve):  # fmt: skip
     """Remove from (ux, uy, uz) (in place) the gradient that makes ``div(eps u) = -change``.
 
-    ``ex, ey, ez`` the face porosities and ``weights`` their :func:`face_weights`;
-    ``pattern``: ``(cells, xpairs, ypairs)`` of the fluid cells and faces; ``change`` cell
-    array (m^3/s), or empty (shape ``(0, 0, 0)``) for none. Returns ``(phi[n2, nz],
-    iterations, converged)``, phi in m^2/s; the velocities are left unchanged when the solve
+    ``ex, ey, ez`` the face porosities and ``weights`` ``(wx, wy, wz, uniform)`` their
+    :func:`face_weights`; ``pattern``: ``(cells, xpairs, ypairs)`` of the fluid cells and
+    faces; ``change`` cell array (m^3/s), or empty (shape ``(0, 0, 0)``) for none. ``phi``
+    ``[n2, nz]`` receives the potential (m^2/s); ``div`` (cell shape) and ``solve`` (seven
+    arrays ``[n2, nz]``: the right-hand side and the solver's scratch) are work arrays.
+    Returns ``(phi, iterations, converged)``; the velocities are left unchanged when the solve
     did not converge.
     """
     cells, xpairs, ypairs = pattern
     n2, nz = cells.shape[0], uz.shape[2]
-    div = np.empty(uz.shape)
     divergence_into(ux, uy, uz, ex, ey, ez, h, hz, div)
     has_change = change.size > 0
-    rhs = np.empty((n2, nz))
+    rhs = solve[0]
     for c in range(n2):
         i, j = cells[c, 0], cells[c, 1]
         for k in range(nz):
@@ -231,16 +223,15 @@ def project_fields(ux, uy, uz, ex, ey, ez, weights, change, pattern, spectral, h
             rhs[c, k] -= mean
     wx, wy, wz, uniform = weights
     if uniform:
-        phi = np.empty((n2, nz))
-        spectral_solve(rhs, spectral, phi, np.empty((n2, nz)), np.empty((n2, nz)))
+        spectral_solve(rhs, spectral, phi, solve[5], solve[6])
         scale = wz[0, 0] / (h * h / hz)
         for c in range(n2):
             for k in range(nz):
                 phi[c, k] /= scale
         iterations, converged = 0, True
     else:
-        phi, iterations, converged = conjugate_gradients(
-            rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter
+        iterations, converged = conjugate_gradients(
+            rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter, phi, solve[1:]
         )
     converged = converged and all_finite(phi)
     if converged:
@@ -250,7 +241,8 @@ def project_fields(ux, uy, uz, ex, ey, ez, weights, change, pattern, spectral, h
 
 @numba.njit(cache=True)
 def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spectral, h, hz,
-                 weight, dt, rtol, maxiter, flow_target):  # fmt: skip
+                 weight, dt, rtol, maxiter, flow_target, weights, cell, no_change, solve, phi,
+                 psi, velocity):  # fmt: skip
     """The projection and the flow-rate controller of a gas step, in place on ``u*``.
 
     Projects ``u*`` onto ``div(eps' u) = -(eps' - eps) weight / dt`` (the porosity change only
@@ -258,25 +250,35 @@ def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spect
     times the projected uniform axial flow ``P(e_z)`` (its own solve unless ``ez`` is uniform
     along every column) so that ``sum ez u_z`` equals ``flow_target``. Returns ``(phi + alpha
     psi, alpha, iterations, status, residual, flow)``: the potential on the cells (m^2/s, 0 in
-    solid cells), status 0, or 1 / 2 when the first / second solve did not converge
-    (``iterations`` then those of the failed solve), the new field's continuity residual
-    ``max |div(eps' u) + change|`` (m^3/s) and its ``sum ez u_z`` (m/s).
+    solid cells; a new array), status 0, or 1 / 2 when the first / second solve did not
+    converge (``iterations`` then those of the failed solve), the new field's continuity
+    residual ``max |div(eps' u) + change|`` (m^3/s) and its ``sum ez u_z`` (m/s). The rest are
+    the work arrays of :class:`attrition.gas.work.StepWork` of those names.
     """
     cells = pattern[0]
     n2, nz = cells.shape[0], uz.shape[2]
     ex, ey, ez = faces
-    change = np.empty(uz.shape if has_change else (0, 0, 0))
+    div, change = cell
     if has_change:
         cf, new, old = change.ravel(), eps_new.ravel(), eps_old.ravel()
         for n in range(cf.size):
             cf[n] = (new[n] - old[n]) * weight / dt
-    weights = face_weights(ex, ey, ez, cells, pattern[1], pattern[2], h * hz / h, h * h / hz)
-    phi, iterations, ok = project_fields(ux, uy, uz, ex, ey, ez, weights, change, pattern,
-                                         spectral, h, hz, rtol, maxiter)  # fmt: skip
+    else:
+        change = no_change
+    wx, wy, wz = weights
+    uniform = face_weights(ex, ey, ez, cells, pattern[1], pattern[2], h * hz / h, h * h / hz,
+                           wx, wy, wz)  # fmt: skip
+    all_weights = (wx, wy, wz, uniform)
+    phi, iterations, ok = project_fields(
+        ux, uy, uz, ex, ey, ez, all_weights, change, pattern, spectral, h, hz, rtol, maxiter,
+        phi, div, solve,
+    )  # fmt: skip
     potential = np.zeros(uz.shape)
     if not ok:
         return potential, 0.0, iterations, 1, 0.0, 0.0
-    vx, vy, vz = np.zeros(ux.shape), np.zeros(uy.shape), np.zeros(uz.shape)
+    vx, vy, vz = velocity
+    for v in velocity:
+        v[:] = 0.0
     for c in range(n2):
         for k in range(nz):
             vz[cells[c, 0], cells[c, 1], k] = 1.0
@@ -285,11 +287,12 @@ def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spect
         i, j = c // ez.shape[1], c % ez.shape[1]
         for k in range(nz):
             column_uniform = column_uniform and ez[i, j, k] == ez[i, j, 0]
-    psi = np.zeros((n2, nz))
     more = 0
-    if not column_uniform:
-        psi, more, ok = project_fields(vx, vy, vz, ex, ey, ez, weights, np.empty((0, 0, 0)),
-                                       pattern, spectral, h, hz, rtol, maxiter)  # fmt: skip
+    if column_uniform:
+        psi[:] = 0.0
+    else:
+        psi, more, ok = project_fields(vx, vy, vz, ex, ey, ez, all_weights, no_change, pattern,
+                                       spectral, h, hz, rtol, maxiter, psi, div, solve)  # fmt: skip
         if not ok:
             return potential, 0.0, more, 2, 0.0, 0.0
     alpha = (flow_target - flow_sum(eps_new, uz)) / flow_sum(eps_new, vz)

@@ -92,18 +92,28 @@ __all__ = ["gas_step", "init_gas", "stability_limits"]
 
 def _advecting_fluxes(ux, uy, uz, ex, ey, ez):
     """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
-    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside)."""
-    return step_kernels.advecting_fluxes(ux, uy, uz, ex, ey, ez)
+    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside), as
+    ``((xx, xy, xz), (yx, yy, yz), (zx, zy, zz))``, new arrays
+    (:func:`attrition.gas.step_kernels.advecting_fluxes_into`)."""
+    nx, ny, nz = uz.shape
+    face_fluxes = (np.empty(ux.shape), np.empty(uy.shape), np.empty(uz.shape))
+    fluxes = (
+        (np.zeros((nx + 2, ny, nz)), np.zeros((nx + 1, ny + 1, nz)), np.zeros(ux.shape)),
+        (np.zeros((nx + 1, ny + 1, nz)), np.zeros((nx, ny + 2, nz)), np.zeros(uy.shape)),
+        (np.zeros(ux.shape), np.zeros(uy.shape), np.zeros(uz.shape)),
+    )
+    step_kernels.advecting_fluxes_into(ux, uy, uz, ex, ey, ez, face_fluxes, fluxes)
+    return fluxes
 
 
 _NO_FORCE = np.zeros((1, 1, 1, 3))
 
 
 def _predict(model: GasModel, state: GasState, eps_new: np.ndarray, force, dt: float):
-    """(u*_x, u*_y, u*_z, rates, faces): Eq. 16's predictor from ``state`` to the porosity
-    ``eps_new``, the largest CFL, viscous and combined rates (1/s) over the nodes and the face
-    porosities of ``eps_new``."""
-    grid, params = model.grid, model.params
+    """(u*_x, u*_y, u*_z): Eq. 16's predictor from ``state`` to the porosity ``eps_new``
+    (new arrays); the largest CFL, viscous and combined rates (1/s) over the nodes go to
+    ``model.work.rates[1]``, the face porosities of ``eps_new`` to ``model.work.new_faces``."""
+    grid, params, work = model.grid, model.params, model.work
     rho = params.fluid_density
     return step_kernels.predict(
         state.u_x, state.u_y, state.u_z, state.porosity, eps_new,
@@ -112,6 +122,7 @@ def _predict(model: GasModel, state: GasState, eps_new: np.ndarray, force, dt: f
         grid.theta_x, grid.theta_y, grid.theta_z, grid.h, grid.hz, dt,
         params.kinematic_viscosity, np.asarray(params.gravity, dtype=np.float64),
         state.pressure_gradient / rho, rho,
+        work.faces, work.new_faces, work.face_fluxes, work.fluxes, work.forces, work.rates,
     )  # fmt: skip
 
 
@@ -122,7 +133,8 @@ def _limits_from_rates(rates: np.ndarray) -> StabilityLimits:
 
 def stability_limits(model: GasModel, state: GasState) -> StabilityLimits:
     """The explicit step's largest stable dt (s) for ``state``: CFL, viscous and together."""
-    return _limits_from_rates(_predict(model, state, state.porosity, None, 1.0)[3])
+    _predict(model, state, state.porosity, None, 1.0)
+    return _limits_from_rates(model.work.rates[1])
 
 
 def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) -> None:
@@ -220,14 +232,17 @@ def gas_step(
     eps_new = state.porosity if porosity is None else _validate_porosity(grid, porosity, state)
     force = _validate_source(grid, source)
 
-    ux, uy, uz, rates, faces = _predict(model, state, eps_new, force, dt)
+    ux, uy, uz = _predict(model, state, eps_new, force, dt)
+    rates = model.work.rates[1]  # read before the next step of this model
     if check_stability:
         _check_dt(model, dt, rates, state)
     target = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
+    work = model.work
     potential, alpha, iterations, status, residual, flow = pressure_kernels.project_step(
-        ux, uy, uz, state.porosity, eps_new, faces, porosity is not None, model.poisson.pattern,
-        model.poisson.spectral, grid.h, grid.hz, grid.cell_weight, dt,
-        params.pressure_rtol, params.pressure_maxiter, target,
+        ux, uy, uz, state.porosity, eps_new, work.new_faces, porosity is not None,
+        model.poisson.pattern, model.poisson.spectral, grid.h, grid.hz, grid.cell_weight, dt,
+        params.pressure_rtol, params.pressure_maxiter, target, work.weights, work.cell,
+        work.no_change, work.solve, work.phi, work.psi, work.velocity,
     )  # fmt: skip
     if status != 0:
         raise unconverged(params, iterations, state)

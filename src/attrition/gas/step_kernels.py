@@ -23,12 +23,13 @@ import numpy as np
 from attrition.gas.kernels import momentum_rate
 
 __all__ = [
-    "advecting_fluxes",
+    "advecting_fluxes_into",
     "all_finite",
     "checked_porosity",
     "continuity_max",
     "divergence_into",
     "face_porosity",
+    "face_porosity_into",
     "flow_sum",
     "predict",
     "subtract_gradient",
@@ -43,9 +44,16 @@ def face_porosity(eps: np.ndarray):
     ex = np.ones((nx + 1, ny, nz))
     ey = np.ones((nx, ny + 1, nz))
     ez = np.empty((nx, ny, nz))
+    face_porosity_into(eps, ex, ey, ez)
+    return ex, ey, ez
+
+
+@numba.njit(cache=True)
+def face_porosity_into(eps: np.ndarray, ex: np.ndarray, ey: np.ndarray, ez: np.ndarray) -> None:
+    """:func:`face_porosity` into ``ex``, ``ey``, ``ez`` (their outer ring of x- and y-faces,
+    1, left as it is)."""
     _pair_means(eps, ex, ey)
     _roll_mean(eps, ez)
-    return ex, ey, ez
 
 
 @numba.njit(cache=True)
@@ -76,15 +84,13 @@ def _pair_means(f: np.ndarray, xout: np.ndarray, yout: np.ndarray) -> None:
 
 
 @numba.njit(cache=True)
-def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a * b`` of two arrays of one shape ``(mx, my, mz)``, element by element."""
+def _product_into(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """``out = a * b`` over three arrays of one shape ``(mx, my, mz)``, element by element."""
     mx, my, mz = a.shape
-    out = np.empty((mx, my, mz))
     for i in range(mx):
         for j in range(my):
             for k in range(mz):
                 out[i, j, k] = a[i, j, k] * b[i, j, k]
-    return out
 
 
 @numba.njit(cache=True, inline="always")
@@ -104,35 +110,35 @@ def _euler(q: np.ndarray, rate: np.ndarray, dt: float) -> None:
 
 
 @numba.njit(cache=True)
-def advecting_fluxes(ux, uy, uz, ex, ey, ez):
+def advecting_fluxes_into(ux, uy, uz, ex, ey, ez, face_fluxes, fluxes) -> None:
     """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
     control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside).
 
-    ``(xx, xy, xz)`` of the u_x nodes (their volume spans cells i - 1 and i), ``(yx, yy, yz)``
-    of the u_y nodes (cells j - 1 and j), ``(zx, zy, zz)`` of the u_z nodes (cells k - 1 and
-    k, periodic)."""
-    nx, ny, nz = uz.shape
-    fx, fy, fz = _product(ex, ux), _product(ey, uy), _product(ez, uz)  # on the grid faces
-    xx, yx = np.zeros((nx + 2, ny, nz)), np.zeros((nx + 1, ny + 1, nz))
-    xy, yy = np.zeros((nx + 1, ny + 1, nz)), np.zeros((nx, ny + 2, nz))
-    xz, yz = np.zeros((nx + 1, ny, nz)), np.zeros((nx, ny + 1, nz))
+    ``fluxes`` receives ``((xx, xy, xz), (yx, yy, yz), (zx, zy, zz))``: those of the u_x nodes
+    (their volume spans cells i - 1 and i), shapes ``(nx + 2, ny, nz)``, ``(nx + 1, ny + 1,
+    nz)``, ``(nx + 1, ny, nz)``; of the u_y nodes (cells j - 1 and j), ``(nx + 1, ny + 1,
+    nz)``, ``(nx, ny + 2, nz)``, ``(nx, ny + 1, nz)``; of the u_z nodes (cells k - 1 and k,
+    periodic), the node shapes. Only their inner entries are written: the rest must hold 0.
+    ``face_fluxes`` ``(fx, fy, fz)``, the velocity shapes: receives ``eps u`` on the grid
+    faces."""
+    fx, fy, fz = face_fluxes
+    _product_into(ex, ux, fx)
+    _product_into(ey, uy, fy)
+    _product_into(ez, uz, fz)
+    (xx, xy, xz), (yx, yy, yz), (zx, zy, zz) = fluxes
     _pair_means(fx, xx, yx)
     _pair_means(fy, xy, yy)
     _pair_means(fz, xz, yz)
-    zx, zy, zz = np.empty(fx.shape), np.empty(fy.shape), np.empty(fz.shape)
     _roll_mean(fx, zx)
     _roll_mean(fy, zy)
     _roll_mean(fz, zz)
-    return (xx, xy, xz), (yx, yy, yz), (zx, zy, zz)
 
 
 @numba.njit(cache=True)
-def _node_forces(source: np.ndarray):
-    """The particle force F (N/m^3) at the u_x, u_y, u_z nodes: means of the two cells."""
+def _node_forces_into(source: np.ndarray, fx: np.ndarray, fy: np.ndarray, fz: np.ndarray):
+    """The particle force F (N/m^3) at the u_x, u_y, u_z nodes: means of the two cells (the
+    x- and y-nodes of the outer ring, never written, must hold 0)."""
     nx, ny, nz, _ = source.shape
-    fx = np.zeros((nx + 1, ny, nz))
-    fy = np.zeros((nx, ny + 1, nz))
-    fz = np.empty((nx, ny, nz))
     for i in range(nx):
         for j in range(ny):
             for k in range(nz):
@@ -142,51 +148,59 @@ def _node_forces(source: np.ndarray):
                     fy[i, j, k] = 0.5 * (source[i, j - 1, k, 1] + source[i, j, k, 1])
                 km = k - 1 if k > 0 else nz - 1
                 fz[i, j, k] = 0.5 * (source[i, j, k, 2] + source[i, j, km, 2])
-    return fx, fy, fz
 
 
 @numba.njit(cache=True)
 def predict(
     ux, uy, uz, eps, eps_new, force, has_force, xfluid, yfluid, cfluid,
     theta_x, theta_y, theta_z, h, hz, dt, nu, gravity, body_z, rho,
+    faces, new_faces, face_fluxes, fluxes, forces, rates,
 ):  # fmt: skip
-    """Eq. 16's forward-Euler predictor: ``(u*_x, u*_y, u*_z, rates, faces)``.
+    """Eq. 16's forward-Euler predictor: ``(u*_x, u*_y, u*_z)``, new arrays.
 
     ``eps``/``eps_new`` the cell porosity at the start/end of the step, ``force`` F (N/m^3,
     ``[nx, ny, nz, 3]``, used when ``has_force``), masks and wall arms of the grid, ``gravity``
-    (m/s^2, 3), ``body_z`` the extra axial body force G / rho_f (m/s^2). ``rates`` (1/s): the
-    largest CFL, viscous and combined rates over the three components; ``faces`` the face
-    porosities of ``eps_new`` (:func:`face_porosity`).
+    (m/s^2, 3), ``body_z`` the extra axial body force G / rho_f (m/s^2). The rest are work
+    arrays of :class:`attrition.gas.work.StepWork`, written here: ``faces``, ``new_faces`` the
+    face porosities of ``eps`` and ``eps_new`` (:func:`face_porosity`), ``face_fluxes`` and
+    ``fluxes`` of :func:`advecting_fluxes_into`, ``forces`` F at the nodes, ``rates[2, 3]``:
+    row 1 receives the largest CFL, viscous and combined rates (1/s) over the three
+    components (row 0 is scratch).
     """
-    ex, ey, ez = face_porosity(eps)
-    nex, ney, nez = face_porosity(eps_new)
-    fluxes = advecting_fluxes(ux, uy, uz, ex, ey, ez)
+    ex, ey, ez = faces
+    nex, ney, nez = new_faces
+    face_porosity_into(eps, ex, ey, ez)
+    face_porosity_into(eps_new, nex, ney, nez)
+    advecting_fluxes_into(ux, uy, uz, ex, ey, ez, face_fluxes, fluxes)
+    fx, fy, fz = forces
     if has_force:
-        fx, fy, fz = _node_forces(force)
+        _node_forces_into(force, fx, fy, fz)
     else:
-        fx, fy, fz = np.zeros(ux.shape), np.zeros(uy.shape), np.zeros(uz.shape)
-    rates = np.zeros(3)
-    worst = np.zeros(3)
+        for f in forces:
+            f[:] = 0.0
+    component, worst = rates[0], rates[1]
+    for c in range(3):
+        worst[c] = 0.0
     out = (np.empty(ux.shape), np.empty(uy.shape), np.empty(uz.shape))
     fa, fb, fc = fluxes[0]
     momentum_rate(ux, fa, fb, fc, ex, nex, xfluid, theta_x, h, hz, dt, nu, gravity[0], fx,
-                  rho, out[0], rates)  # fmt: skip
+                  rho, out[0], component)  # fmt: skip
     for c in range(3):
-        worst[c] = _maximum(worst[c], rates[c])
+        worst[c] = _maximum(worst[c], component[c])
     fa, fb, fc = fluxes[1]
     momentum_rate(uy, fa, fb, fc, ey, ney, yfluid, theta_y, h, hz, dt, nu, gravity[1], fy,
-                  rho, out[1], rates)  # fmt: skip
+                  rho, out[1], component)  # fmt: skip
     for c in range(3):
-        worst[c] = _maximum(worst[c], rates[c])
+        worst[c] = _maximum(worst[c], component[c])
     fa, fb, fc = fluxes[2]
     momentum_rate(uz, fa, fb, fc, ez, nez, cfluid, theta_z, h, hz, dt, nu,
-                  gravity[2] + body_z, fz, rho, out[2], rates)  # fmt: skip
+                  gravity[2] + body_z, fz, rho, out[2], component)  # fmt: skip
     for c in range(3):
-        worst[c] = _maximum(worst[c], rates[c])
+        worst[c] = _maximum(worst[c], component[c])
     _euler(ux, out[0], dt)
     _euler(uy, out[1], dt)
     _euler(uz, out[2], dt)
-    return out[0], out[1], out[2], worst, (nex, ney, nez)
+    return out[0], out[1], out[2]
 
 
 @numba.njit(cache=True)
