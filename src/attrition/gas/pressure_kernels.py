@@ -111,19 +111,19 @@ def face_weights(ex, ey, ez, cells, xpairs, ypairs, transverse, axial, wx, wy, w
         i, j = cells[xpairs[f, 1], 0], cells[xpairs[f, 1], 1]
         for k in range(nz):
             e = ex[i, j, k]
-            uniform = uniform and e == first
+            uniform = uniform & (e == first)
             wx[f, k] = e * transverse
     for f in range(ypairs.shape[0]):
         i, j = cells[ypairs[f, 1], 0], cells[ypairs[f, 1], 1]
         for k in range(nz):
             e = ey[i, j, k]
-            uniform = uniform and e == first
+            uniform = uniform & (e == first)
             wy[f, k] = e * transverse
     for c in range(cells.shape[0]):
         i, j = cells[c, 0], cells[c, 1]
         for k in range(nz):
             e = ez[i, j, k]
-            uniform = uniform and e == first
+            uniform = uniform & (e == first)
             wz[c, k] = e * axial
     return uniform
 
@@ -233,7 +233,7 @@ def project_fields(ux, uy, uz, ex, ey, ez, weights, change, pattern, spectral, h
         iterations, converged = conjugate_gradients(
             rhs, wx, wy, wz, xpairs, ypairs, spectral, rtol, maxiter, phi, solve[1:]
         )
-    converged = converged and all_finite(phi)
+    converged = converged and all_finite(phi.ravel())
     if converged:
         subtract_gradient(ux, uy, uz, phi, cells, xpairs, ypairs, h, hz)
     return phi, iterations, converged

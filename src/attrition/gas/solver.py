@@ -32,8 +32,11 @@ cross-section operator, periodic tridiagonal solves along the axis, built once):
 preconditioned matrix has its spectrum within the range of the face porosities, so CG takes a
 few iterations; with a porosity uniform over the grid the preconditioner is exact and used
 alone. The controller adds the projected response to a uniform axial velocity, scaled to hit
-the flow rate, and books it as a change of ``G``. The whole step runs in Numba kernels
-(:mod:`attrition.gas.step_kernels`, :mod:`attrition.gas.pressure_kernels`); the NumPy/SciPy
+the flow rate, and books it as a change of ``G``. The whole step runs in two compiled calls, the
+predictor (:func:`attrition.gas.step_kernels.predict`: face porosities, advecting fluxes, node
+forces, the three momentum components) and the projection with the controller
+(:func:`attrition.gas.pressure_kernels.project_step`), which write their intermediate fields
+into work arrays made once with the model (:mod:`attrition.gas.work`); the NumPy/SciPy
 step it replaced is kept as the reference of ``tests/gas/test_compiled_step_equals_reference.py``
 (same predictor to rounding, same CG iterates, agreement far inside ``pressure_rtol``).
 
@@ -127,7 +130,7 @@ def _predict(model: GasModel, state: GasState, eps_new: np.ndarray, force, dt: f
 
 
 def _limits_from_rates(rates: np.ndarray) -> StabilityLimits:
-    inverse = [1.0 / r if r > 0.0 else math.inf for r in rates]
+    inverse = [1.0 / r if r > 0.0 else math.inf for r in rates.tolist()]  # Python floats
     return StabilityLimits(cfl=inverse[0], viscous=inverse[1], combined=inverse[2])
 
 
@@ -152,7 +155,7 @@ def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) ->
 
 
 def _validate_porosity(grid: PipeGrid, porosity: np.ndarray, state: GasState) -> np.ndarray:
-    eps = np.asarray(porosity, dtype=np.float64)
+    eps = np.ascontiguousarray(porosity, dtype=np.float64)  # one signature of the kernels
     if eps.shape != grid.shape:
         raise ValueError(f"porosity must have shape {grid.shape}, got {eps.shape}")
     eps, bad, first = step_kernels.checked_porosity(eps, grid.cell_fluid)  # a copy, solid 1
@@ -170,10 +173,10 @@ def _validate_porosity(grid: PipeGrid, porosity: np.ndarray, state: GasState) ->
 def _validate_source(grid: PipeGrid, source: np.ndarray | None) -> np.ndarray | None:
     if source is None:
         return None
-    force = np.asarray(source, dtype=np.float64)
+    force = np.ascontiguousarray(source, dtype=np.float64)  # one signature of the kernels
     if force.shape != (*grid.shape, 3):
         raise ValueError(f"source must have shape {(*grid.shape, 3)}, got {force.shape}")
-    if not step_kernels.all_finite(force):
+    if not step_kernels.all_finite(force.ravel()):
         raise ValueError("source must be finite")
     return force
 
@@ -233,7 +236,8 @@ def gas_step(
     force = _validate_source(grid, source)
 
     ux, uy, uz = _predict(model, state, eps_new, force, dt)
-    rates = model.work.rates[1]  # read before the next step of this model
+    rates = model.work.rates[1]
+    cfl_rate, viscous_rate = float(rates[0]), float(rates[1])
     if check_stability:
         _check_dt(model, dt, rates, state)
     target = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
@@ -262,7 +266,7 @@ def gas_step(
         pressure_iterations=iterations,
         superficial_velocity=flow * grid.h * grid.h / grid.nz / grid.area,
         pressure_gradient=new.pressure_gradient,
-        cfl_rate=float(rates[0]),
-        viscous_rate=float(rates[1]),
+        cfl_rate=cfl_rate,
+        viscous_rate=viscous_rate,
     )
     return new, info

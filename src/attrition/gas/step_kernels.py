@@ -11,6 +11,12 @@ what changed arithmetic in the step: the momentum kernel (reciprocals of the wal
 once per column), the pressure solve of :mod:`attrition.gas.pressure_kernels` (same CG
 iterates, other rounding) and the sums of the flow rate (sequential, not pairwise).
 
+The predictor is one compiled call (:func:`predict`) that writes its intermediate fields into
+the model's work arrays (:class:`attrition.gas.work.StepWork`, issue 27); the kernels that
+:func:`predict` and the projection call write into arrays they are given, and the loops over z
+take the periodic end apart or run over column views, so that they vectorise, with each
+element's arithmetic unchanged.
+
 Array shapes: cells ``(nx, ny, nz)``, ``u_x`` nodes ``(nx + 1, ny, nz)``, ``u_y`` nodes
 ``(nx, ny + 1, nz)``, ``u_z`` nodes as the cells; z periodic.
 """
@@ -63,9 +69,10 @@ def _roll_mean(f: np.ndarray, out: np.ndarray) -> None:
     mx, my, nz = f.shape
     for i in range(mx):
         for j in range(my):
-            out[i, j, 0] = 0.5 * (f[i, j, 0] + f[i, j, nz - 1])
+            fc, oc = f[i, j], out[i, j]
+            oc[0] = 0.5 * (fc[0] + fc[nz - 1])
             for k in range(1, nz):
-                out[i, j, k] = 0.5 * (f[i, j, k] + f[i, j, k - 1])
+                oc[k] = 0.5 * (fc[k] + fc[k - 1])
 
 
 @numba.njit(cache=True)
@@ -75,22 +82,22 @@ def _pair_means(f: np.ndarray, xout: np.ndarray, yout: np.ndarray) -> None:
     mx, my, nz = f.shape
     for i in range(1, mx):
         for j in range(my):
+            fa, fb, oc = f[i - 1, j], f[i, j], xout[i, j]
             for k in range(nz):
-                xout[i, j, k] = 0.5 * (f[i - 1, j, k] + f[i, j, k])
+                oc[k] = 0.5 * (fa[k] + fb[k])
     for i in range(mx):
         for j in range(1, my):
+            fa, fb, oc = f[i, j - 1], f[i, j], yout[i, j]
             for k in range(nz):
-                yout[i, j, k] = 0.5 * (f[i, j - 1, k] + f[i, j, k])
+                oc[k] = 0.5 * (fa[k] + fb[k])
 
 
 @numba.njit(cache=True)
 def _product_into(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
     """``out = a * b`` over three arrays of one shape ``(mx, my, mz)``, element by element."""
-    mx, my, mz = a.shape
-    for i in range(mx):
-        for j in range(my):
-            for k in range(mz):
-                out[i, j, k] = a[i, j, k] * b[i, j, k]
+    af, bf, of = a.ravel(), b.ravel(), out.ravel()
+    for n in range(of.size):
+        of[n] = af[n] * bf[n]
 
 
 @numba.njit(cache=True, inline="always")
@@ -141,13 +148,18 @@ def _node_forces_into(source: np.ndarray, fx: np.ndarray, fy: np.ndarray, fz: np
     nx, ny, nz, _ = source.shape
     for i in range(nx):
         for j in range(ny):
-            for k in range(nz):
-                if i > 0:
-                    fx[i, j, k] = 0.5 * (source[i - 1, j, k, 0] + source[i, j, k, 0])
-                if j > 0:
-                    fy[i, j, k] = 0.5 * (source[i, j - 1, k, 1] + source[i, j, k, 1])
-                km = k - 1 if k > 0 else nz - 1
-                fz[i, j, k] = 0.5 * (source[i, j, k, 2] + source[i, j, km, 2])
+            sc, oz = source[i, j], fz[i, j]
+            oz[0] = 0.5 * (sc[0, 2] + sc[nz - 1, 2])
+            for k in range(1, nz):
+                oz[k] = 0.5 * (sc[k, 2] + sc[k - 1, 2])
+            if i > 0:
+                sa, ox = source[i - 1, j], fx[i, j]
+                for k in range(nz):
+                    ox[k] = 0.5 * (sa[k, 0] + sc[k, 0])
+            if j > 0:
+                sa, oy = source[i, j - 1], fy[i, j]
+                for k in range(nz):
+                    oy[k] = 0.5 * (sa[k, 1] + sc[k, 1])
 
 
 @numba.njit(cache=True)
@@ -205,17 +217,28 @@ def predict(
 
 @numba.njit(cache=True)
 def divergence_into(ux, uy, uz, ex, ey, ez, h, hz, out) -> None:
-    """``out`` = the net outflow of eps u from each cell (m^3/s), shape (nx, ny, nz)."""
+    """``out`` = the net outflow of eps u from each cell (m^3/s), shape (nx, ny, nz).
+
+    Column by column, the last cell (its high z-face the first one, periodic) apart from the
+    plain loop before it, which vectorises."""
     nx, ny, nz = uz.shape
     for i in range(nx):
         for j in range(ny):
-            for k in range(nz):
-                kp = k + 1 if k < nz - 1 else 0
-                out[i, j, k] = (
-                    (ex[i + 1, j, k] * ux[i + 1, j, k] - ex[i, j, k] * ux[i, j, k]) * h * hz
-                    + (ey[i, j + 1, k] * uy[i, j + 1, k] - ey[i, j, k] * uy[i, j, k]) * h * hz
-                    + (ez[i, j, kp] * uz[i, j, kp] - ez[i, j, k] * uz[i, j, k]) * h * h
+            exl, exh, uxl, uxh = ex[i, j], ex[i + 1, j], ux[i, j], ux[i + 1, j]
+            eyl, eyh, uyl, uyh = ey[i, j], ey[i, j + 1], uy[i, j], uy[i, j + 1]
+            ezc, uzc, oc = ez[i, j], uz[i, j], out[i, j]
+            for k in range(nz - 1):
+                oc[k] = (
+                    (exh[k] * uxh[k] - exl[k] * uxl[k]) * h * hz
+                    + (eyh[k] * uyh[k] - eyl[k] * uyl[k]) * h * hz
+                    + (ezc[k + 1] * uzc[k + 1] - ezc[k] * uzc[k]) * h * h
                 )
+            k = nz - 1
+            oc[k] = (
+                (exh[k] * uxh[k] - exl[k] * uxl[k]) * h * hz
+                + (eyh[k] * uyh[k] - eyl[k] * uyl[k]) * h * hz
+                + (ezc[0] * uzc[0] - ezc[k] * uzc[k]) * h * h
+            )
 
 
 @numba.njit(cache=True)
@@ -278,28 +301,39 @@ def continuity_max(ux, uy, uz, eps, previous, has_previous, weight, dt, cfluid, 
 @numba.njit(cache=True)
 def checked_porosity(eps: np.ndarray, cfluid: np.ndarray):
     """``(copy of eps with 1 in the solid cells, number of fluid cells outside (0, 1] or not
-    finite, flat index of the first of them or -1)``."""
-    out = eps.copy()
+    finite, flat index of the first of them or -1)``. (``0 < e <= 1`` fails for a NaN and
+    both infinities; the count's loop has no branch, so it vectorises.)"""
+    out = np.empty_like(eps)
     nx, ny, nz = eps.shape
-    bad, first = 0, -1
+    bad = 0
     for i in range(nx):
         for j in range(ny):
+            ec, oc = eps[i, j], out[i, j]
+            if not cfluid[i, j]:
+                for k in range(nz):
+                    oc[k] = 1.0
+                continue
             for k in range(nz):
-                if not cfluid[i, j]:
-                    out[i, j, k] = 1.0
-                    continue
-                e = eps[i, j, k]
-                if not (np.isfinite(e) and e > 0.0 and e <= 1.0):
-                    if bad == 0:
-                        first = (i * ny + j) * nz + k
-                    bad += 1
+                e = ec[k]
+                oc[k] = e
+                bad += not ((e > 0.0) & (e <= 1.0))
+    first = -1
+    if bad:
+        for n in range(out.size):
+            i, j, k = n // (ny * nz), n // nz % ny, n % nz
+            e = eps[i, j, k]
+            if cfluid[i, j] and not (e > 0.0 and e <= 1.0):
+                first = n
+                break
     return out, bad, first
 
 
 @numba.njit(cache=True)
 def all_finite(a: np.ndarray) -> bool:
-    """Whether every element of ``a`` is finite."""
-    for x in a.ravel():
-        if not np.isfinite(x):
-            return False
-    return True
+    """Whether every element of ``a`` is finite (``|x| <= DBL_MAX`` fails for a NaN and both
+    infinities; the count's loop has no branch, so it vectorises)."""
+    f = a.ravel()
+    bad = 0
+    for n in range(f.size):
+        bad += not (abs(f[n]) <= 1.7976931348623157e308)
+    return bad == 0

@@ -2,13 +2,13 @@
 
 The step's two compiled calls (the predictor, :func:`attrition.gas.step_kernels.predict`, and
 the projection with the flow-rate controller, :func:`attrition.gas.pressure_kernels.project_step`)
-write their intermediate fields here instead of allocating them every step: about 40 arrays of
-the grid's size (0.9 MB on the paper's 8 x 8 x 50 grid). Only the new state's fields (the
+write their intermediate fields here instead of allocating them every step: 40 arrays of about
+the grid's size (1.4 MB on the paper's 8 x 8 x 50 grid). Only the new state's fields (the
 velocities, the pressure, the porosity) are new arrays each step. A model's work arrays serve
 one step at a time: two threads must not step with one :class:`attrition.gas.GasModel`.
 
-Shapes (``nx, ny, nz`` the cell array's, ``n2`` the fluid cells of the cross-section, ``nf``
-the fluid x-face or y-face columns); all float64, C order, entries in the units named.
+Shapes (``nx, ny, nz`` the cell array's, ``n2`` the fluid cells of the cross-section, ``nfx``
+and ``nfy`` the fluid x-face and y-face columns); all float64, C order, entries in the units named.
 """
 
 from __future__ import annotations
