@@ -286,7 +286,7 @@ def project_step(ux, uy, uz, eps_old, eps_new, faces, has_change, pattern, spect
     for c in range(ez.shape[0] * ez.shape[1]):
         i, j = c // ez.shape[1], c % ez.shape[1]
         for k in range(nz):
-            column_uniform = column_uniform and ez[i, j, k] == ez[i, j, 0]
+            column_uniform = column_uniform & (ez[i, j, k] == ez[i, j, 0])
     more = 0
     if column_uniform:
         psi[:] = 0.0
