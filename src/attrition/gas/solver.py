@@ -32,8 +32,11 @@ cross-section operator, periodic tridiagonal solves along the axis, built once):
 preconditioned matrix has its spectrum within the range of the face porosities, so CG takes a
 few iterations; with a porosity uniform over the grid the preconditioner is exact and used
 alone. The controller adds the projected response to a uniform axial velocity, scaled to hit
-the flow rate, and books it as a change of ``G``. The whole step runs in Numba kernels
-(:mod:`attrition.gas.step_kernels`, :mod:`attrition.gas.pressure_kernels`); the NumPy/SciPy
+the flow rate, and books it as a change of ``G``. The whole step runs in two compiled calls, the
+predictor (:func:`attrition.gas.step_kernels.predict`: face porosities, advecting fluxes, node
+forces, the three momentum components) and the projection with the controller
+(:func:`attrition.gas.pressure_kernels.project_step`), which write their intermediate fields
+into work arrays made once with the model (:mod:`attrition.gas.work`); the NumPy/SciPy
 step it replaced is kept as the reference of ``tests/gas/test_compiled_step_equals_reference.py``
 (same predictor to rounding, same CG iterates, agreement far inside ``pressure_rtol``).
 
@@ -92,18 +95,28 @@ __all__ = ["gas_step", "init_gas", "stability_limits"]
 
 def _advecting_fluxes(ux, uy, uz, ex, ey, ez):
     """Volume fluxes ``eps u`` (m/s) through the low x, y, z faces of each component's
-    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside)."""
-    return step_kernels.advecting_fluxes(ux, uy, uz, ex, ey, ez)
+    control volumes: each the mean of the two grid-face fluxes it overlaps (0 outside), as
+    ``((xx, xy, xz), (yx, yy, yz), (zx, zy, zz))``, new arrays
+    (:func:`attrition.gas.step_kernels.advecting_fluxes_into`)."""
+    nx, ny, nz = uz.shape
+    face_fluxes = (np.empty(ux.shape), np.empty(uy.shape), np.empty(uz.shape))
+    fluxes = (
+        (np.zeros((nx + 2, ny, nz)), np.zeros((nx + 1, ny + 1, nz)), np.zeros(ux.shape)),
+        (np.zeros((nx + 1, ny + 1, nz)), np.zeros((nx, ny + 2, nz)), np.zeros(uy.shape)),
+        (np.zeros(ux.shape), np.zeros(uy.shape), np.zeros(uz.shape)),
+    )
+    step_kernels.advecting_fluxes_into(ux, uy, uz, ex, ey, ez, face_fluxes, fluxes)
+    return fluxes
 
 
 _NO_FORCE = np.zeros((1, 1, 1, 3))
 
 
 def _predict(model: GasModel, state: GasState, eps_new: np.ndarray, force, dt: float):
-    """(u*_x, u*_y, u*_z, rates, faces): Eq. 16's predictor from ``state`` to the porosity
-    ``eps_new``, the largest CFL, viscous and combined rates (1/s) over the nodes and the face
-    porosities of ``eps_new``."""
-    grid, params = model.grid, model.params
+    """(u*_x, u*_y, u*_z): Eq. 16's predictor from ``state`` to the porosity ``eps_new``
+    (new arrays); the largest CFL, viscous and combined rates (1/s) over the nodes go to
+    ``model.work.rates[1]``, the face porosities of ``eps_new`` to ``model.work.new_faces``."""
+    grid, params, work = model.grid, model.params, model.work
     rho = params.fluid_density
     return step_kernels.predict(
         state.u_x, state.u_y, state.u_z, state.porosity, eps_new,
@@ -112,17 +125,19 @@ def _predict(model: GasModel, state: GasState, eps_new: np.ndarray, force, dt: f
         grid.theta_x, grid.theta_y, grid.theta_z, grid.h, grid.hz, dt,
         params.kinematic_viscosity, np.asarray(params.gravity, dtype=np.float64),
         state.pressure_gradient / rho, rho,
+        work.faces, work.new_faces, work.face_fluxes, work.fluxes, work.forces, work.rates,
     )  # fmt: skip
 
 
 def _limits_from_rates(rates: np.ndarray) -> StabilityLimits:
-    inverse = [1.0 / r if r > 0.0 else math.inf for r in rates]
+    inverse = [1.0 / r if r > 0.0 else math.inf for r in rates.tolist()]  # Python floats
     return StabilityLimits(cfl=inverse[0], viscous=inverse[1], combined=inverse[2])
 
 
 def stability_limits(model: GasModel, state: GasState) -> StabilityLimits:
     """The explicit step's largest stable dt (s) for ``state``: CFL, viscous and together."""
-    return _limits_from_rates(_predict(model, state, state.porosity, None, 1.0)[3])
+    _predict(model, state, state.porosity, None, 1.0)
+    return _limits_from_rates(model.work.rates[1])
 
 
 def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) -> None:
@@ -140,7 +155,7 @@ def _check_dt(model: GasModel, dt: float, rates: np.ndarray, state: GasState) ->
 
 
 def _validate_porosity(grid: PipeGrid, porosity: np.ndarray, state: GasState) -> np.ndarray:
-    eps = np.asarray(porosity, dtype=np.float64)
+    eps = np.ascontiguousarray(porosity, dtype=np.float64)  # one signature of the kernels
     if eps.shape != grid.shape:
         raise ValueError(f"porosity must have shape {grid.shape}, got {eps.shape}")
     eps, bad, first = step_kernels.checked_porosity(eps, grid.cell_fluid)  # a copy, solid 1
@@ -158,10 +173,10 @@ def _validate_porosity(grid: PipeGrid, porosity: np.ndarray, state: GasState) ->
 def _validate_source(grid: PipeGrid, source: np.ndarray | None) -> np.ndarray | None:
     if source is None:
         return None
-    force = np.asarray(source, dtype=np.float64)
+    force = np.ascontiguousarray(source, dtype=np.float64)  # one signature of the kernels
     if force.shape != (*grid.shape, 3):
         raise ValueError(f"source must have shape {(*grid.shape, 3)}, got {force.shape}")
-    if not step_kernels.all_finite(force):
+    if not step_kernels.all_finite(force.ravel()):
         raise ValueError("source must be finite")
     return force
 
@@ -220,14 +235,18 @@ def gas_step(
     eps_new = state.porosity if porosity is None else _validate_porosity(grid, porosity, state)
     force = _validate_source(grid, source)
 
-    ux, uy, uz, rates, faces = _predict(model, state, eps_new, force, dt)
+    ux, uy, uz = _predict(model, state, eps_new, force, dt)
+    rates = model.work.rates[1]
+    cfl_rate, viscous_rate = float(rates[0]), float(rates[1])
     if check_stability:
         _check_dt(model, dt, rates, state)
     target = params.superficial_velocity * grid.area * grid.nz / (grid.h * grid.h)
+    work = model.work
     potential, alpha, iterations, status, residual, flow = pressure_kernels.project_step(
-        ux, uy, uz, state.porosity, eps_new, faces, porosity is not None, model.poisson.pattern,
-        model.poisson.spectral, grid.h, grid.hz, grid.cell_weight, dt,
-        params.pressure_rtol, params.pressure_maxiter, target,
+        ux, uy, uz, state.porosity, eps_new, work.new_faces, porosity is not None,
+        model.poisson.pattern, model.poisson.spectral, grid.h, grid.hz, grid.cell_weight, dt,
+        params.pressure_rtol, params.pressure_maxiter, target, work.weights, work.cell,
+        work.no_change, work.solve, work.phi, work.psi, work.velocity,
     )  # fmt: skip
     if status != 0:
         raise unconverged(params, iterations, state)
@@ -247,7 +266,7 @@ def gas_step(
         pressure_iterations=iterations,
         superficial_velocity=flow * grid.h * grid.h / grid.nz / grid.area,
         pressure_gradient=new.pressure_gradient,
-        cfl_rate=float(rates[0]),
-        viscous_rate=float(rates[1]),
+        cfl_rate=cfl_rate,
+        viscous_rate=viscous_rate,
     )
     return new, info
