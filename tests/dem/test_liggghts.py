@@ -137,3 +137,20 @@ def test_crosscheck_of_the_pipe_scene_agrees_with_the_same_choices(tmp_path):
         ds.wall_contacts.sel(case="liggghts_choices"), ds.wall_contacts.sel(case="liggghts")
     )
     assert float(ds.axial_velocity_difference_study_law) > 1e-4
+
+
+def test_a_walled_pipe_s_deck_has_its_end_walls_and_no_period():
+    scene = dataclasses.replace(
+        _scene(liggghts.LIGGGHTS_CONTACT), periodic=False, top_wall=True, bottom_wall=False
+    )
+    state = _impacts(scene)
+    deck = liggghts.input_deck(
+        scene, state, steps=1, dump_every=1, data_path="d", dump_path="s"
+    ).splitlines()
+    assert "boundary f f f" in deck
+    walls = [line for line in deck if "zplane" in line]
+    assert len(walls) == 1 and walls[0].startswith("fix top ")
+    assert float(walls[0].split("zplane ")[1].split()[0]) == scene.length
+    box = next(line for line in liggghts.data_file(scene, state).splitlines() if "zlo" in line)
+    z_lo, z_hi = map(float, box.split()[:2])
+    assert z_lo < 0.0 and z_hi > scene.length  # an atom at the wall stays inside the box

@@ -110,10 +110,12 @@ def engine_series(scene: Scene, state: ParticleState, *, steps: int, record_ever
 def frame_state(
     scene: Scene, frame: liggghts.LiggghtsFrame, radius: np.ndarray, density: float
 ) -> ParticleState:
-    """A state of this engine holding one LIGGGHTS frame (positions wrapped into the period:
-    LIGGGHTS wraps them only when it rebuilds its lists), for :func:`diagnostics`."""
+    """A state of this engine holding one LIGGGHTS frame (positions wrapped into the period
+    of a periodic scene: LIGGGHTS wraps them only when it rebuilds its lists), for
+    :func:`diagnostics`."""
     position = frame.position.copy()
-    position[:, 2] = np.mod(position[:, 2], scene.length)
+    if scene.periodic:
+        position[:, 2] = np.mod(position[:, 2], scene.length)
     s = new_state(scene, position, frame.velocity.copy(), radius, density)
     s.angular_velocity[:] = frame.angular_velocity
     return s

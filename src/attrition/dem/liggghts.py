@@ -16,7 +16,11 @@ and compared (:mod:`attrition.dem.crosscheck`). The deck uses:
   restitution coefficients, from which LIGGGHTS derives the same Tsuji dashpots as this engine;
   its wall contacts take the particle's radius and mass as R* and m*, as here.
 * the pipe as the primitive wall ``fix wall/gran ... primitive type 2 zcylinder R 0 0`` with the
-  same contact model (one tangential history per particle, as here), z periodic.
+  same contact model (one tangential history per particle, as here), z periodic; or, for a pipe
+  closed by end walls (``Scene.bottom_wall``, ``Scene.top_wall``: the bend's imposed wall), z
+  fixed and each end wall a ``primitive type 2 zplane`` wall of its own (its own tangential
+  history per particle, as here). The box then reaches two radii beyond the ends: LIGGGHTS stops
+  ("Lost atoms") where a particle leaves through an open end, which this engine lets it do.
 * ``fix nve/sphere`` (velocity Verlet), ``fix gravity``, the same time step and skin.
 
 What LIGGGHTS's law does differently from the paper's (read in its source,
@@ -108,8 +112,8 @@ def _density(state: ParticleState) -> float:
 
 
 def _check_scene(scene: Scene) -> None:
-    if scene.geometry != "pipe" or not scene.periodic:
-        raise ValueError("the LIGGGHTS deck is written for the periodic pipe only")
+    if scene.geometry != "pipe":
+        raise ValueError("the LIGGGHTS deck is written for the pipe only (periodic or walled)")
     if scene.cohesion != 0.0:
         raise ValueError("LIGGGHTS's hooke/stiffness law has no Coulomb cohesion term c")
     if not scene.has_friction:
@@ -118,12 +122,14 @@ def _check_scene(scene: Scene) -> None:
 
 def data_file(scene: Scene, state: ParticleState) -> str:
     """The LIGGGHTS data file (``atom_style granular``) of ``state``: box, atoms (id, type,
-    diameter, density, position) and velocities (translational and angular)."""
+    diameter, density, position) and velocities (translational and angular). The box is the
+    period along z, or (a pipe with end walls) reaches two radii beyond its ends."""
     _check_scene(scene)
     density = _density(state)
     half = scene.half_width()
     # the box reaches a little beyond the pipe: an atom outside a fixed boundary is lost
     margin = 2.0 * float(state.radius.max())
+    z_lo, z_hi = (0.0, scene.length) if scene.periodic else (-margin, scene.length + margin)
     lines = [
         "LIGGGHTS data file written by attrition.dem.liggghts",
         "",
@@ -132,7 +138,7 @@ def data_file(scene: Scene, state: ParticleState) -> str:
         "",
         f"{-half - margin:.17g} {half + margin:.17g} xlo xhi",
         f"{-half - margin:.17g} {half + margin:.17g} ylo yhi",
-        f"0 {scene.length:.17g} zlo zhi",
+        f"{z_lo:.17g} {z_hi:.17g} zlo zhi",
         "",
         "Atoms",
         "",
@@ -194,6 +200,17 @@ def _contact_model(scene: Scene, mass: float) -> tuple[str, str, list[str]]:
     )
 
 
+def _end_walls(scene: Scene, model: str, options: str) -> list[str]:
+    """The deck's flat end walls: ``primitive type 2 zplane`` at z = 0 (``bottom_wall``) and
+    z = length (``top_wall``), with the pipe's contact model."""
+    walls = [("bottom", 0.0, scene.bottom_wall), ("top", scene.length, scene.top_wall)]
+    return [
+        f"fix {name} all wall/gran {model} primitive type {WALL_TYPE} zplane {z:.17g} {options}"
+        for name, z, present in walls
+        if present
+    ]
+
+
 def input_deck(
     scene: Scene,
     state: ParticleState,
@@ -218,7 +235,7 @@ def input_deck(
             "units si",
             "atom_style granular",
             "atom_modify map array",
-            "boundary f f p",
+            f"boundary f f {'p' if scene.periodic else 'f'}",
             "newton off",
             "communicate single vel yes",
             "processors 1 1 1",
@@ -234,6 +251,7 @@ def input_deck(
             + " ".join(f"{c:.17g}" for c in direction),
             f"fix pipe all wall/gran {model} primitive type {WALL_TYPE} zcylinder "
             f"{scene.half_width():.17g} 0.0 0.0 {options}",
+            *_end_walls(scene, model, options),
             "fix integrate all nve/sphere",
             f"dump state all custom {dump_every} {dump_path} {' '.join(_DUMP_COLUMNS)}",
             "dump_modify state sort id",
