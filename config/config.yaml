@@ -136,6 +136,12 @@ dem:
     record_interval: 5.0e-3
     replicas: 4
     perturbation: 1.0e-6
+  pile:
+    body_force: 490.5
+    insertion_length: 0.04
+    settle_time: 0.06
+    timed_steps: 10000
+    repeats: 3
 
 conveying:
   restitutions: [0.06, 0.3, 0.4]

@@ -762,6 +762,52 @@ properties:
             units: "m s-1"
             type: number
             exclusiveMinimum: 0
+      pile:
+        description: >-
+          The bend's pile as a benchmark scene (attrition.dem.pile): the dem.scene particles
+          packed by a body force against a wall closing the top of the paper's pipe, no gas,
+          then each engine (this one on one thread, LIGGGHTS 3.8) timed over the same window
+          from that same pile with LIGGGHTS's contact choices; `snakemake --cores 2
+          pile_benchmark` writes results/benchmarks/pile.nc (not part of the study's default
+          target; needs the liggghts program, scripts/install_liggghts.sh).
+        type: object
+        additionalProperties: false
+        required: [body_force, insertion_length, settle_time, timed_steps, repeats]
+        properties:
+          body_force:
+            description: >-
+              Acceleration along +z (towards the top wall) that replaces gravity and packs the
+              pile, standing in for the gas drag of the bend; 490.5 m/s^2 (50 g) packs the
+              paper's particles to about 5 contacts each, particles and walls together.
+            units: "m s-2"
+            type: number
+            exclusiveMinimum: 0
+          insertion_length:
+            description: >-
+              Length of pipe below the top wall in which the particles are inserted at rest
+              (random, no overlap); the shorter, the slower they reach the wall.
+            units: "m"
+            type: number
+            exclusiveMinimum: 0
+          settle_time:
+            description: >-
+              Simulated time the inserted particles are driven into the wall before the pile is
+              taken as it stands (s); 0.06 s leaves the contacts per particle steady.
+            units: "s"
+            type: number
+            exclusiveMinimum: 0
+          timed_steps:
+            description: Steps of each timed window, in either engine.
+            units: "1"
+            type: integer
+            minimum: 1
+          repeats:
+            description: >-
+              Timed windows of each engine, each from the same pile, the two engines in turn;
+              their median is reported.
+            units: "1"
+            type: integer
+            minimum: 1
   conveying:
     description: >-
       The paper's CFD-DEM of pneumatic conveying (the dem.scene particles in the gas of the gas

@@ -32,6 +32,7 @@ __all__ = [
     "DemBenchmarkSettings",
     "DemContactSettings",
     "DemCrosscheckSettings",
+    "DemPileSettings",
     "DemSceneSettings",
     "DemSettings",
     "DevelopmentSettings",
@@ -291,12 +292,27 @@ class DemCrosscheckSettings:
 
 
 @dataclass(frozen=True)
+class DemPileSettings:
+    """The bend's pile as a benchmark scene (:mod:`attrition.dem.pile`): the body force that
+    packs the particles against the top wall (m/s^2, along +z, in place of gravity), the length
+    of pipe below the wall they are inserted in (m), how long they settle (s), and the steps and
+    repeats of each engine's timed window."""
+
+    body_force: float
+    insertion_length: float
+    settle_time: float
+    timed_steps: int
+    repeats: int
+
+
+@dataclass(frozen=True)
 class DemSettings:
     scene: DemSceneSettings
     benchmark: DemBenchmarkSettings | None = None
     contact: DemContactSettings | None = None
     crosscheck: DemCrosscheckSettings | None = None
     materials: tuple[MaterialSettings, ...] | None = None
+    pile: DemPileSettings | None = None
 
 
 # --- conveying (the coupled CFD-DEM development runs) -----------------------------------------
