@@ -2,7 +2,8 @@
 # and benchmark; `snakemake --cores 2 sweep` the sweep of what sets D (workflow/rules/sweep.smk),
 # `snakemake --cores 2 stability` the stability atlas (workflow/rules/stability.smk),
 # `snakemake --cores 2 crosscheck` this DEM engine against LIGGGHTS
-# (workflow/rules/crosscheck.smk), `snakemake --cores 2 realism` and `sweep_stiff` whether D
+# (workflow/rules/crosscheck.smk), `snakemake --cores 2 pile_benchmark` both on the bend's pile
+# (workflow/rules/pile.smk), `snakemake --cores 2 realism` and `sweep_stiff` whether D
 # survives a physical contact (workflow/rules/realism.smk), `snakemake --cores 2 docs` the
 # documentation site (workflow/rules/docs.smk).
 # Threads and resources come from the workflow profile profiles/default/ (beside this file;
@@ -33,6 +34,7 @@ include: "workflow/rules/bend.smk"
 include: "workflow/rules/sweep.smk"
 include: "workflow/rules/stability.smk"
 include: "workflow/rules/crosscheck.smk"
+include: "workflow/rules/pile.smk"
 include: "workflow/rules/realism.smk"
 include: "workflow/rules/docs.smk"
 

@@ -14,10 +14,12 @@ default-resources:
   mem_mb: 1000
   runtime: 10
 
-# The two benchmarks that time 1 and 2 threads take both cores, so that no job runs beside them.
+# The two benchmarks that time 1 and 2 threads, and the pile's against LIGGGHTS, take both
+# cores, so that no job runs beside them.
 set-threads:
   dem_benchmark: 2
   coupled_benchmark: 2
+  dem_pile_benchmark: 2
 
 set-resources:
   bend:  # measured: 66 job(s), at most 28 s, 272 MB

@@ -77,7 +77,7 @@ SETTINGS = {
     "fit": (["literature.fit"], []),
     "plot-literature": (["literature.figures"], []),
     "gas-benchmark": (["gas"], []),
-    "dem-benchmark": (["dem"], ["dem.crosscheck"]),
+    "dem-benchmark": (["dem"], ["dem.crosscheck", "dem.pile"]),
     "develop": (["dem.scene", "gas", "conveying.development"], ["gas.benchmark"]),
     "coupled-benchmark": (["dem.scene", "gas", "conveying.benchmark"], ["gas.benchmark"]),
     "bend": (
@@ -101,6 +101,7 @@ SETTINGS = {
     "stability-atlas": ([], []),  # the solver's SECTIONS (below)
     "plot-stability": (["stability.figures"], []),
     "crosscheck-liggghts": (["dem.scene", "dem.contact", "dem.crosscheck"], []),
+    "pile-benchmark": (["dem.scene", "dem.pile"], []),
     "realism-summary": (
         ["dem.scene", "conveying.development", "bend"],
         ["bend.figures", "bend.comparison_impacts", "bend.comparison_seeds"],
@@ -139,7 +140,15 @@ def rules_project(tmp_path_factory):
     stand_in = bin_dir / "attrition"
     stand_in.write_text(STAND_IN.replace("{python}", sys.executable))
     stand_in.chmod(0o755)
-    for target in ("all", "sweep", "stability", "crosscheck", "realism", "sweep_stiff"):
+    for target in (
+        "all",
+        "sweep",
+        "stability",
+        "crosscheck",
+        "pile_benchmark",
+        "realism",
+        "sweep_stiff",
+    ):
         result = snakemake(workdir, target, path=f"{bin_dir}:")
         assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     return workdir

@@ -19,7 +19,7 @@ rule dem_benchmark_develop:
     conda:
         "../envs/attrition.yaml"
     params:
-        settings=config_settings("dem", without=["dem.crosscheck"]),
+        settings=config_settings("dem", without=["dem.crosscheck", "dem.pile"]),
     shell:
         "attrition dem-benchmark --develop-only --particles {wildcards.n} "
         "--settings '{params.settings}' --out {output.npz} > {log} 2>&1"
@@ -37,7 +37,7 @@ rule dem_benchmark:
     conda:
         "../envs/attrition.yaml"
     params:
-        settings=config_settings("dem", without=["dem.crosscheck"]),
+        settings=config_settings("dem", without=["dem.crosscheck", "dem.pile"]),
     shell:
         "attrition dem-benchmark --developed {input.developed} --settings '{params.settings}' "
         "--out {output.nc} > {log} 2>&1"

@@ -51,6 +51,7 @@ VERB_MODULES: Final = {
     "plot-stability": "attrition.cli.stability",
     "crosscheck-liggghts": "attrition.cli.crosscheck",
     "plot-crosscheck": "attrition.cli.crosscheck",
+    "pile-benchmark": "attrition.cli.pile",
 }
 """Each verb and the module that registers it (a test checks this against the modules)."""
 
