@@ -141,7 +141,7 @@ dem:
     insertion_length: 0.04
     settle_time: 0.06
     timed_steps: 10000
-    repeats: 3
+    repeats: 5
 
 conveying:
   restitutions: [0.06, 0.3, 0.4]

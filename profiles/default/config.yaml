@@ -40,6 +40,9 @@ set-resources:
   dem_benchmark:  # measured: 1 job(s), at most 58 s, 447 MB
     runtime: 5
     mem_mb: 900
+  dem_pile_benchmark:  # measured: 1 job(s), at most 48 s, 269 MB (its own run, 2026-12-25)
+    runtime: 5
+    mem_mb: 600
   dem_benchmark_develop:  # measured: 3 job(s), at most 92 s, 275 MB
     runtime: 5
     mem_mb: 600

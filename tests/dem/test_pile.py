@@ -111,6 +111,7 @@ def test_the_benchmark_result_describes_itself(tmp_path):
     )
     assert back.attrs["liggghts_version"].startswith("LIGGGHTS")
     assert 0.0 < float(back.split_pairs_fraction) < 1.0
+    assert 0.0 < float(back.liggghts_pair_fraction) < 1.0
     assert np.all(back.end_contacts > 5.0)
 
 

@@ -39,12 +39,15 @@ both:
   ``/work/shared/yardstick/run.sh`` and :mod:`attrition.dem.crosscheck` read it. Rates are
   particle-steps per second (particles times steps over seconds), the median of the repeats.
   The split of this engine's step on the pile (:func:`attrition.dem.benchmark.split`) says how
-  much of it the pair pass takes.
+  much of it the pair pass takes, LIGGGHTS's log (its "Pair time") how much of its loop its
+  pair style takes.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
+import re
 import statistics
 import time
 from collections.abc import Callable
@@ -226,6 +229,16 @@ def liggghts_window(
     return result, frame_state(scene, result.frames[-1], start.radius, density)
 
 
+_PAIR_TIME = re.compile(r"^Pair\s+time \(%\) = \S+ \(([0-9.eE+-]+)\)", re.MULTILINE)
+
+
+def _pair_fraction(log: str) -> float:
+    """The fraction of LIGGGHTS's loop time in its pair style (its log's "Pair time (%)"), or
+    NaN where the log has none."""
+    found = _PAIR_TIME.search(log)
+    return float(found.group(1)) / 100.0 if found else math.nan
+
+
 def _version(log: str) -> str:
     """The first line of a LIGGGHTS log (its version), or ''."""
     lines = log.strip().splitlines()
@@ -266,7 +279,8 @@ def pile_benchmark(
         f"{at_start['contacts']:.3f} contacts per particle ({at_start['pair_contacts']:.3f} "
         f"with particles, {at_start['wall_contacts']:.3f} with walls)"
     )
-    seconds = {name: [] for name in ENGINES}
+    seconds: dict[str, list[float]] = {name: [] for name in ENGINES}
+    pair_fractions = []
     ends: dict[str, ParticleState] = {}
     log = ""
     for r in range(pile.repeats):
@@ -276,6 +290,7 @@ def pile_benchmark(
             scene, start, steps=steps, workdir=Path(workdir) / f"repeat{r}", program=program
         )
         seconds["liggghts"].append(run.loop_seconds)
+        pair_fractions.append(_pair_fraction(run.log))
         log = log or run.log
         say(
             f"repeat {r}: this engine {n * steps / seconds['this_engine'][-1]:.3g}, LIGGGHTS "
@@ -284,6 +299,10 @@ def pile_benchmark(
     parts = split(scene, start, steps=steps)
     at_end = {name: contacts_per_particle(ends[name], scene) for name in ENGINES}
     ds = _dataset(seconds, at_start, at_end, parts, n=n, steps=steps)
+    ds["liggghts_pair_fraction"] = variable(
+        (), statistics.median(pair_fractions), "1",
+        "fraction of LIGGGHTS's loop time in its pair style (its log's Pair time), median",
+    )  # fmt: skip
     ds.attrs.update(
         liggghts_version=_version(log),
         time_step=scene.time_step,
@@ -310,7 +329,8 @@ def pile_benchmark(
         f"{float(ds.median_loop_rate[1]):.3g} particle-steps/s, ratio "
         f"{float(ds.rate_ratio):.3f}; contacts per particle at the end "
         f"{at_end['this_engine']['contacts']:.3f} and {at_end['liggghts']['contacts']:.3f}; "
-        f"pair pass {float(ds.split_pairs_fraction):.0%} of this engine's step"
+        f"pair pass {float(ds.split_pairs_fraction):.0%} of this engine's step, "
+        f"{float(ds.liggghts_pair_fraction):.0%} of LIGGGHTS's"
     )
     return ds
 
