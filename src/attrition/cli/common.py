@@ -55,6 +55,17 @@ def bounded(kind: Callable[[str], T], key: str) -> Callable[[str], T]:
     return read
 
 
+def add_liggghts_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of a verb that runs LIGGGHTS beside this engine: ``--out`` (the netCDF file),
+    ``--workdir`` (LIGGGHTS's decks, data files and dumps) and ``--liggghts`` (the program)."""
+    parser.add_argument("--out", type=Path, required=True, help="netCDF file to write")
+    parser.add_argument(
+        "--workdir", type=Path, default=None,
+        help="folder for LIGGGHTS's decks, data files and dumps (default: a temporary one)",
+    )  # fmt: skip
+    parser.add_argument("--liggghts", default=None, help="the liggghts program (default: PATH)")
+
+
 def add_config_source(parser: argparse.ArgumentParser, sections: str) -> None:
     """``--settings JSON`` (``sections`` of the configuration) or ``--config FILE``."""
     source = parser.add_mutually_exclusive_group()

@@ -17,7 +17,12 @@ import sys
 import tempfile
 from pathlib import Path
 
-from attrition.cli.common import add_config_source, add_plot_verb, settings_from_args
+from attrition.cli.common import (
+    add_config_source,
+    add_liggghts_arguments,
+    add_plot_verb,
+    settings_from_args,
+)
 from attrition.io.netcdf import write_dataset
 from attrition.io.settings import as_config
 
@@ -89,12 +94,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "crosscheck-liggghts",
         help="the pipe scene without gas in this engine and in LIGGGHTS, same initial state",
     )
-    check.add_argument("--out", type=Path, required=True, help="netCDF file to write")
-    check.add_argument(
-        "--workdir", type=Path, default=None,
-        help="folder for LIGGGHTS's decks, data files and dumps (default: a temporary one)",
-    )  # fmt: skip
-    check.add_argument("--liggghts", default=None, help="the liggghts program (default: PATH)")
+    add_liggghts_arguments(check)
     add_config_source(check, "dem")
     check.set_defaults(handler=_crosscheck)
     add_plot_verb(

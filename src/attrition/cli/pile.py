@@ -14,31 +14,24 @@ import sys
 import tempfile
 from pathlib import Path
 
-from attrition.cli.common import add_config_source, settings_from_args
+from attrition.cli.common import add_config_source, add_liggghts_arguments, settings_from_args
 from attrition.io.netcdf import write_dataset
 from attrition.io.settings import as_config
 
 
 def _pile_benchmark(args: argparse.Namespace) -> int:
-    from attrition.dem import liggghts
     from attrition.dem.pile import EQUATIONS, pile_benchmark
 
     dem = settings_from_args(args).dem
     if dem is None or dem.pile is None:
         raise ValueError("pile-benchmark needs the settings' dem.scene and dem.pile")
-    program = args.liggghts or liggghts.executable()
-    if program is None:
-        raise FileNotFoundError(
-            "liggghts is not on PATH: the pile benchmark times LIGGGHTS beside this engine; "
-            "install it with scripts/install_liggghts.sh (as root)"
-        )
 
     def progress(line: str) -> None:
         print(f"pile-benchmark: {line}", file=sys.stderr, flush=True)
 
     with tempfile.TemporaryDirectory(prefix="liggghts_pile_") as scratch:
         ds = pile_benchmark(
-            dem.scene, dem.pile, workdir=args.workdir or Path(scratch), program=program,
+            dem.scene, dem.pile, workdir=args.workdir or Path(scratch), program=args.liggghts,
             progress=progress,
         )  # fmt: skip
     write_dataset(
@@ -66,11 +59,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "both runs."
         ),
     )
-    p.add_argument("--out", type=Path, required=True, help="netCDF file to write")
-    p.add_argument(
-        "--workdir", type=Path, default=None,
-        help="folder for LIGGGHTS's decks, data files and dumps (default: a temporary one)",
-    )  # fmt: skip
-    p.add_argument("--liggghts", default=None, help="the liggghts program (default: PATH)")
+    add_liggghts_arguments(p)
     add_config_source(p, "dem (scene and pile)")
     p.set_defaults(handler=_pile_benchmark)
