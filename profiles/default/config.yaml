@@ -14,10 +14,12 @@ default-resources:
   mem_mb: 1000
   runtime: 10
 
-# The two benchmarks that time 1 and 2 threads take both cores, so that no job runs beside them.
+# The two benchmarks that time 1 and 2 threads, and the pile's against LIGGGHTS, take both
+# cores, so that no job runs beside them.
 set-threads:
   dem_benchmark: 2
   coupled_benchmark: 2
+  dem_pile_benchmark: 2
 
 set-resources:
   bend:  # measured: 66 job(s), at most 28 s, 272 MB
@@ -38,6 +40,9 @@ set-resources:
   dem_benchmark:  # measured: 1 job(s), at most 58 s, 447 MB
     runtime: 5
     mem_mb: 900
+  dem_pile_benchmark:  # measured: 1 job(s), at most 48 s, 269 MB (its own run, 2026-12-25)
+    runtime: 5
+    mem_mb: 600
   dem_benchmark_develop:  # measured: 3 job(s), at most 92 s, 275 MB
     runtime: 5
     mem_mb: 600
