@@ -18,6 +18,7 @@ from attrition.model import attrited_fraction
 
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
+NO_CLUSTER = ROOT / "tests" / "no_cluster"  # an scontrol that fails at once (see the script)
 TARGETS = [
     "results/fits/literature.nc",
     "results/figures/fig1.png",
@@ -28,7 +29,7 @@ TARGETS = [
 
 def dry_run(workdir: Path) -> dict[str, int]:
     """Jobs per rule that `snakemake -n` would run for the literature targets."""
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+    env = {**os.environ, "PATH": os.pathsep.join((str(NO_CLUSTER), str(BIN), os.environ["PATH"]))}
     result = subprocess.run(
         [str(BIN / "snakemake"), "-n", "--cores", "1", *TARGETS],
         cwd=workdir,
@@ -142,7 +143,7 @@ def test_a_dropped_figure_is_digitised_fitted_and_drawn_as_data(tmp_path):
         "markers": {"colour": COLOUR, "tolerance": TOLERANCE},
     }, default=float))  # fmt: skip
     (folder / "silica_shear_50kpa.yaml").write_text(yaml.safe_dump(record, sort_keys=False))
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+    env = {**os.environ, "PATH": os.pathsep.join((str(NO_CLUSTER), str(BIN), os.environ["PATH"]))}
     result = subprocess.run(
         [str(BIN / "snakemake"), "--cores", "2", *TARGETS],
         cwd=tmp_path, capture_output=True, text=True, env=env,

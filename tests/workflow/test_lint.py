@@ -1,5 +1,6 @@
 """Style gates CI enforces: ruff on the code, the Snakemake linter and snakefmt on the workflow."""
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -9,7 +10,9 @@ BIN = Path(sys.executable).parent
 
 
 def run(*command: str) -> subprocess.CompletedProcess:
-    return subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    path = f"{ROOT / 'tests' / 'no_cluster'}:{os.environ['PATH']}"  # see tests/no_cluster/scontrol
+    env = {**os.environ, "PATH": path}
+    return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=env)
 
 
 def test_ruff_clean():

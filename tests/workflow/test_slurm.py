@@ -64,6 +64,7 @@ def slurm_project(cluster, tmp_path_factory):
             "5",
             "sweep",
             timeout=LIMIT_S,
+            cluster=True,
         )
     except subprocess.TimeoutExpired:
         subprocess.run(["scancel", "--user", "root"], capture_output=True)

@@ -24,13 +24,24 @@ def merged(base: dict, override: dict) -> dict:
     return out
 
 
+NO_CLUSTER = ROOT / "tests" / "no_cluster"
+"""A folder whose ``scontrol`` fails at once (see the script): first on the PATH of Snakemake runs
+that use no cluster, which SLURM's installed tools would otherwise delay by about 9 s each."""
+
+
 def snakemake(
-    workdir: Path, *arguments: str, path: str = "", timeout: float | None = None
+    workdir: Path,
+    *arguments: str,
+    path: str = "",
+    timeout: float | None = None,
+    cluster: bool = False,
 ) -> subprocess.CompletedProcess:
     """`snakemake --cores 2 *arguments` in ``workdir``, as a user runs it (``path`` before the
-    virtual environment's bin on PATH); killed after ``timeout`` s (subprocess.TimeoutExpired)."""
+    virtual environment's bin on PATH, and :data:`NO_CLUSTER` before both unless ``cluster``);
+    killed after ``timeout`` s (subprocess.TimeoutExpired)."""
     executable = Path(sys.executable).with_name("snakemake")
-    env = {"PATH": f"{path}{executable.parent}:/usr/bin:/bin", "HOME": str(workdir)}
+    search = f"{path}{'' if cluster else f'{NO_CLUSTER}:'}{executable.parent}:/usr/bin:/bin"
+    env = {"PATH": search, "HOME": str(workdir)}
     if "PYTHONPATH" in os.environ:  # the checkout under test, for the workflow's own imports
         env["PYTHONPATH"] = os.environ["PYTHONPATH"]
     return subprocess.run(
