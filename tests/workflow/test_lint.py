@@ -5,13 +5,14 @@ import subprocess
 import sys
 from pathlib import Path
 
+from workflow_copies import NO_CLUSTER
+
 ROOT = Path(__file__).resolve().parents[2]
 BIN = Path(sys.executable).parent
 
 
 def run(*command: str) -> subprocess.CompletedProcess:
-    path = f"{ROOT / 'tests' / 'no_cluster'}:{os.environ['PATH']}"  # see tests/no_cluster/scontrol
-    env = {**os.environ, "PATH": path}
+    env = {**os.environ, "PATH": f"{NO_CLUSTER}:{os.environ['PATH']}"}
     return subprocess.run(command, cwd=ROOT, capture_output=True, text=True, env=env)
 
 

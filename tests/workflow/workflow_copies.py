@@ -40,8 +40,8 @@ def snakemake(
     virtual environment's bin on PATH, and :data:`NO_CLUSTER` before both unless ``cluster``);
     killed after ``timeout`` s (subprocess.TimeoutExpired)."""
     executable = Path(sys.executable).with_name("snakemake")
-    search = f"{path}{'' if cluster else f'{NO_CLUSTER}:'}{executable.parent}:/usr/bin:/bin"
-    env = {"PATH": search, "HOME": str(workdir)}
+    search = f"{path}{executable.parent}:/usr/bin:/bin"
+    env = {"PATH": search if cluster else f"{NO_CLUSTER}:{search}", "HOME": str(workdir)}
     if "PYTHONPATH" in os.environ:  # the checkout under test, for the workflow's own imports
         env["PYTHONPATH"] = os.environ["PYTHONPATH"]
     return subprocess.run(

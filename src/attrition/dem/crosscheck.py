@@ -136,7 +136,7 @@ def liggghts_series(
     result = liggghts.run(
         scene, state, steps=steps, dump_every=record_every, workdir=workdir, program=program
     )
-    density = float(state.mass[0] / (4.0 / 3.0 * np.pi * state.radius[0] ** 3))
+    density = liggghts.sphere_density(state)
     out: dict[str, list[float]] = {name: [] for name in _QUANTITIES}
     for frame in result.frames:
         _record(diagnostics(frame_state(scene, frame, state.radius, density), scene), out)

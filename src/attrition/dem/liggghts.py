@@ -54,6 +54,7 @@ __all__ = [
     "input_deck",
     "read_dump",
     "run",
+    "sphere_density",
 ]
 
 LIGGGHTS_CONTACT = DemContactSettings(
@@ -100,7 +101,7 @@ def executable() -> str | None:
     return shutil.which("liggghts")
 
 
-def _density(state: ParticleState) -> float:
+def sphere_density(state: ParticleState) -> float:
     """The one density (kg/m^3) of the state's spheres; refuses a polydisperse state."""
     r = state.radius
     if not (np.all(r == r[0]) and np.all(state.mass == state.mass[0])):
@@ -125,7 +126,7 @@ def data_file(scene: Scene, state: ParticleState) -> str:
     diameter, density, position) and velocities (translational and angular). The box is the
     period along z, or (a pipe with end walls) reaches two radii beyond its ends."""
     _check_scene(scene)
-    density = _density(state)
+    density = sphere_density(state)
     half = scene.half_width()
     # the box reaches a little beyond the pipe: an atom outside a fixed boundary is lost
     margin = 2.0 * float(state.radius.max())
@@ -223,7 +224,7 @@ def input_deck(
     """The LIGGGHTS input deck of ``scene`` from ``state`` (written to ``data_path``): ``steps``
     time steps, the state dumped to ``dump_path`` every ``dump_every`` steps (and at step 0)."""
     _check_scene(scene)
-    _density(state)
+    sphere_density(state)
     g = np.asarray(scene.gravity, dtype=np.float64)
     g_norm = float(np.linalg.norm(g))
     direction = g / g_norm if g_norm > 0 else np.array([0.0, 0.0, -1.0])

@@ -225,7 +225,7 @@ def liggghts_window(
     result = liggghts.run(
         scene, start, steps=steps, dump_every=steps, workdir=workdir, program=program
     )
-    density = float(start.mass[0] / (4.0 / 3.0 * np.pi * start.radius[0] ** 3))
+    density = liggghts.sphere_density(start)
     return result, frame_state(scene, result.frames[-1], start.radius, density)
 
 
